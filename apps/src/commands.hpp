@@ -1,0 +1,24 @@
+#pragma once
+/// \file commands.hpp
+/// Each subcommand lives in its own file and registers itself on the top-level app. A callback
+/// stores its exit code in `exit_code`: 0 success, 1 a result that failed its check, 2 bad input or
+/// usage. Bad input is thrown as molar::UsageError or triangulation::InputError and mapped to 2 in main.
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace molar::apps {
+
+/// A usage error found after parsing (inconsistent options, out-of-range values): exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+void add_predicates_command(CLI::App& app, int& exit_code);  // predicates_command.cpp
+void add_delaunay_command(CLI::App& app, int& exit_code);    // delaunay_command.cpp
+void add_check_command(CLI::App& app, int& exit_code);       // check_command.cpp
+void add_slices_command(CLI::App& app, int& exit_code);      // slices_command.cpp
+
+}  // namespace molar::apps

@@ -1,0 +1,27 @@
+# One test executable per file (fmt's helper style): every tests/<kind>/*_test.cpp becomes
+# `<kind>_<name>`, linked against every molar library, GoogleTest and RapidCheck.
+include(GoogleTest)
+
+set(MOLAR_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+get_filename_component(MOLAR_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
+
+function(molar_add_test_dir kind)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/*_test.cpp)
+  foreach(src ${sources})
+    get_filename_component(name ${src} NAME_WE)
+    string(REGEX REPLACE "_test$" "" name ${name})
+    set(target ${kind}_${name})
+    add_executable(${target} ${src})
+    target_link_libraries(${target} PRIVATE molar::all GTest::gtest GTest::gtest_main rapidcheck rapidcheck_gtest)
+    target_compile_definitions(${target} PRIVATE
+      MOLAR_TEST_DATA_DIR="${MOLAR_TEST_DATA_DIR}"
+      MOLAR_SHARED_DATA_DIR="${MOLAR_SHARED_DATA_DIR}"
+      MOLAR_BINARY="$<TARGET_FILE:molar>")
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${kind})
+  endforeach()
+endfunction()
+
+molar_add_test_dir(unit)
+molar_add_test_dir(property)
+molar_add_test_dir(regression)
+molar_add_test_dir(integration)

@@ -1,0 +1,71 @@
+#pragma once
+/// \file checker.hpp
+/// The exact checker. It judges a tetrahedral mesh independently of the code that built it: it
+/// rebuilds face adjacency itself and evaluates every sign with CGAL's exact predicates (Epick),
+/// never with a molar backend.
+///
+/// Checks (counts per violation kind, see CheckCounts):
+/// - every input point is a vertex or an exact duplicate of one (`missing_points`, `duplicates`);
+/// - indices in range, four distinct vertices per tetrahedron (`bad_tets`);
+/// - each face shared by at most two tetrahedra (`overshared_faces`), the two inducing opposite
+///   orientations (`overlapping` otherwise: both apexes on one side);
+/// - if the builder's adjacency is given: it is symmetric and agrees with the faces (`asymmetric_neighbours`);
+/// - every tetrahedron exactly positively oriented (`flat`, `inverted`);
+/// - when `require_convex_hull`: the boundary faces form a closed surface (`open_boundary_edges`)
+///   that is locally convex (`nonconvex_boundary_edges`) and wraps the mesh once (`winding_errors`,
+///   point-in-tetrahedra count at a sample point), hence bounds the convex hull of the points;
+/// - every interior face locally Delaunay: exact insphere of one tetrahedron against the opposite
+///   apex ≤ 0 (`non_delaunay_faces`).
+/// Outcome: `invalid` if any structural or orientation count is non-zero, else `valid-not-delaunay`
+/// if a face is not locally Delaunay, else `valid-delaunay`.
+#include <cstddef>
+#include <span>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "molar/triangulation/mesh_data.hpp"
+#include "molar/triangulation/outcome.hpp"
+
+namespace molar::triangulation {
+
+struct CheckOptions {
+  /// The boundary must be the convex hull (infinite-vertex mode). Off for box mode, whose
+  /// boundary need not be convex.
+  bool require_convex_hull = true;
+  /// Vertices at or above this index are Steiner points: they need not be input points
+  /// (`missing_points` counts input points only). Default: the point count.
+  std::size_t input_points = static_cast<std::size_t>(-1);
+};
+
+struct CheckCounts {
+  std::size_t vertices = 0;             ///< distinct vertices used by tetrahedra
+  std::size_t tetrahedra = 0;
+  std::size_t missing_points = 0;       ///< input points neither vertex nor duplicate of a vertex
+  std::size_t duplicates = 0;           ///< input points not used but equal to a vertex
+  std::size_t bad_tets = 0;             ///< index out of range or repeated vertex
+  std::size_t flat = 0;
+  std::size_t inverted = 0;
+  std::size_t overshared_faces = 0;
+  std::size_t overlapping = 0;
+  std::size_t asymmetric_neighbours = 0;
+  std::size_t open_boundary_edges = 0;
+  std::size_t nonconvex_boundary_edges = 0;
+  std::size_t winding_errors = 0;
+  std::size_t boundary_faces = 0;
+  std::size_t non_delaunay_faces = 0;
+};
+
+struct CheckReport {
+  Outcome outcome = Outcome::failed;
+  CheckCounts counts;
+};
+
+/// `neighbours`, if not empty, holds 4 entries per tetrahedron: 4*t+f of the tetrahedron across
+/// face f (the face opposite vertex f), or no_index on the boundary.
+CheckReport check_mesh(const PointSet& points, std::span<const Tet> tets, const CheckOptions& options = {},
+                       std::span<const Index> neighbours = {});
+
+nlohmann::json to_json(const CheckCounts& c);
+nlohmann::json to_json(const CheckReport& r);
+
+}  // namespace molar::triangulation

@@ -1,0 +1,27 @@
+#pragma once
+/// \file outcome.hpp
+/// Every run ends in exactly one outcome (DESIGN.md, "Never a silent bad mesh").
+#include <optional>
+#include <string_view>
+
+namespace molar::triangulation {
+
+enum class Outcome { valid_delaunay, valid_not_delaunay, invalid, failed, crashed, timeout };
+
+constexpr std::string_view to_string(Outcome o) noexcept {
+  constexpr std::string_view names[] = {"valid-delaunay", "valid-not-delaunay", "invalid",
+                                        "failed",         "crashed",            "timeout"};
+  return names[static_cast<int>(o)];
+}
+
+inline std::optional<Outcome> outcome_from_string(std::string_view s) noexcept {
+  for (int i = 0; i <= static_cast<int>(Outcome::timeout); ++i)
+    if (to_string(static_cast<Outcome>(i)) == s) return static_cast<Outcome>(i);
+  return std::nullopt;
+}
+
+constexpr bool is_valid(Outcome o) noexcept {
+  return o == Outcome::valid_delaunay || o == Outcome::valid_not_delaunay;
+}
+
+}  // namespace molar::triangulation
