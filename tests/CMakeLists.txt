@@ -12,6 +12,7 @@ function(molar_add_test_dir kind)
     string(REGEX REPLACE "_test$" "" name ${name})
     set(target ${kind}_${name})
     add_executable(${target} ${src})
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     target_link_libraries(${target} PRIVATE molar::all GTest::gtest GTest::gtest_main rapidcheck rapidcheck_gtest)
     target_compile_definitions(${target} PRIVATE
       MOLAR_TEST_DATA_DIR="${MOLAR_TEST_DATA_DIR}"

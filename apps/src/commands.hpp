@@ -20,5 +20,6 @@ void add_predicates_command(CLI::App& app, int& exit_code);  // predicates_comma
 void add_delaunay_command(CLI::App& app, int& exit_code);    // delaunay_command.cpp
 void add_check_command(CLI::App& app, int& exit_code);       // check_command.cpp
 void add_slices_command(CLI::App& app, int& exit_code);      // slices_command.cpp
+void add_bench_command(CLI::App& app, int& exit_code);       // bench_command.cpp
 
 }  // namespace molar::apps

@@ -12,8 +12,10 @@
 /// - if the builder's adjacency is given: it is symmetric and agrees with the faces (`asymmetric_neighbours`);
 /// - every tetrahedron exactly positively oriented (`flat`, `inverted`);
 /// - when `require_convex_hull`: the boundary faces form a closed surface (`open_boundary_edges`)
-///   that is locally convex (`nonconvex_boundary_edges`) and wraps the mesh once (`winding_errors`,
-///   point-in-tetrahedra count at a sample point), hence bounds the convex hull of the points;
+///   that is connected (`extra_boundary_components`) and locally convex (`nonconvex_boundary_edges`),
+///   hence bounds the convex hull of the points;
+/// - the tetrahedra cover their region once (`winding_errors`: signed count of tetrahedra containing a
+///   sample point; in both modes);
 /// - every interior face locally Delaunay: exact insphere of one tetrahedron against the opposite
 ///   apex ≤ 0 (`non_delaunay_faces`).
 /// Outcome: `invalid` if any structural or orientation count is non-zero, else `valid-not-delaunay`
@@ -53,6 +55,10 @@ struct CheckCounts {
   std::size_t winding_errors = 0;
   std::size_t boundary_faces = 0;
   std::size_t non_delaunay_faces = 0;
+  std::size_t interior_faces = 0;       ///< faces shared by exactly two tetrahedra
+  /// Boundary surface components (connected through edges) beyond the first; checked with
+  /// `require_convex_hull` only: the convex hull's boundary is one sphere.
+  std::size_t extra_boundary_components = 0;
 };
 
 struct CheckReport {
@@ -64,6 +70,12 @@ struct CheckReport {
 /// face f (the face opposite vertex f), or no_index on the boundary.
 CheckReport check_mesh(const PointSet& points, std::span<const Tet> tets, const CheckOptions& options = {},
                        std::span<const Index> neighbours = {});
+
+/// Swaps the first two vertices of every tetrahedron whose exact orientation is negative, and
+/// returns how many it swapped. For canonical `.tets` (DESIGN.md), whose ascending indices carry no
+/// orientation: after this, `inverted` cannot occur, while flat tetrahedra are still counted.
+/// Tetrahedra with out-of-range or repeated indices are left alone (check_mesh counts them).
+std::size_t orient_positively(const PointSet& points, std::span<Tet> tets);
 
 nlohmann::json to_json(const CheckCounts& c);
 nlohmann::json to_json(const CheckReport& r);

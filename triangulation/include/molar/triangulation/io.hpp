@@ -9,11 +9,25 @@
 /// Mesh readers (for `molar check MESH`): `.vtu` (ASCII, as molar writes it), TetGen `.node`+`.ele`
 /// (given either name), Gmsh `.msh` 4.1 ASCII, Medit `.mesh`.
 /// Writers: `.tets` (canonical, DESIGN.md), `.vtu`, `.node` (+ `.ele` beside it), `.msh` 4.1, `.mesh`.
+///
+/// What each mesh format keeps besides points and tetrahedra (and the readers read back):
+/// - `.vtu`: labels as cell data "label" (Int32), Steiner flags as point data "steiner" (UInt8);
+///   points as Float64 with 17 significant digits.
+/// - `.node`/`.ele`: 0-based; labels as the region attribute (one element attribute). No Steiner flags.
+/// - `.msh` 4.1: one volume entity without labels; with labels one volume entity per distinct label,
+///   whose physical tag is the label (MSH attaches physical tags to entities). Node tags are 1..n;
+///   reading maps any tags to 0-based indices in file order. Elements of other types are skipped.
+/// - `.mesh` (Medit): 1-based; the label is the tetrahedron reference; vertex references are 0. On
+///   reading, all-zero references mean "no labels".
+/// - `.tets`: tetrahedra only.
+/// Numbers are written with std::to_chars (shortest round-trip form), so doubles read back bit-exact.
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "molar/triangulation/mesh_data.hpp"
@@ -57,5 +71,28 @@ void write_atomically(const std::filesystem::path& file, const std::function<voi
 
 /// True when the extension names a format write_mesh knows.
 bool is_mesh_extension(const std::filesystem::path& file);
+
+// Buffer entry points: the same readers over bytes already in memory, so they can be called (and
+// fuzzed) without a file. `name` is used only in error messages; `format` is the extension with or
+// without its dot, any case ("ply", ".PLY").
+
+/// Point formats: xyz, node, off, ply.
+PointSet read_points_from_buffer(std::string_view name, std::string_view bytes, std::string_view format);
+
+/// Single-file mesh formats: vtu, msh, mesh. (TetGen's pair: read_tetgen_from_buffers.)
+MeshData read_mesh_from_buffer(std::string_view name, std::string_view bytes, std::string_view format);
+
+/// TetGen `.node` + `.ele`; the region attribute (first element attribute) becomes the label.
+MeshData read_tetgen_from_buffers(std::string_view node_name, std::string_view node_bytes,
+                                  std::string_view ele_name, std::string_view ele_bytes);
+
+/// `.tets` content (see read_tets).
+std::vector<Tet> read_tets_from_buffer(std::string_view name, std::string_view bytes,
+                                       std::size_t vertex_count = 0);
+
+/// Like write_atomically for several files that belong together (.node + .ele): all are written to
+/// temporaries first and renamed only when every body succeeded; on failure none is left behind.
+void write_files_atomically(
+    const std::vector<std::pair<std::filesystem::path, std::function<void(std::ostream&)>>>& files);
 
 }  // namespace molar::triangulation

@@ -1,0 +1,108 @@
+// `molar check`: judge a tetrahedral mesh with the exact checker (triangulation/checker.hpp).
+//
+//   molar check MESH                 a mesh file (.vtu, .node/.ele, .msh, .mesh; io.hpp read_mesh)
+//   molar check POINTS MESH.tets     a point file and a canonical .tets file indexing it
+//                                    (unoriented: each tetrahedron is oriented positively first)
+//
+// Exit code 0 when the mesh is valid (Delaunay or not), 1 when it is invalid, 2 for bad input.
+#include <chrono>
+#include <cstddef>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "molar/triangulation/checker.hpp"
+#include "molar/triangulation/io.hpp"
+
+namespace molar::apps {
+namespace {
+
+namespace tri = molar::triangulation;
+
+struct CheckArgs {
+  std::vector<std::string> inputs;
+  bool no_hull = false;
+  std::string json_file;
+  bool quiet = false;
+};
+
+/// The index of the first Steiner vertex: Steiner points follow the input points (DESIGN.md).
+std::size_t first_steiner(const tri::MeshData& mesh) {
+  for (std::size_t i = 0; i < mesh.steiner.size(); ++i)
+    if (mesh.steiner[i] != 0) return i;
+  return mesh.points.size();
+}
+
+void print_summary(std::ostream& out, const tri::CheckReport& report, std::size_t points, double seconds) {
+  const tri::CheckCounts& c = report.counts;
+  out << "outcome: " << tri::to_string(report.outcome) << '\n';
+  out << "  " << points << " points, " << c.vertices << " vertices, " << c.tetrahedra << " tetrahedra, "
+      << c.boundary_faces << " boundary faces (checked in " << seconds << " s)\n";
+  // Every count except the sizes printed above; only the non-zero ones, so a clean mesh prints none.
+  const nlohmann::json counts = tri::to_json(c);
+  for (const auto& [key, value] : counts.items()) {
+    if (key == "vertices" || key == "tetrahedra" || key == "boundary_faces" || key == "interior_faces")
+      continue;
+    if (value.is_number() && value.get<double>() != 0) out << "  " << key << ": " << value << '\n';
+  }
+}
+
+int run_check(const CheckArgs& args) {
+  tri::MeshData mesh;
+  std::size_t input_points = static_cast<std::size_t>(-1);
+  if (args.inputs.size() == 1) {
+    if (std::filesystem::path(args.inputs[0]).extension() == ".tets")
+      throw UsageError("a .tets file holds no points: use `molar check POINTS " + args.inputs[0] + "`");
+    mesh = tri::read_mesh(args.inputs[0]);
+    input_points = first_steiner(mesh);
+  } else {
+    mesh.points = tri::read_points(args.inputs[0]);
+    mesh.tets = tri::read_tets(args.inputs[1], mesh.points.size());
+    // Canonical .tets lists each tetrahedron's indices ascending, without orientation: orient each
+    // one positively first, so only flat tetrahedra (not inverted ones) can show up from this form.
+    tri::orient_positively(mesh.points, mesh.tets);
+  }
+
+  tri::CheckOptions options;
+  options.require_convex_hull = !args.no_hull;
+  options.input_points = input_points;
+  const auto start = std::chrono::steady_clock::now();
+  const tri::CheckReport report = tri::check_mesh(mesh.points, mesh.tets, options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (!args.json_file.empty()) {
+    nlohmann::json j = tri::to_json(report);
+    j["points"] = mesh.points.size();
+    j["inputs"] = args.inputs;
+    j["require_convex_hull"] = options.require_convex_hull;
+    j["seconds"] = seconds;
+    tri::write_atomically(args.json_file, [&j](std::ostream& out) { out << j.dump(2) << '\n'; });
+  }
+  if (!args.quiet) print_summary(std::cout, report, mesh.points.size(), seconds);
+  return tri::is_valid(report.outcome) ? 0 : 1;
+}
+
+}  // namespace
+
+void add_check_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<CheckArgs>();
+  auto* cmd = app.add_subcommand("check",
+                                 "Judge a tetrahedral mesh with exact predicates: MESH, or POINTS MESH.tets.\n"
+                                 "Exit code 0 valid (Delaunay or not), 1 invalid, 2 bad input.");
+  cmd->add_option("inputs", args->inputs, "MESH (.vtu .node .ele .msh .mesh), or POINTS and MESH.tets")
+      ->required()
+      ->expected(1, 2);
+  cmd->add_flag("--no-hull", args->no_hull,
+                "do not require the boundary to be the convex hull (box-mode meshes)");
+  cmd->add_option("--json", args->json_file, "write the report (outcome and every count) to FILE");
+  cmd->add_flag("--quiet,-q", args->quiet, "print nothing; the exit code tells the outcome");
+  cmd->callback([args, &exit_code] { exit_code = run_check(*args); });
+}
+
+}  // namespace molar::apps

@@ -1,0 +1,44 @@
+#pragma once
+/// \file delaunay_bench.hpp
+/// molar against CGAL on the same points in the same run (issue 3, "Speed and memory"). Every
+/// measurement runs in a fresh child process that generates the points itself, so peak memory is
+/// that run's alone; molar and CGAL alternate, and the median of the repetitions is reported.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace molar::experiments {
+
+struct BenchCase {
+  std::string family;  ///< a families.hpp family name
+  std::size_t points;
+};
+
+struct BenchSide {
+  std::vector<double> seconds;      ///< build time (wall) of each repetition
+  std::vector<double> cpu_seconds;  ///< CPU time of each repetition (molar: including extraction)
+  std::size_t peak_bytes = 0;   ///< largest peak RSS of the child
+  std::size_t base_bytes = 0;   ///< RSS after generating the points, before building
+  std::size_t tetrahedra = 0;
+  double median() const;
+  double cpu_median() const;
+};
+
+struct BenchRow {
+  BenchCase c;
+  std::size_t points = 0;  ///< actual count generated
+  BenchSide molar, cgal;
+};
+
+/// Runs one case `repeat` times per side, alternating molar and CGAL. `molar_backend` and
+/// `molar_strategy` select molar's combination (default adaptive/symbolic, brio order).
+BenchRow bench_case(const BenchCase& c, int repeat, const std::string& molar_backend = "adaptive",
+                    const std::string& molar_strategy = "symbolic", std::uint64_t seed = 1);
+
+nlohmann::json to_json(const BenchRow& r);
+/// The table of the closing notes: family, points, molar s, CGAL s, ratio, bytes/point for both.
+std::string format_table(const std::vector<BenchRow>& rows);
+
+}  // namespace molar::experiments

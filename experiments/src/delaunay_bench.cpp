@@ -1,0 +1,174 @@
+#include "molar/experiments/delaunay_bench.hpp"
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "molar/degeneracy/registry.hpp"
+#include "molar/experiments/families.hpp"
+
+namespace molar::experiments {
+namespace {
+
+std::size_t current_rss_bytes() {
+  std::ifstream f("/proc/self/statm");
+  std::size_t pages = 0, resident = 0;
+  f >> pages >> resident;
+  return resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+}
+
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+struct ChildResult {
+  double seconds;
+  double cpu_seconds;
+  std::size_t base_bytes;
+  std::size_t tetrahedra;
+  std::size_t points;
+};
+
+/// Forks; the child generates the points, builds, and writes a ChildResult to a pipe. The
+/// child's own peak RSS comes from wait4.
+ChildResult run_child(const BenchCase& c, bool cgal, const std::string& backend, const std::string& strategy,
+                      std::uint64_t seed, std::size_t& peak_bytes) {
+  int fd[2];
+  if (pipe(fd) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    close(fd[0]);
+    ChildResult r{};
+    try {
+      triangulation::PointSet pts = family(c.family, c.points, seed);
+      r.points = pts.size();
+      if (cgal) {
+        using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+        std::vector<K::Point_3> p;
+        p.reserve(pts.size());
+        for (std::size_t i = 0; i < pts.size(); ++i) p.emplace_back(pts[i][0], pts[i][1], pts[i][2]);
+        triangulation::PointSet().xyz.swap(pts.xyz);
+        r.base_bytes = current_rss_bytes();
+        const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = cpu_now();
+        CGAL::Delaunay_triangulation_3<K> dt(p.begin(), p.end());
+        r.cpu_seconds = cpu_now() - c0;
+        r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        r.tetrahedra = dt.number_of_finite_cells();
+      } else {
+        triangulation::DelaunayOptions o;
+        o.predicates = backend;
+        o.strategy = strategy;
+        o.seed = seed;
+        r.base_bytes = current_rss_bytes();
+        const double c0 = cpu_now();
+        const auto res = degeneracy::triangulate(pts, o);
+        // CPU time of the whole call (extraction included) — the robust figure on a busy machine.
+        r.cpu_seconds = cpu_now() - c0;
+        r.seconds = res.stats.seconds_order + res.stats.seconds_insert;
+        r.tetrahedra = res.stats.tetrahedra;
+      }
+    } catch (...) {
+      r.seconds = -1;
+    }
+    [[maybe_unused]] auto w = write(fd[1], &r, sizeof r);
+    close(fd[1]);
+    _exit(0);
+  }
+  close(fd[1]);
+  ChildResult r{};
+  const auto got = read(fd[0], &r, sizeof r);
+  close(fd[0]);
+  int status = 0;
+  rusage u{};
+  wait4(pid, &status, 0, &u);
+  if (got != sizeof r || !WIFEXITED(status) || r.seconds < 0)
+    throw std::runtime_error("benchmark child failed for " + c.family);
+  peak_bytes = static_cast<std::size_t>(u.ru_maxrss) * 1024;
+  return r;
+}
+
+}  // namespace
+
+double median_of(std::vector<double> s) {
+  if (s.empty()) return 0;
+  std::sort(s.begin(), s.end());
+  return s[s.size() / 2];
+}
+double BenchSide::median() const { return median_of(seconds); }
+double BenchSide::cpu_median() const { return median_of(cpu_seconds); }
+
+BenchRow bench_case(const BenchCase& c, int repeat, const std::string& backend, const std::string& strategy,
+                    std::uint64_t seed) {
+  BenchRow row;
+  row.c = c;
+  for (int k = 0; k < repeat; ++k)
+    for (int side = 0; side < 2; ++side) {
+      // Alternate which side goes first so drift on a shared machine hits both alike.
+      const bool cgal = (side == 0) == (k % 2 == 1);
+      std::size_t peak = 0;
+      const ChildResult r = run_child(c, cgal, backend, strategy, seed, peak);
+      BenchSide& s = cgal ? row.cgal : row.molar;
+      s.seconds.push_back(r.seconds);
+      s.cpu_seconds.push_back(r.cpu_seconds);
+      s.peak_bytes = std::max(s.peak_bytes, peak);
+      s.base_bytes = r.base_bytes;
+      s.tetrahedra = r.tetrahedra;
+      row.points = r.points;
+    }
+  return row;
+}
+
+nlohmann::json to_json(const BenchRow& r) {
+  auto side = [&](const BenchSide& s) {
+    return nlohmann::json{{"seconds", s.seconds},
+                          {"median_seconds", s.median()},
+                          {"cpu_seconds", s.cpu_seconds},
+                          {"median_cpu_seconds", s.cpu_median()},
+                          {"peak_rss_bytes", s.peak_bytes},
+                          {"base_rss_bytes", s.base_bytes},
+                          {"bytes_per_point", r.points ? double(s.peak_bytes) / double(r.points) : 0.0},
+                          {"tetrahedra", s.tetrahedra}};
+  };
+  return {{"family", r.c.family},
+          {"points", r.points},
+          {"molar", side(r.molar)},
+          {"cgal", side(r.cgal)},
+          {"time_ratio", r.cgal.median() > 0 ? r.molar.median() / r.cgal.median() : 0.0},
+          {"cpu_ratio", r.cgal.cpu_median() > 0 ? r.molar.cpu_median() / r.cgal.cpu_median() : 0.0},
+          {"memory_ratio", r.cgal.peak_bytes ? double(r.molar.peak_bytes) / double(r.cgal.peak_bytes) : 0.0}};
+}
+
+std::string format_table(const std::vector<BenchRow>& rows) {
+  std::ostringstream os;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-10s %9s %9s %9s %7s %9s %10s %10s %7s\n", "family", "points", "molar s",
+                "CGAL s", "ratio", "cpu ratio", "molar B/pt", "CGAL B/pt", "mem");
+  os << line;
+  for (const auto& r : rows) {
+    const double n = double(std::max<std::size_t>(r.points, 1));
+    std::snprintf(line, sizeof line, "%-10s %9zu %9.3f %9.3f %7.3f %9.3f %10.0f %10.0f %7.3f\n", r.c.family.c_str(),
+                  r.points, r.molar.median(), r.cgal.median(), r.molar.median() / r.cgal.median(),
+                  r.molar.cpu_median() / r.cgal.cpu_median(),
+                  double(r.molar.peak_bytes) / n, double(r.cgal.peak_bytes) / n,
+                  double(r.molar.peak_bytes) / double(r.cgal.peak_bytes));
+    os << line;
+  }
+  return os.str();
+}
+
+}  // namespace molar::experiments

@@ -1,0 +1,380 @@
+// Stages B, C and D of the adaptive predicates (Shewchuk 1997, §4.3); stage A is inline in
+// adaptive.hpp. Written from the paper's description of the staged evaluation.
+#include "molar/predicates/adaptive.hpp"
+
+#include <cmath>
+
+#include "molar/predicates/exact.hpp"
+#include "molar/predicates/expansion.hpp"
+
+namespace molar::predicates::adaptive_detail {
+namespace {
+
+namespace ex = expansion;
+using namespace adaptive_bounds;
+
+// noinline keeps the stage-A callers small; not `cold`, which would also optimize these loops for size.
+#define MOLAR_COLD [[gnu::noinline]]
+
+/// A rounded difference and its roundoff tail: the exact difference is v + t (§4.3). Arithmetic
+/// on Tail keeps the first-order part only — (v1 + t1)(v2 + t2) ≈ v1·v2 + (v1·t2 + t1·v2) — which
+/// is exactly what stage C adds to the exact value of stage B: the terms of degree one in the tails,
+/// computed in floating point. The neglected higher-order terms and the roundoff of this
+/// computation are what errboundC·permanent covers.
+struct Tail {
+  double v, t;
+};
+inline Tail operator*(Tail a, Tail b) noexcept { return {a.v * b.v, a.v * b.t + a.t * b.v}; }
+inline Tail operator+(Tail a, Tail b) noexcept { return {a.v + b.v, a.t + b.t}; }
+inline Tail operator-(Tail a, Tail b) noexcept { return {a.v - b.v, a.t - b.t}; }
+
+inline Tail diff(double a, double b) noexcept {
+  const double v = a - b;
+  return {v, ex::two_diff_tail(a, b, v)};
+}
+
+/// Exact 2×2 minor p_x·q_y − q_x·p_y of doubles as a 4-component expansion (may hold zeros).
+inline void minor2(double px, double py, double qx, double qy, double* h) noexcept {
+  double l1, l0, r1, r0;
+  ex::two_product(px, qy, l1, l0);
+  ex::two_product(qx, py, r1, r0);
+  ex::two_two_diff(l1, l0, r1, r0, h);
+}
+
+/// h = (x² + y² + z²)·m exactly, as Σ scale(scale(m, x), x); h has room for 6·mlen.
+int lift_times(int mlen, const double* m, double x, double y, double z, double* h) {
+  // mlen ≤ 24 (the insphere 3×3 minors).
+  double t1[48], t2[96], sx[96], sy[96], sxy[192];
+  int n1 = ex::scale_expansion_zeroelim(mlen, m, x, t1);
+  const int nx = ex::scale_expansion_zeroelim(n1, t1, x, sx);
+  n1 = ex::scale_expansion_zeroelim(mlen, m, y, t1);
+  const int ny = ex::scale_expansion_zeroelim(n1, t1, y, sy);
+  const int nxy = ex::expansion_sum_zeroelim(nx, sx, ny, sy, sxy);
+  if (z == 0.0) {
+    for (int i = 0; i < nxy; ++i) h[i] = sxy[i];
+    return nxy;
+  }
+  n1 = ex::scale_expansion_zeroelim(mlen, m, z, t1);
+  const int nz = ex::scale_expansion_zeroelim(n1, t1, z, t2);
+  return ex::expansion_sum_zeroelim(nxy, sxy, nz, t2, h);
+}
+
+/// h = e·f exactly (Σ_k scale(e, f_k)); h, s1, s2 each have room for 2·elen·flen.
+int product(int elen, const double* e, int flen, const double* f, double* h, double* s1, double* s2) {
+  int n = ex::scale_expansion_zeroelim(elen, e, f[0], h);
+  for (int k = 1; k < flen; ++k) {
+    const int m = ex::scale_expansion_zeroelim(elen, e, f[k], s1);
+    const int total = ex::expansion_sum_zeroelim(n, h, m, s1, s2);
+    for (int i = 0; i < total; ++i) h[i] = s2[i];
+    n = total;
+  }
+  return n;
+}
+
+Sign expansion_sign(int n, const double* e) { return static_cast<Sign>(ex::sign(n, e)); }
+
+// ---- exact determinants of the original coordinates (stage D) ------------------------------
+//
+// Shewchuk's translated determinants equal determinants of homogeneous rows: subtracting the last
+// row turns det[(p, 1)] into det[p − last] (and the lifted column |p|² into |p − last|² after
+// column operations). Evaluating the homogeneous form needs no differences, so every entry is an
+// input double or an exact square, and the cofactor expansion is exact in expansion arithmetic.
+
+/// det of rows (x, y, 1) for p, q, r: pq + qr + rp in 2×2 minors; room for 12.
+int minor3(const double* p, const double* q, const double* r, double* h) {
+  double pq[4], qr[4], rp[4], s[8];
+  minor2(p[0], p[1], q[0], q[1], pq);
+  minor2(q[0], q[1], r[0], r[1], qr);
+  minor2(r[0], r[1], p[0], p[1], rp);
+  const int n = ex::expansion_sum_zeroelim(4, pq, 4, qr, s);
+  return ex::expansion_sum_zeroelim(n, s, 4, rp, h);
+}
+
+/// det of rows (x, y, z, 1) for p, q, r, s, expanded along z:
+/// z_p·M(qrs) − z_q·M(prs) + z_r·M(pqs) − z_s·M(pqr); room for 96.
+int minor4(const double* p, const double* q, const double* r, const double* s, double* h) {
+  double m[12], t[4][24], u[48], v[48];
+  const double* rows[4] = {p, q, r, s};
+  int len[4];
+  for (int i = 0; i < 4; ++i) {
+    const double* o[3];
+    int k = 0;
+    for (int j = 0; j < 4; ++j)
+      if (j != i) o[k++] = rows[j];
+    const int n = minor3(o[0], o[1], o[2], m);
+    const double z = (i % 2 == 0) ? rows[i][2] : -rows[i][2];
+    len[i] = ex::scale_expansion_zeroelim(n, m, z, t[i]);
+  }
+  const int nu = ex::expansion_sum_zeroelim(len[0], t[0], len[1], t[1], u);
+  const int nv = ex::expansion_sum_zeroelim(len[2], t[2], len[3], t[3], v);
+  return ex::expansion_sum_zeroelim(nu, u, nv, v, h);
+}
+
+/// |p|² over the first `dim` coordinates as an exact expansion; room for 6.
+int lift(const double* p, int dim, double* h) {
+  double x1, x0, y1, y0, xy[4];
+  ex::two_product(p[0], p[0], x1, x0);
+  ex::two_product(p[1], p[1], y1, y0);
+  ex::two_two_sum(x1, x0, y1, y0, xy);
+  if (dim == 2) {
+    int n = 0;
+    for (double c : xy)
+      if (c != 0.0) h[n++] = c;
+    if (n == 0) h[n++] = 0.0;
+    return n;
+  }
+  double z[2];
+  ex::two_product(p[2], p[2], z[1], z[0]);
+  return ex::expansion_sum_zeroelim(4, xy, 2, z, h);
+}
+
+}  // namespace
+
+// ---- orient2d ----------------------------------------------------------------------------------
+
+Sign orient2d_exact(const double* a, const double* b, const double* c) noexcept {
+  double h[12];
+  const int n = minor3(a, b, c, h);
+  return expansion_sign(n, h);
+}
+
+MOLAR_COLD Verdict orient2d_adapt(const double* a, const double* b, const double* c,
+                               double permanent) noexcept {
+  const Tail acx = diff(a[0], c[0]), bcx = diff(b[0], c[0]);
+  const Tail acy = diff(a[1], c[1]), bcy = diff(b[1], c[1]);
+  // Stage B: the rounded differences' determinant, exactly.
+  double B[4];
+  minor2(acx.v, acy.v, bcx.v, bcy.v, B);
+  double det = ex::estimate(4, B);
+  if (std::abs(det) >= ccwerrboundB * permanent) {
+    return verdict(sign_of(det), 1);
+  }
+  if (acx.t == 0.0 && acy.t == 0.0 && bcx.t == 0.0 && bcy.t == 0.0) {
+    return verdict(sign_of(det), 1);  // B was exact
+  }
+  // Stage C: add the first-order tail terms.
+  det += (acx * bcy - acy * bcx).t;
+  if (std::abs(det) >= ccwerrboundC * permanent + resulterrbound * std::abs(det)) {
+    return verdict(sign_of(det), 2);
+  }
+  return verdict(orient2d_exact(a, b, c), 3);
+}
+
+// ---- incircle ----------------------------------------------------------------------------------
+
+Sign incircle_exact(const double* a, const double* b, const double* c, const double* d) noexcept {
+  const double* rows[4] = {a, b, c, d};
+  double m[12], w[6], t[4][96], s1[96], s2[96], u[192], v[192], h[384];
+  int len[4];
+  for (int i = 0; i < 4; ++i) {
+    const double* o[3];
+    int k = 0;
+    for (int j = 0; j < 4; ++j)
+      if (j != i) o[k++] = rows[j];
+    // Cofactor signs along the lifted column (index 2 of rows (x, y, w, 1)): + − + −.
+    const int nm = minor3(o[0], o[1], o[2], m);
+    if (i % 2 == 1)
+      for (int q = 0; q < nm; ++q) m[q] = -m[q];
+    const int nw = lift(rows[i], 2, w);
+    len[i] = product(nm, m, nw, w, t[i], s1, s2);
+  }
+  const int nu = ex::expansion_sum_zeroelim(len[0], t[0], len[1], t[1], u);
+  const int nv = ex::expansion_sum_zeroelim(len[2], t[2], len[3], t[3], v);
+  const int n = ex::expansion_sum_zeroelim(nu, u, nv, v, h);
+  return expansion_sign(n, h);
+}
+
+MOLAR_COLD Verdict incircle_adapt(const double* a, const double* b, const double* c, const double* d,
+                               double permanent) noexcept {
+  const Tail adx = diff(a[0], d[0]), ady = diff(a[1], d[1]);
+  const Tail bdx = diff(b[0], d[0]), bdy = diff(b[1], d[1]);
+  const Tail cdx = diff(c[0], d[0]), cdy = diff(c[1], d[1]);
+  // Stage B: Σ (x² + y²)·minor over the rounded differences, exactly.
+  double bc[4], ca[4], ab[4], ta[96], tb[96], tc[96], tab[192], B[288];
+  minor2(bdx.v, bdy.v, cdx.v, cdy.v, bc);
+  minor2(cdx.v, cdy.v, adx.v, ady.v, ca);
+  minor2(adx.v, ady.v, bdx.v, bdy.v, ab);
+  // Compress (§2.8) first: the minors usually need 2 of their 4 components, which halves the
+  // work of the products that follow.
+  const int nbc = ex::compress(4, bc, bc), nca = ex::compress(4, ca, ca), nab0 = ex::compress(4, ab, ab);
+  const int na = lift_times(nbc, bc, adx.v, ady.v, 0.0, ta);
+  const int nb = lift_times(nca, ca, bdx.v, bdy.v, 0.0, tb);
+  const int nc = lift_times(nab0, ab, cdx.v, cdy.v, 0.0, tc);
+  const int nab = ex::expansion_sum_zeroelim(na, ta, nb, tb, tab);
+  const int n = ex::expansion_sum_zeroelim(nab, tab, nc, tc, B);
+  double det = ex::estimate(n, B);
+  if (std::abs(det) >= iccerrboundB * permanent) {
+    return verdict(sign_of(det), 1);
+  }
+  if (adx.t == 0.0 && ady.t == 0.0 && bdx.t == 0.0 && bdy.t == 0.0 && cdx.t == 0.0 &&
+      cdy.t == 0.0) {
+    return verdict(expansion_sign(n, B), 1);
+  }
+  // Stage C.
+  const Tail alift = adx * adx + ady * ady, blift = bdx * bdx + bdy * bdy,
+             clift = cdx * cdx + cdy * cdy;
+  const Tail first = alift * (bdx * cdy - cdx * bdy) + blift * (cdx * ady - adx * cdy) +
+                     clift * (adx * bdy - bdx * ady);
+  det += first.t;
+  if (std::abs(det) >= iccerrboundC * permanent + resulterrbound * std::abs(det)) {
+    return verdict(sign_of(det), 2);
+  }
+  return verdict(incircle_exact(a, b, c, d), 3);
+}
+
+// ---- orient3d ----------------------------------------------------------------------------------
+
+Sign orient3d_exact(const double* a, const double* b, const double* c, const double* d) noexcept {
+  double h[96];
+  const int n = minor4(a, b, c, d, h);
+  return expansion_sign(n, h);
+}
+
+MOLAR_COLD Verdict orient3d_adapt(const double* a, const double* b, const double* c, const double* d,
+                               double permanent) noexcept {
+  const Tail adx = diff(a[0], d[0]), ady = diff(a[1], d[1]), adz = diff(a[2], d[2]);
+  const Tail bdx = diff(b[0], d[0]), bdy = diff(b[1], d[1]), bdz = diff(b[2], d[2]);
+  const Tail cdx = diff(c[0], d[0]), cdy = diff(c[1], d[1]), cdz = diff(c[2], d[2]);
+  // Stage B: adz·bc + bdz·ca + cdz·ab over the rounded differences, exactly.
+  double bc[4], ca[4], ab[4], ta[8], tb[8], tc[8], tab[16], B[24];
+  minor2(bdx.v, bdy.v, cdx.v, cdy.v, bc);
+  minor2(cdx.v, cdy.v, adx.v, ady.v, ca);
+  minor2(adx.v, ady.v, bdx.v, bdy.v, ab);
+  const int nbc = ex::compress(4, bc, bc), nca = ex::compress(4, ca, ca), nab0 = ex::compress(4, ab, ab);
+  const int na = ex::scale_expansion_zeroelim(nbc, bc, adz.v, ta);
+  const int nb = ex::scale_expansion_zeroelim(nca, ca, bdz.v, tb);
+  const int nc = ex::scale_expansion_zeroelim(nab0, ab, cdz.v, tc);
+  const int nab = ex::expansion_sum_zeroelim(na, ta, nb, tb, tab);
+  const int n = ex::expansion_sum_zeroelim(nab, tab, nc, tc, B);
+  double det = ex::estimate(n, B);
+  if (std::abs(det) >= o3derrboundB * permanent) {
+    return verdict(sign_of(det), 1);
+  }
+  if (adx.t == 0.0 && ady.t == 0.0 && adz.t == 0.0 && bdx.t == 0.0 && bdy.t == 0.0 &&
+      bdz.t == 0.0 && cdx.t == 0.0 && cdy.t == 0.0 && cdz.t == 0.0) {
+    return verdict(expansion_sign(n, B), 1);
+  }
+  // Stage C.
+  const Tail first = adz * (bdx * cdy - cdx * bdy) + bdz * (cdx * ady - adx * cdy) +
+                     cdz * (adx * bdy - bdx * ady);
+  det += first.t;
+  if (std::abs(det) >= o3derrboundC * permanent + resulterrbound * std::abs(det)) {
+    return verdict(sign_of(det), 2);
+  }
+  return verdict(orient3d_exact(a, b, c, d), 3);
+}
+
+// ---- insphere ----------------------------------------------------------------------------------
+
+Sign insphere_exact(const double* a, const double* b, const double* c, const double* d,
+                    const double* e) noexcept {
+  // 5×5 determinant of rows (x, y, z, |p|², 1), expanded along the lifted column (index 3):
+  // −w_a·M(bcde) + w_b·M(acde) − w_c·M(abde) + w_d·M(abce) − w_e·M(abcd).
+  const double* rows[5] = {a, b, c, d, e};
+  // Rare path; the ~140 KB of scratch is kept off the stack.
+  static thread_local double t[5][1152], s1[1152], s2[1152], u[2304], v[2304], uv[4608], h[5760];
+  double m[96], w[6];
+  int len[5];
+  for (int i = 0; i < 5; ++i) {
+    const double* o[4];
+    int k = 0;
+    for (int j = 0; j < 5; ++j)
+      if (j != i) o[k++] = rows[j];
+    const int nm = minor4(o[0], o[1], o[2], o[3], m);
+    if (i % 2 == 0)
+      for (int q = 0; q < nm; ++q) m[q] = -m[q];
+    const int nw = lift(rows[i], 3, w);
+    len[i] = product(nm, m, nw, w, t[i], s1, s2);
+  }
+  const int nu = ex::expansion_sum_zeroelim(len[0], t[0], len[1], t[1], u);
+  const int nv = ex::expansion_sum_zeroelim(len[2], t[2], len[3], t[3], v);
+  const int nuv = ex::expansion_sum_zeroelim(nu, u, nv, v, uv);
+  const int n = ex::expansion_sum_zeroelim(nuv, uv, len[4], t[4], h);
+  return expansion_sign(n, h);
+}
+
+MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double* c, const double* d,
+                               const double* e, double permanent) noexcept {
+  const Tail aex = diff(a[0], e[0]), aey = diff(a[1], e[1]), aez = diff(a[2], e[2]);
+  const Tail bex = diff(b[0], e[0]), bey = diff(b[1], e[1]), bez = diff(b[2], e[2]);
+  const Tail cex = diff(c[0], e[0]), cey = diff(c[1], e[1]), cez = diff(c[2], e[2]);
+  const Tail dex = diff(d[0], e[0]), dey = diff(d[1], e[1]), dez = diff(d[2], e[2]);
+  // Stage B: (dlift·abc − clift·dab) + (blift·cda − alift·bcd) over the rounded differences,
+  // exactly, with the 3×3 minors built from the six 2×2 minors as in stage A.
+  double ab[4], bc[4], cd[4], da[4], ac[4], bd[4];
+  minor2(aex.v, aey.v, bex.v, bey.v, ab);
+  minor2(bex.v, bey.v, cex.v, cey.v, bc);
+  minor2(cex.v, cey.v, dex.v, dey.v, cd);
+  minor2(dex.v, dey.v, aex.v, aey.v, da);
+  minor2(aex.v, aey.v, cex.v, cey.v, ac);
+  minor2(bex.v, bey.v, dex.v, dey.v, bd);
+  // Compressed (§2.8) as they are formed: each product below then costs a fraction.
+  int len[6] = {ex::compress(4, ab, ab), ex::compress(4, bc, bc), ex::compress(4, cd, cd),
+                ex::compress(4, da, da), ex::compress(4, ac, ac), ex::compress(4, bd, bd)};
+  auto length = [&](const double* m) {
+    const double* all[6] = {ab, bc, cd, da, ac, bd};
+    for (int i = 0; i < 6; ++i)
+      if (all[i] == m) return len[i];
+    return 4;
+  };
+  // minor3(z1, m1, z2, m2, z3, m3) = z1·m1 + z2·m2 + z3·m3, compressed; room for 24.
+  auto minor3 = [&](double z1, const double* m1, double z2, const double* m2, double z3,
+                    const double* m3, double* h) {
+    double t1[8], t2[8], t3[8], t12[16];
+    const int n1 = ex::scale_expansion_zeroelim(length(m1), m1, z1, t1);
+    const int n2 = ex::scale_expansion_zeroelim(length(m2), m2, z2, t2);
+    const int n3 = ex::scale_expansion_zeroelim(length(m3), m3, z3, t3);
+    const int n12 = ex::expansion_sum_zeroelim(n1, t1, n2, t2, t12);
+    const int n = ex::expansion_sum_zeroelim(n12, t12, n3, t3, h);
+    return ex::compress(n, h, h);
+  };
+  double abc[24], bcd[24], cda[24], dab[24];
+  const int nabc = minor3(aez.v, bc, -bez.v, ac, cez.v, ab, abc);
+  const int nbcd = minor3(bez.v, cd, -cez.v, bd, dez.v, bc, bcd);
+  const int ncda = minor3(cez.v, da, dez.v, ac, aez.v, cd, cda);
+  const int ndab = minor3(dez.v, ab, aez.v, bd, bez.v, da, dab);
+  double td[144], tc[144], tb[144], ta[144], u[288], v[288], B[576];
+  const int nd = lift_times(nabc, abc, dex.v, dey.v, dez.v, td);
+  const int nc = lift_times(ndab, dab, cex.v, cey.v, cez.v, tc);
+  for (int i = 0; i < nc; ++i) tc[i] = -tc[i];
+  const int nb = lift_times(ncda, cda, bex.v, bey.v, bez.v, tb);
+  const int na = lift_times(nbcd, bcd, aex.v, aey.v, aez.v, ta);
+  for (int i = 0; i < na; ++i) ta[i] = -ta[i];
+  const int nu = ex::expansion_sum_zeroelim(nd, td, nc, tc, u);
+  const int nv = ex::expansion_sum_zeroelim(nb, tb, na, ta, v);
+  const int n = ex::expansion_sum_zeroelim(nu, u, nv, v, B);
+  double det = ex::estimate(n, B);
+  if (std::abs(det) >= isperrboundB * permanent) {
+    return verdict(sign_of(det), 1);
+  }
+  if (aex.t == 0.0 && aey.t == 0.0 && aez.t == 0.0 && bex.t == 0.0 && bey.t == 0.0 &&
+      bez.t == 0.0 && cex.t == 0.0 && cey.t == 0.0 && cez.t == 0.0 && dex.t == 0.0 &&
+      dey.t == 0.0 && dez.t == 0.0) {
+    return verdict(expansion_sign(n, B), 1);
+  }
+  // Stage C.
+  const Tail tab = aex * bey - bex * aey, tbc = bex * cey - cex * bey, tcd = cex * dey - dex * cey;
+  const Tail tda = dex * aey - aex * dey, tac = aex * cey - cex * aey, tbd = bex * dey - dex * bey;
+  const Tail tabc = aez * tbc - bez * tac + cez * tab;
+  const Tail tbcd = bez * tcd - cez * tbd + dez * tbc;
+  const Tail tcda = cez * tda + dez * tac + aez * tcd;
+  const Tail tdab = dez * tab + aez * tbd + bez * tda;
+  const Tail alift = aex * aex + aey * aey + aez * aez;
+  const Tail blift = bex * bex + bey * bey + bez * bez;
+  const Tail clift = cex * cex + cey * cey + cez * cez;
+  const Tail dlift = dex * dex + dey * dey + dez * dez;
+  const Tail first = (dlift * tabc - clift * tdab) + (blift * tcda - alift * tbcd);
+  det += first.t;
+  if (std::abs(det) >= isperrboundC * permanent + resulterrbound * std::abs(det)) {
+    return verdict(sign_of(det), 2);
+  }
+  return verdict(insphere_exact(a, b, c, d, e), 3);
+}
+
+Sign lifted_incircle_exact(const double* a, const double* b, const double* c, const double* d,
+                           int i, int j) {
+  // Rare path (coplanar points on a hull face): the GMP evaluation of the same formula.
+  return Exact::lifted_incircle(a, b, c, d, i, j);
+}
+
+}  // namespace molar::predicates::adaptive_detail

@@ -1,0 +1,310 @@
+// Properties of the exact predicate backends (adaptive, exact, cgal): they agree on the sign of
+// all four predicates for uniform, ulp-perturbed near-degenerate and exactly degenerate inputs,
+// over magnitudes 2^-100..2^100 (1e-30..1e30) and under large exact translations, and the sign is
+// alternating under permutations of the arguments. Each RapidCheck case draws a seed and checks a
+// batch of calls; iteration counts are RapidCheck's fixed default (100 cases per property).
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include "molar/experiments/predicate_inputs.hpp"
+#include "molar/predicates/backends.hpp"
+#include "molar/predicates/coplanar.hpp"
+
+namespace {
+
+using namespace molar::predicates;
+namespace xp = molar::experiments;
+
+constexpr Predicate all_predicates[] = {Predicate::orient2d, Predicate::incircle, Predicate::orient3d,
+                                        Predicate::insphere};
+constexpr int batch = 16;  // calls per RapidCheck case and predicate
+
+template <class B>
+Sign call(Predicate p, const double* x) {
+  switch (p) {
+    case Predicate::orient2d: return B::orient2d(x, x + 2, x + 4);
+    case Predicate::incircle: return B::incircle(x, x + 2, x + 4, x + 6);
+    case Predicate::orient3d: return B::orient3d(x, x + 3, x + 6, x + 9);
+    case Predicate::insphere: return B::insphere(x, x + 3, x + 6, x + 9, x + 12);
+  }
+  return Sign::zero;
+}
+
+/// adaptive's stage D alone (the exact expansion evaluation), in molar's signs.
+Sign call_stage_d(Predicate p, const double* x) {
+  namespace d = adaptive_detail;
+  switch (p) {
+    case Predicate::orient2d: return d::orient2d_exact(x, x + 2, x + 4);
+    case Predicate::incircle: return d::incircle_exact(x, x + 2, x + 4, x + 6);
+    case Predicate::orient3d: return -d::orient3d_exact(x, x + 3, x + 6, x + 9);
+    case Predicate::insphere: return -d::insphere_exact(x, x + 3, x + 6, x + 9, x + 12);
+  }
+  return Sign::zero;
+}
+
+/// Checks that adaptive, cgal and adaptive's stage D agree with exact on one call.
+void check_agreement(Predicate p, const double* x) {
+  const Sign e = call<Exact>(p, x);
+  RC_ASSERT(call<Adaptive>(p, x) == e);
+  RC_ASSERT(call<Cgal>(p, x) == e);
+  RC_ASSERT(call_stage_d(p, x) == e);
+}
+
+/// A transform applied to every coordinate of a call (scaling, translation).
+template <class Transform>
+std::vector<double> transformed(Predicate p, xp::InputFamily f, std::mt19937_64& rng, Transform&& t) {
+  std::vector<double> x(xp::doubles_per_call(p));
+  xp::make_call(p, f, rng, x.data());
+  for (double& c : x) c = t(c);
+  return x;
+}
+
+void check_family(xp::InputFamily f, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (auto p : all_predicates)
+    for (int k = 0; k < batch; ++k) {
+      const auto x = transformed(p, f, rng, [](double c) { return c; });
+      check_agreement(p, x.data());
+      if (f == xp::InputFamily::degenerate) RC_ASSERT(call<Exact>(p, x.data()) == Sign::zero);
+    }
+}
+
+RC_GTEST_PROP(PredicateAgreement, UniformRandom, (std::uint64_t seed)) {
+  check_family(xp::InputFamily::uniform, seed);
+}
+
+RC_GTEST_PROP(PredicateAgreement, UlpPerturbedNearDegenerate, (std::uint64_t seed)) {
+  check_family(xp::InputFamily::near_degenerate, seed);
+}
+
+RC_GTEST_PROP(PredicateAgreement, ExactlyDegenerateIntegerPoints, (std::uint64_t seed)) {
+  check_family(xp::InputFamily::degenerate, seed);
+}
+
+// Scaling by a power of two keeps every input exact (so degenerate stays degenerate); scaling by
+// a power of ten rounds, which moves inputs off the degeneracy by an ulp or so.
+RC_GTEST_PROP(PredicateAgreement, MagnitudesFrom1em30To1e30, (std::uint64_t seed)) {
+  const int k = *rc::gen::inRange(-100, 101);
+  const int m = *rc::gen::inRange(-30, 31);
+  const double two_k = std::ldexp(1.0, k), ten_m = std::pow(10.0, m);
+  std::mt19937_64 rng(seed);
+  for (auto p : all_predicates)
+    for (auto f : xp::input_families)
+      for (int i = 0; i < batch / 4; ++i) {
+        const auto x = transformed(p, f, rng, [&](double c) { return c * two_k; });
+        check_agreement(p, x.data());
+        if (f == xp::InputFamily::degenerate) RC_ASSERT(call<Exact>(p, x.data()) == Sign::zero);
+        const auto y = transformed(p, f, rng, [&](double c) { return c * ten_m; });
+        check_agreement(p, y.data());
+      }
+}
+
+// Translations by ±2^40·t (t a small integer) are exact for the integer families (so they stay
+// degenerate) and round the others to what they are: the backends must agree on what remains.
+RC_GTEST_PROP(PredicateAgreement, LargeExactTranslations, (std::uint64_t seed)) {
+  const double shift[3] = {std::ldexp(*rc::gen::inRange(-3, 4), 40), std::ldexp(*rc::gen::inRange(-3, 4), 40),
+                           std::ldexp(*rc::gen::inRange(-3, 4), 40)};
+  std::mt19937_64 rng(seed);
+  for (auto p : all_predicates)
+    for (auto f : xp::input_families)
+      for (int i = 0; i < batch / 4; ++i) {
+        std::vector<double> x(xp::doubles_per_call(p));
+        xp::make_call(p, f, rng, x.data());
+        const int dim = xp::dimension(p);
+        for (std::size_t c = 0; c < x.size(); ++c) x[c] += shift[c % dim];
+        check_agreement(p, x.data());
+        if (f == xp::InputFamily::degenerate) RC_ASSERT(call<Exact>(p, x.data()) == Sign::zero);
+      }
+}
+
+/// Parity of a permutation (+1 even, −1 odd) by counting inversions.
+int parity(const std::vector<int>& perm) {
+  int inv = 0;
+  for (std::size_t i = 0; i < perm.size(); ++i)
+    for (std::size_t j = i + 1; j < perm.size(); ++j) inv += perm[i] > perm[j];
+  return inv % 2 == 0 ? 1 : -1;
+}
+
+template <class B>
+void check_permutation(Predicate p, const std::vector<double>& x, const std::vector<int>& perm) {
+  const int dim = xp::dimension(p);
+  std::vector<double> y(x.size());
+  for (std::size_t i = 0; i < perm.size(); ++i)
+    std::copy_n(x.begin() + perm[i] * dim, dim, y.begin() + static_cast<long>(i) * dim);
+  const Sign s = call<B>(p, x.data()), t = call<B>(p, y.data());
+  RC_ASSERT(t == (parity(perm) > 0 ? s : -s));
+}
+
+RC_GTEST_PROP(PredicateAlternation, OddPermutationFlipsEvenKeeps, (std::uint64_t seed)) {
+  std::mt19937_64 rng(seed);
+  for (auto p : all_predicates)
+    for (auto f : xp::input_families) {
+      std::vector<double> x(xp::doubles_per_call(p));
+      xp::make_call(p, f, rng, x.data());
+      std::vector<int> perm(xp::arity(p));
+      std::iota(perm.begin(), perm.end(), 0);
+      std::shuffle(perm.begin(), perm.end(), rng);
+      check_permutation<Adaptive>(p, x, perm);
+      check_permutation<Exact>(p, x, perm);
+      check_permutation<Cgal>(p, x, perm);
+      // One transposition (odd) and one 3-cycle (even), explicitly.
+      std::vector<int> swap01(xp::arity(p)), cycle(xp::arity(p));
+      std::iota(swap01.begin(), swap01.end(), 0);
+      std::iota(cycle.begin(), cycle.end(), 0);
+      std::swap(swap01[0], swap01[1]);
+      std::rotate(cycle.begin(), cycle.begin() + 1, cycle.begin() + 3);
+      check_permutation<Adaptive>(p, x, swap01);
+      check_permutation<Adaptive>(p, x, cycle);
+    }
+}
+
+// ---- inputs that reach stages C and D ---------------------------------------------------------
+//
+// The integer families have exact differences, so stage B already decides them. Exactly
+// degenerate inputs whose differences are *inexact* force the adaptive predicates through C into
+// D: points on y = x (collinear), x = y (coplanar), and signed permutations of (α, β[, γ]) of very
+// different magnitudes (all on one origin-centred circle / sphere).
+
+double random_spread(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> m(0.5, 1.0);
+  std::uniform_int_distribution<int> e(-40, 40);
+  return std::ldexp(m(rng), e(rng)) * ((rng() & 1) ? 1 : -1);
+}
+
+std::vector<double> inexact_degenerate(Predicate p, std::mt19937_64& rng) {
+  std::vector<double> x(xp::doubles_per_call(p));
+  switch (p) {
+    case Predicate::orient2d:
+      for (int i = 0; i < 3; ++i) x[2 * i] = x[2 * i + 1] = random_spread(rng);
+      break;
+    case Predicate::orient3d:
+      for (int i = 0; i < 4; ++i) {
+        x[3 * i] = x[3 * i + 1] = random_spread(rng);
+        x[3 * i + 2] = random_spread(rng);
+      }
+      break;
+    case Predicate::incircle: {
+      const double v[2] = {random_spread(rng), random_spread(rng)};
+      std::vector<std::array<double, 2>> pts;
+      for (int s = 0; s < 4; ++s)
+        for (int o = 0; o < 2; ++o)
+          pts.push_back({(s & 1 ? -1 : 1) * v[o], (s & 2 ? -1 : 1) * v[1 - o]});
+      std::shuffle(pts.begin(), pts.end(), rng);
+      for (int i = 0; i < 4; ++i) std::copy_n(pts[i].begin(), 2, x.begin() + 2 * i);
+      break;
+    }
+    case Predicate::insphere: {
+      const double v[3] = {random_spread(rng), random_spread(rng), random_spread(rng)};
+      std::vector<std::array<double, 3>> pts;
+      int perm[3] = {0, 1, 2};
+      do {
+        for (int s = 0; s < 8; ++s)
+          pts.push_back({(s & 1 ? -1 : 1) * v[perm[0]], (s & 2 ? -1 : 1) * v[perm[1]], (s & 4 ? -1 : 1) * v[perm[2]]});
+      } while (std::next_permutation(perm, perm + 3));
+      std::shuffle(pts.begin(), pts.end(), rng);
+      for (int i = 0; i < 5; ++i) std::copy_n(pts[i].begin(), 3, x.begin() + 3 * i);
+      break;
+    }
+  }
+  return x;
+}
+
+RC_GTEST_PROP(PredicateAgreement, DegenerateWithInexactDifferencesAndUlpNudges, (std::uint64_t seed)) {
+  std::mt19937_64 rng(seed);
+  for (auto p : all_predicates)
+    for (int k = 0; k < batch / 2; ++k) {
+      auto x = inexact_degenerate(p, rng);
+      check_agreement(p, x.data());
+      RC_ASSERT(call<Exact>(p, x.data()) == Sign::zero);
+      // One coordinate one ulp off: nonzero (usually), decided in stage C or D.
+      const auto c = std::uniform_int_distribution<std::size_t>(0, x.size() - 1)(rng);
+      x[c] = xp::nudge(x[c], (rng() & 1) ? 1 : -1);
+      check_agreement(p, x.data());
+    }
+}
+
+// The test above must actually exercise every stage; otherwise it proves less than it says.
+TEST(PredicateStages, InexactDegenerateInputsReachStageD) {
+  Adaptive::stats().reset();
+  std::mt19937_64 rng(7);
+  for (auto p : all_predicates)
+    for (int k = 0; k < 200; ++k) {
+      const auto x = inexact_degenerate(p, rng);
+      EXPECT_EQ(call<Adaptive>(p, x.data()), call<Exact>(p, x.data()));
+    }
+  for (auto p : all_predicates) {
+    const auto& s = Adaptive::stats();
+    const int i = static_cast<int>(p);
+    EXPECT_GT(s.stage[i][3], 0u) << to_string(p) << ": stage D never reached";
+  }
+  // And the near-degenerate family reaches stages B and C.
+  Adaptive::stats().reset();
+  for (auto p : all_predicates) {
+    const auto x = xp::make_calls(p, xp::InputFamily::near_degenerate, 2000, 11);
+    for (int k = 0; k < 2000; ++k) call<Adaptive>(p, x.data() + k * xp::doubles_per_call(p));
+    const auto& s = Adaptive::stats();
+    const int i = static_cast<int>(p);
+    EXPECT_GT(s.stage[i][1], 0u) << to_string(p);
+    EXPECT_GT(s.stage[i][2], 0u) << to_string(p);
+  }
+}
+
+// ---- coplanar in-circle -----------------------------------------------------------------------
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+int cgal_side(const double* a, const double* b, const double* c, const double* d) {
+  auto P = [](const double* x) { return K::Point_3(x[0], x[1], x[2]); };
+  return static_cast<int>(CGAL::coplanar_side_of_bounded_circle(P(a), P(b), P(c), P(d)));
+}
+
+// Coplanar integer points c + i·u + j·v in a tilted plane; with u ⟂ v and |u| = |v| the lattice
+// circle x² + y² = 25 maps to a 3D circle, so cocircular cases are exercised as well.
+RC_GTEST_PROP(CoplanarSideOfCircle, AgreesWithCgalOnTiltedPlanes, (std::uint64_t seed)) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> small(-6, 6), big(-1000, 1000);
+  const bool orthonormal_basis = rng() & 1;
+  int u[3], v[3], c[3];
+  if (orthonormal_basis) {  // (1,2,2), (2,1,−2): orthogonal, both of length 3, in random axis order
+    int perm[3] = {0, 1, 2};
+    std::shuffle(perm, perm + 3, rng);
+    const int u0[3] = {1, 2, 2}, v0[3] = {2, 1, -2};
+    for (int k = 0; k < 3; ++k) u[perm[k]] = u0[k], v[perm[k]] = v0[k];
+  } else {
+    for (int k = 0; k < 3; ++k) u[k] = small(rng), v[k] = small(rng);
+  }
+  for (int& x : c) x = big(rng);
+  const auto circle = xp::lattice_circle(25);
+  for (int t = 0; t < batch; ++t) {
+    double pts[4][3];
+    for (auto& p : pts) {
+      int i, j;
+      if (orthonormal_basis && (rng() & 1)) {
+        const auto k = std::uniform_int_distribution<std::size_t>(0, circle.size() / 2 - 1)(rng);
+        i = static_cast<int>(circle[2 * k]), j = static_cast<int>(circle[2 * k + 1]);
+      } else {
+        i = small(rng), j = small(rng);
+      }
+      for (int k = 0; k < 3; ++k) p[k] = c[k] + i * u[k] + j * v[k];
+    }
+    const K::Point_3 a(pts[0][0], pts[0][1], pts[0][2]), b(pts[1][0], pts[1][1], pts[1][2]),
+        cc(pts[2][0], pts[2][1], pts[2][2]);
+    if (CGAL::collinear(a, b, cc)) continue;  // precondition of both predicates
+    const int expected = cgal_side(pts[0], pts[1], pts[2], pts[3]);
+    RC_ASSERT(to_int(coplanar_side_of_circle<Adaptive>(pts[0], pts[1], pts[2], pts[3])) == expected);
+    RC_ASSERT(to_int(coplanar_side_of_circle<Exact>(pts[0], pts[1], pts[2], pts[3])) == expected);
+    RC_ASSERT(to_int(coplanar_side_of_circle<Cgal>(pts[0], pts[1], pts[2], pts[3])) == expected);
+  }
+}
+
+}  // namespace

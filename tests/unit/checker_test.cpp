@@ -1,0 +1,418 @@
+// The exact checker on meshes whose verdict is known independently: CGAL's Delaunay_triangulation_3
+// (the oracle) for valid ones, and the same meshes broken on purpose, each break caught and counted.
+#include "molar/triangulation/checker.hpp"
+
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <utility>
+#include <vector>
+
+namespace {
+
+using namespace molar::triangulation;
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_3<Index, K>;
+using Tds = CGAL::Triangulation_data_structure_3<Vb>;
+using Dt = CGAL::Delaunay_triangulation_3<K, Tds>;
+
+K::Point_3 p3(const PointSet& ps, Index i) { return {ps[i][0], ps[i][1], ps[i][2]}; }
+
+/// The oracle's triangulation: finite cells as molar tetrahedra (CGAL cells are positively
+/// oriented), the neighbour array in molar's 4*t+f encoding, and which vertices touch the hull.
+struct Oracle {
+  std::vector<Tet> tets;
+  std::vector<Index> neighbours;
+  std::vector<bool> on_hull;
+  std::vector<bool> hull_tet;  ///< has a face on the hull
+};
+
+Oracle oracle(const PointSet& ps, std::size_t count = static_cast<std::size_t>(-1)) {
+  count = std::min(count, ps.size());
+  std::vector<std::pair<K::Point_3, Index>> input;
+  for (std::size_t i = 0; i < count; ++i) input.emplace_back(p3(ps, static_cast<Index>(i)), static_cast<Index>(i));
+  Dt dt(input.begin(), input.end());
+  EXPECT_EQ(dt.number_of_vertices(), count) << "oracle inputs must be distinct";
+  std::map<Dt::Cell_handle, Index> id;
+  Oracle o;
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    id[c] = static_cast<Index>(o.tets.size());
+    o.tets.push_back({c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()});
+  }
+  o.on_hull.assign(ps.size(), false);
+  o.hull_tet.assign(o.tets.size(), false);
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    for (int f = 0; f < 4; ++f) {
+      const auto n = c->neighbor(f);
+      if (dt.is_infinite(n)) {
+        o.neighbours.push_back(no_index);
+        o.hull_tet[id[c]] = true;
+        for (int i = 0; i < 4; ++i)
+          if (i != f) o.on_hull[c->vertex(i)->info()] = true;
+      } else {
+        o.neighbours.push_back(4 * id[n] + static_cast<Index>(n->index(c)));
+      }
+    }
+  }
+  return o;
+}
+
+PointSet random_points(std::size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  PointSet ps;
+  for (std::size_t i = 0; i < n; ++i) ps.push_back(u(rng), u(rng), u(rng));
+  return ps;
+}
+
+PointSet grid(int k) {
+  PointSet ps;
+  for (int x = 0; x < k; ++x)
+    for (int y = 0; y < k; ++y)
+      for (int z = 0; z < k; ++z) ps.push_back(x, y, z);
+  return ps;
+}
+
+/// Orders a tetrahedron's vertices positively (by the test's own CGAL call, not the checker's).
+Tet positive(const PointSet& ps, Tet t) {
+  if (CGAL::orientation(p3(ps, t[0]), p3(ps, t[1]), p3(ps, t[2]), p3(ps, t[3])) == CGAL::NEGATIVE)
+    std::swap(t[0], t[1]);
+  return t;
+}
+
+void expect_all_zero(const CheckCounts& c) {
+  EXPECT_EQ(c.missing_points, 0u);
+  EXPECT_EQ(c.duplicates, 0u);
+  EXPECT_EQ(c.bad_tets, 0u);
+  EXPECT_EQ(c.flat, 0u);
+  EXPECT_EQ(c.inverted, 0u);
+  EXPECT_EQ(c.overshared_faces, 0u);
+  EXPECT_EQ(c.overlapping, 0u);
+  EXPECT_EQ(c.asymmetric_neighbours, 0u);
+  EXPECT_EQ(c.open_boundary_edges, 0u);
+  EXPECT_EQ(c.nonconvex_boundary_edges, 0u);
+  EXPECT_EQ(c.extra_boundary_components, 0u);
+  EXPECT_EQ(c.winding_errors, 0u);
+  EXPECT_EQ(c.non_delaunay_faces, 0u);
+}
+
+/// A random 200-point set and its oracle triangulation, shared by the break-on-purpose tests.
+struct RandomMesh : ::testing::Test {
+  PointSet ps = random_points(200, 7);
+  Oracle o = oracle(ps);
+};
+
+TEST_F(RandomMesh, OracleIsValidDelaunay) {
+  const CheckReport r = check_mesh(ps, o.tets, {}, o.neighbours);
+  EXPECT_EQ(r.outcome, Outcome::valid_delaunay);
+  expect_all_zero(r.counts);
+  EXPECT_EQ(r.counts.vertices, 200u);
+  EXPECT_EQ(r.counts.tetrahedra, o.tets.size());
+  // Euler-type identity for a tetrahedralisation: 4T = 2 * interior + boundary.
+  EXPECT_EQ(4 * o.tets.size(), 2 * r.counts.interior_faces + r.counts.boundary_faces);
+  const auto hull_faces = static_cast<std::size_t>(std::count(o.neighbours.begin(), o.neighbours.end(), no_index));
+  EXPECT_EQ(r.counts.boundary_faces, hull_faces);
+}
+
+TEST(Checker, GridIsValidDelaunay) {
+  // 4x4x4 grid: massively cospherical, so many in-sphere signs are exactly zero (allowed: <= 0).
+  const PointSet ps = grid(4);
+  const Oracle o = oracle(ps);
+  const CheckReport r = check_mesh(ps, o.tets, {}, o.neighbours);
+  EXPECT_EQ(r.outcome, Outcome::valid_delaunay);
+  expect_all_zero(r.counts);
+  EXPECT_EQ(r.counts.vertices, 64u);
+}
+
+TEST_F(RandomMesh, FlippedTetIsInverted) {
+  o.tets[17] = {o.tets[17][1], o.tets[17][0], o.tets[17][2], o.tets[17][3]};
+  const CheckReport r = check_mesh(ps, o.tets);
+  EXPECT_EQ(r.outcome, Outcome::invalid);
+  EXPECT_EQ(r.counts.inverted, 1u);
+  EXPECT_EQ(r.counts.flat, 0u);
+  EXPECT_EQ(r.counts.overlapping, 0u);  // same faces, same sides: only the orientation is wrong
+}
+
+TEST(Checker, FlatTetIsCounted) {
+  // A proper tetrahedron plus a flat one on its face (1, 2, 3): point 4 lies in that face's plane.
+  PointSet ps;
+  ps.push_back(0, 0, 1);
+  ps.push_back(0, 0, 0);
+  ps.push_back(1, 0, 0);
+  ps.push_back(0, 1, 0);
+  ps.push_back(1, 1, 0);
+  const std::vector<Tet> tets = {positive(ps, {0, 1, 2, 3}), {1, 2, 3, 4}};
+  const CheckReport r = check_mesh(ps, tets);
+  EXPECT_EQ(r.outcome, Outcome::invalid);
+  EXPECT_EQ(r.counts.flat, 1u);
+  EXPECT_EQ(r.counts.inverted, 0u);
+}
+
+TEST_F(RandomMesh, MissingInteriorPointLeavesAHole) {
+  // A vertex none of whose neighbours is on the hull: removing its star leaves a cavity whose
+  // surface shares not even a vertex with the hull's.
+  std::vector<bool> near_hull(ps.size(), false);
+  for (const Tet& t : o.tets)
+    if (std::any_of(t.begin(), t.end(), [&](Index u) { return o.on_hull[u]; }))
+      for (Index u : t) near_hull[u] = true;
+  Index v = 0;
+  while (v < ps.size() && near_hull[v]) ++v;
+  ASSERT_LT(v, ps.size());
+  std::vector<Tet> kept;
+  for (const Tet& t : o.tets)
+    if (std::find(t.begin(), t.end(), v) == t.end()) kept.push_back(t);
+  const CheckReport r = check_mesh(ps, kept);
+  EXPECT_EQ(r.outcome, Outcome::invalid);
+  EXPECT_EQ(r.counts.missing_points, 1u);
+  EXPECT_EQ(r.counts.vertices, 199u);
+  // The hole's surface is a second, closed boundary component, not convex seen from the mesh.
+  EXPECT_EQ(r.counts.extra_boundary_components, 1u);
+  EXPECT_EQ(r.counts.open_boundary_edges, 0u);
+  EXPECT_GT(r.counts.nonconvex_boundary_edges, 0u);
+}
+
+TEST_F(RandomMesh, DuplicatePointIsCountedNotMissing) {
+  PointSet more = ps;
+  more.push_back(ps[5][0], ps[5][1], ps[5][2]);  // index 200: an exact copy of point 5
+  CheckReport r = check_mesh(more, o.tets);
+  EXPECT_EQ(r.outcome, Outcome::valid_delaunay);
+  EXPECT_EQ(r.counts.duplicates, 1u);
+  EXPECT_EQ(r.counts.missing_points, 0u);
+
+  more.push_back(ps[5][0], ps[5][1], std::nextafter(ps[5][2], 2.0));  // one ulp away: not a duplicate
+  r = check_mesh(more, o.tets);
+  EXPECT_EQ(r.outcome, Outcome::invalid);
+  EXPECT_EQ(r.counts.duplicates, 1u);
+  EXPECT_EQ(r.counts.missing_points, 1u);
+
+  // A point beyond input_points is a Steiner slot: it need not be used.
+  CheckOptions steiner;
+  steiner.input_points = 201;
+  r = check_mesh(more, o.tets, steiner);
+  EXPECT_EQ(r.outcome, Outcome::valid_delaunay);
+  EXPECT_EQ(r.counts.missing_points, 0u);
+}
+
+/// Five points: a triangle (a, b, c) around the z axis and apexes d, e above and below it. The two
+/// triangulations of their convex hull are {abcd, abce} and {abde, bcde, cade} (a 2-3 flip apart).
+struct Bipyramid {
+  PointSet ps;
+  std::vector<Tet> two, three;
+  explicit Bipyramid(double height) {
+    ps.push_back(1, 0, 0);
+    ps.push_back(-1, 1, 0);
+    ps.push_back(-1, -1, 0);
+    ps.push_back(0, 0, height);
+    ps.push_back(0, 0, -height);
+    two = {positive(ps, {0, 1, 2, 3}), positive(ps, {0, 1, 2, 4})};
+    three = {positive(ps, {0, 1, 3, 4}), positive(ps, {1, 2, 3, 4}), positive(ps, {2, 0, 3, 4})};
+  }
+};
+
+TEST(Checker, NonDelaunayFaceAfterFlip) {
+  for (double height : {0.5, 2.0}) {
+    const Bipyramid b(height);
+    // Which of the two is Delaunay is the oracle's answer (by hand: height 0.5 puts e inside the
+    // sphere of abcd, so the three-tetrahedron side; height 2 the two-tetrahedron side).
+    const std::size_t delaunay_cells = oracle(b.ps).tets.size();
+    ASSERT_TRUE(delaunay_cells == 2 || delaunay_cells == 3);
+    EXPECT_EQ(delaunay_cells, height < 1 ? 3u : 2u);
+    const auto& good = delaunay_cells == 2 ? b.two : b.three;
+    const auto& bad = delaunay_cells == 2 ? b.three : b.two;
+    const CheckReport rg = check_mesh(b.ps, good);
+    EXPECT_EQ(rg.outcome, Outcome::valid_delaunay) << height;
+    expect_all_zero(rg.counts);
+    const CheckReport rb = check_mesh(b.ps, bad);
+    EXPECT_EQ(rb.outcome, Outcome::valid_not_delaunay) << height;
+    // Every interior face of the wrong side is illegal: 1 for the pair, 3 for the triple.
+    EXPECT_EQ(rb.counts.non_delaunay_faces, bad.size() == 2 ? 1u : 3u) << height;
+    EXPECT_EQ(rb.counts.interior_faces, bad.size() == 2 ? 1u : 3u) << height;
+  }
+}
+
+TEST(Checker, OverlappingPairOnOneSide) {
+  // abcd and abce with d and e on the same side of abc: both positive, sharing face abc, overlapping.
+  PointSet ps;
+  ps.push_back(0, 0, 0);
+  ps.push_back(1, 0, 0);
+  ps.push_back(0, 1, 0);
+  ps.push_back(0.2, 0.2, 1);
+  ps.push_back(0.3, 0.2, 2);
+  const std::vector<Tet> tets = {positive(ps, {0, 1, 2, 3}), positive(ps, {0, 1, 2, 4})};
+  const CheckReport r = check_mesh(ps, tets);
+  EXPECT_EQ(r.outcome, Outcome::invalid);
+  EXPECT_EQ(r.counts.overlapping, 1u);
+  EXPECT_EQ(r.counts.inverted, 0u);
+  EXPECT_EQ(r.counts.flat, 0u);
+}
+
+TEST_F(RandomMesh, DuplicatedTetIsCaught) {
+  std::size_t hull = 0;
+  while (!o.hull_tet[hull]) ++hull;
+  std::vector<Tet> tets = o.tets;
+  tets.push_back(tets[hull]);
+  const CheckReport r = check_mesh(ps, tets);
+  EXPECT_EQ(r.outcome, Outcome::invalid);
+  // Its hull face(s) pair up with the same orientation; its interior faces now have three tetrahedra.
+  EXPECT_GE(r.counts.overlapping, 1u);
+  EXPECT_GE(r.counts.overshared_faces, 1u);
+  EXPECT_EQ(r.counts.overlapping + r.counts.overshared_faces, 4u);
+}
+
+TEST_F(RandomMesh, DoubleCoverIsAWindingError) {
+  std::vector<Tet> tets = o.tets;
+  tets.insert(tets.end(), o.tets.begin(), o.tets.end());
+  const CheckReport r = check_mesh(ps, tets);
+  EXPECT_EQ(r.outcome, Outcome::invalid);
+  EXPECT_EQ(r.counts.winding_errors, 1u);
+}
+
+TEST_F(RandomMesh, RemovedHullTetDentsTheBoundary) {
+  // A hull tetrahedron with exactly one hull face whose opposite vertex is interior: removing it
+  // leaves a dent with three reflex edges (from the interior vertex), and no vertex lost.
+  std::size_t t = 0;
+  int face = -1;
+  for (; t < o.tets.size(); ++t) {
+    int hull_faces = 0;
+    for (int f = 0; f < 4; ++f)
+      if (o.neighbours[4 * t + f] == no_index) ++hull_faces, face = f;
+    if (hull_faces == 1 && !o.on_hull[o.tets[t][face]]) break;
+  }
+  ASSERT_LT(t, o.tets.size());
+  std::vector<Tet> tets = o.tets;
+  tets.erase(tets.begin() + static_cast<std::ptrdiff_t>(t));
+  CheckReport r = check_mesh(ps, tets);
+  EXPECT_EQ(r.outcome, Outcome::invalid);
+  EXPECT_EQ(r.counts.nonconvex_boundary_edges, 3u);
+  EXPECT_EQ(r.counts.open_boundary_edges, 0u);
+  EXPECT_EQ(r.counts.missing_points, 0u);
+  // Without the convex-hull requirement (box mode) this is a valid Delaunay mesh of its region.
+  CheckOptions box;
+  box.require_convex_hull = false;
+  r = check_mesh(ps, tets, box);
+  EXPECT_EQ(r.outcome, Outcome::valid_delaunay);
+  expect_all_zero(r.counts);
+}
+
+TEST(Checker, BowtieHasOpenBoundaryEdge) {
+  // Two tetrahedra sharing only the edge (0, 1): that edge lies in four boundary faces.
+  PointSet ps;
+  ps.push_back(0, 0, 0);
+  ps.push_back(0, 0, 1);
+  ps.push_back(1, 0, 0);
+  ps.push_back(0, 1, 0);
+  ps.push_back(-1, 0, 0);
+  ps.push_back(0, -1, 0);
+  const std::vector<Tet> tets = {positive(ps, {0, 1, 2, 3}), positive(ps, {0, 1, 4, 5})};
+  CheckReport r = check_mesh(ps, tets);
+  EXPECT_EQ(r.outcome, Outcome::invalid);
+  EXPECT_EQ(r.counts.open_boundary_edges, 1u);
+  CheckOptions box;
+  box.require_convex_hull = false;
+  r = check_mesh(ps, tets, box);
+  EXPECT_EQ(r.outcome, Outcome::valid_delaunay);
+}
+
+TEST(Checker, BoxModeMeshIsValidWithoutHull) {
+  // The paper's box mode: triangulate the points with 8 far box vertices, then drop every
+  // tetrahedron touching a box vertex. The result is Delaunay but need not cover the hull.
+  PointSet ps = random_points(300, 11);
+  for (int i = 0; i < 8; ++i) ps.push_back(i & 1 ? 10 : -9, i & 2 ? 10 : -9, i & 4 ? 10 : -9);
+  const Oracle o = oracle(ps);
+  std::vector<Tet> kept;
+  std::vector<bool> used(300, false);
+  for (const Tet& t : o.tets)
+    if (std::all_of(t.begin(), t.end(), [](Index v) { return v < 300; })) {
+      kept.push_back(t);
+      for (Index v : t) used[v] = true;
+    }
+  ps.xyz.resize(3 * 300);  // box vertices never appear in output
+  const auto lost = static_cast<std::size_t>(std::count(used.begin(), used.end(), false));
+  CheckOptions box;
+  box.require_convex_hull = false;
+  const CheckReport r = check_mesh(ps, kept, box);
+  EXPECT_EQ(r.counts.missing_points, lost);
+  EXPECT_EQ(r.counts.non_delaunay_faces, 0u);
+  EXPECT_EQ(r.counts.winding_errors, 0u);
+  EXPECT_EQ(r.outcome, lost == 0 ? Outcome::valid_delaunay : Outcome::invalid);
+}
+
+TEST_F(RandomMesh, BadIndicesAreCounted) {
+  std::vector<Tet> tets = o.tets;
+  tets[3][2] = 200;             // out of range
+  tets[8][1] = tets[8][0];      // repeated vertex
+  tets[9][3] = no_index;        // out of range
+  const CheckReport r = check_mesh(ps, tets);
+  EXPECT_EQ(r.outcome, Outcome::invalid);
+  EXPECT_EQ(r.counts.bad_tets, 3u);
+}
+
+TEST_F(RandomMesh, AsymmetricNeighbours) {
+  std::vector<Index> nb = o.neighbours;
+  // Point an interior face of tet 0 at another face of the same neighbour: that one entry disagrees
+  // with the rebuilt adjacency (and is no longer symmetric: the face it names points elsewhere).
+  int f = 0;
+  while (nb[f] == no_index) ++f;
+  nb[f] = nb[f] ^ 1;  // another face of the same neighbour
+  CheckReport r = check_mesh(ps, o.tets, {}, nb);
+  EXPECT_EQ(r.outcome, Outcome::invalid);
+  EXPECT_EQ(r.counts.asymmetric_neighbours, 1u);
+
+  nb = o.neighbours;
+  std::size_t hull_slot = 0;
+  while (nb[hull_slot] != no_index) ++hull_slot;
+  nb[hull_slot] = 0;  // a boundary face claiming a neighbour
+  r = check_mesh(ps, o.tets, {}, nb);
+  EXPECT_EQ(r.counts.asymmetric_neighbours, 1u);
+
+  nb.pop_back();  // wrong size
+  r = check_mesh(ps, o.tets, {}, nb);
+  EXPECT_EQ(r.outcome, Outcome::invalid);
+  EXPECT_GT(r.counts.asymmetric_neighbours, 0u);
+}
+
+TEST(Checker, EmptyMeshIsInvalid) {
+  const PointSet ps = random_points(10, 3);
+  const CheckReport r = check_mesh(ps, {});
+  EXPECT_EQ(r.outcome, Outcome::invalid);
+  EXPECT_EQ(r.counts.missing_points, 10u);
+}
+
+TEST_F(RandomMesh, JsonHasEveryCountAndTheOutcome) {
+  std::vector<Tet> tets = o.tets;
+  std::swap(tets[0][0], tets[0][1]);
+  const CheckReport r = check_mesh(ps, tets);
+  const nlohmann::json j = to_json(r);
+  EXPECT_EQ(j.at("outcome").get<std::string>(), "invalid");
+  EXPECT_EQ(j.at("inverted").get<std::size_t>(), 1u);
+  EXPECT_EQ(j.at("tetrahedra").get<std::size_t>(), tets.size());
+  EXPECT_EQ(j.at("missing_points").get<std::size_t>(), 0u);
+  EXPECT_EQ(to_json(r.counts).size() + 1, j.size());
+}
+
+
+TEST_F(RandomMesh, CanonicalTetsAreOrientedBeforeChecking) {
+  // Ascending indices (the .tets form) lose the orientation: about half come out inverted.
+  std::vector<Tet> canonical = o.tets;
+  std::size_t negative = 0;
+  for (Tet& t : canonical) {
+    std::sort(t.begin(), t.end());
+    if (CGAL::orientation(p3(ps, t[0]), p3(ps, t[1]), p3(ps, t[2]), p3(ps, t[3])) == CGAL::NEGATIVE) ++negative;
+  }
+  ASSERT_GT(negative, 0u);
+  EXPECT_EQ(check_mesh(ps, canonical).counts.inverted, negative);
+  EXPECT_EQ(orient_positively(ps, canonical), negative);
+  const CheckReport r = check_mesh(ps, canonical);
+  EXPECT_EQ(r.outcome, Outcome::valid_delaunay);
+  expect_all_zero(r.counts);
+  EXPECT_EQ(orient_positively(ps, canonical), 0u);
+}
+
+}  // namespace

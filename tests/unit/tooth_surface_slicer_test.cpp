@@ -1,0 +1,276 @@
+// Slicing closed triangle surfaces (tooth/surface_slicer.hpp): analytic surfaces against their exact
+// cross-sections, every reader, and the rejection of open and non-manifold surfaces.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "molar/tooth/surface_slicer.hpp"
+#include "molar/triangulation/io.hpp"
+
+namespace molar::tooth {
+namespace {
+
+namespace fs = std::filesystem;
+using Points = std::vector<std::array<double, 3>>;
+using Triangles = std::vector<std::array<std::size_t, 3>>;
+
+/// A (u, v) grid surface, periodic in u, with caps at the two poles when `poles` (a sphere), or
+/// periodic in v too (a torus). Triangles oriented outward.
+void sphere(double r, std::size_t nu, std::size_t nv, Points& pts, Triangles& tris) {
+  pts.push_back({0, 0, -r});
+  for (std::size_t j = 1; j < nv; ++j) {
+    const double phi = std::numbers::pi * (static_cast<double>(j) / static_cast<double>(nv) - 0.5);
+    for (std::size_t i = 0; i < nu; ++i) {
+      const double th = 2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(nu);
+      pts.push_back({r * std::cos(phi) * std::cos(th), r * std::cos(phi) * std::sin(th), r * std::sin(phi)});
+    }
+  }
+  pts.push_back({0, 0, r});
+  auto id = [&](std::size_t j, std::size_t i) { return 1 + (j - 1) * nu + (i % nu); };
+  for (std::size_t i = 0; i < nu; ++i) tris.push_back({0, id(1, i + 1), id(1, i)});
+  for (std::size_t j = 1; j + 1 < nv; ++j)
+    for (std::size_t i = 0; i < nu; ++i) {
+      tris.push_back({id(j, i), id(j, i + 1), id(j + 1, i + 1)});
+      tris.push_back({id(j, i), id(j + 1, i + 1), id(j + 1, i)});
+    }
+  const std::size_t top = pts.size() - 1;
+  for (std::size_t i = 0; i < nu; ++i) tris.push_back({top, id(nv - 1, i), id(nv - 1, i + 1)});
+}
+
+void torus(double big, double small, std::size_t nu, std::size_t nv, Points& pts, Triangles& tris) {
+  for (std::size_t j = 0; j < nv; ++j) {
+    const double phi = 2 * std::numbers::pi * static_cast<double>(j) / static_cast<double>(nv);
+    for (std::size_t i = 0; i < nu; ++i) {
+      const double th = 2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(nu);
+      const double rr = big + small * std::cos(phi);
+      pts.push_back({rr * std::cos(th), rr * std::sin(th), small * std::sin(phi)});
+    }
+  }
+  auto id = [&](std::size_t j, std::size_t i) { return (j % nv) * nu + (i % nu); };
+  for (std::size_t j = 0; j < nv; ++j)
+    for (std::size_t i = 0; i < nu; ++i) {
+      tris.push_back({id(j, i), id(j, i + 1), id(j + 1, i + 1)});
+      tris.push_back({id(j, i), id(j + 1, i + 1), id(j + 1, i)});
+    }
+}
+
+fs::path temp_path(const std::string& name) {
+  return fs::temp_directory_path() / ("molar_tooth_" + std::to_string(::getpid()) + "_" + name);
+}
+
+void write_off(const fs::path& f, const Points& p, const Triangles& t) {
+  std::ofstream os(f);
+  os.precision(17);
+  os << "OFF\n" << p.size() << ' ' << t.size() << " 0\n";
+  for (const auto& v : p) os << v[0] << ' ' << v[1] << ' ' << v[2] << '\n';
+  for (const auto& tr : t) os << "3 " << tr[0] << ' ' << tr[1] << ' ' << tr[2] << '\n';
+}
+
+void write_ply(const fs::path& f, const Points& p, const Triangles& t) {
+  std::ofstream os(f);
+  os.precision(17);
+  os << "ply\nformat ascii 1.0\nelement vertex " << p.size() << "\nproperty double x\nproperty double y\nproperty double z\n"
+     << "element face " << t.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& v : p) os << v[0] << ' ' << v[1] << ' ' << v[2] << '\n';
+  for (const auto& tr : t) os << "3 " << tr[0] << ' ' << tr[1] << ' ' << tr[2] << '\n';
+}
+
+void write_stl_ascii(const fs::path& f, const Points& p, const Triangles& t) {
+  std::ofstream os(f);
+  os.precision(9);
+  os << "solid test\n";
+  for (const auto& tr : t) {
+    os << " facet normal 0 0 0\n  outer loop\n";
+    for (std::size_t k : tr) os << "   vertex " << p[k][0] << ' ' << p[k][1] << ' ' << p[k][2] << '\n';
+    os << "  endloop\n endfacet\n";
+  }
+  os << "endsolid test\n";
+}
+
+void write_stl_binary(const fs::path& f, const Points& p, const Triangles& t) {
+  std::ofstream os(f, std::ios::binary);
+  char header[80] = {};
+  std::memcpy(header, "binary test surface", 19);
+  os.write(header, 80);
+  const auto n = static_cast<std::uint32_t>(t.size());
+  os.write(reinterpret_cast<const char*>(&n), 4);
+  for (const auto& tr : t) {
+    float buf[12] = {};
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) buf[3 + 3 * k + c] = static_cast<float>(p[tr[static_cast<std::size_t>(k)]][static_cast<std::size_t>(c)]);
+    os.write(reinterpret_cast<const char*>(buf), sizeof buf);
+    const std::uint16_t attr = 0;
+    os.write(reinterpret_cast<const char*>(&attr), 2);
+  }
+}
+
+const SliceFrame z_frame = frame_from_axis({0, 0, 1}, {0, 0, 0});
+
+TEST(ToothSurfaceSlicer, SphereCutsAreTheExactCircles) {
+  Points p;
+  Triangles t;
+  const double r = 5.0;
+  sphere(r, 160, 80, p, t);
+  std::vector<Surface> surfaces;
+  surfaces.push_back(Surface::from_triangles(p, t, "sphere"));
+  EXPECT_EQ(surfaces[0].face_count(), t.size());
+  SlicingOptions o;
+  o.spacing = 0.7;
+  const SliceSet cut = slice_surfaces(surfaces, {Boundary::enamel}, z_frame, o);
+  ASSERT_GE(cut.slices.size(), 13u);
+  // The inscribed polyhedron's chord error is at most r(1 − cos(π/80)) ≈ 0.004 mm.
+  const double tol = r * (1 - std::cos(std::numbers::pi / 80)) + 1e-9;
+  for (const auto& slice : cut.slices) {
+    ASSERT_EQ(slice.contours.size(), 1u) << slice.height;
+    const double exact = std::sqrt(r * r - slice.height * slice.height);
+    for (const auto& q : slice.contours[0].points) {
+      EXPECT_LE(std::hypot(q[0], q[1]), exact + 1e-9);
+      EXPECT_GE(std::hypot(q[0], q[1]), exact - tol * r / exact - 1e-6);
+    }
+    EXPECT_GT(signed_area(slice.contours[0].points), 0.0);
+  }
+}
+
+TEST(ToothSurfaceSlicer, DefaultCutsAreCentredWithMargins) {
+  SlicingOptions o;
+  o.spacing = 1.0;
+  const auto h = cut_heights(-5.0, 5.0, o);
+  ASSERT_EQ(h.size(), 10u);
+  EXPECT_NEAR(h.front(), -4.5, 1e-12);
+  EXPECT_NEAR(h.back(), 4.5, 1e-12);
+  o.start = -4.9;
+  o.count = 3;
+  const auto g = cut_heights(-5.0, 5.0, o);
+  ASSERT_EQ(g.size(), 3u);
+  EXPECT_NEAR(g[2], -2.9, 1e-12);
+}
+
+TEST(ToothSurfaceSlicer, TorusCutsAreTwoConcentricCirclesWithAHole) {
+  Points p;
+  Triangles t;
+  const double big = 4.0, small = 1.5;
+  torus(big, small, 200, 100, p, t);
+  std::vector<Surface> surfaces;
+  surfaces.push_back(Surface::from_triangles(p, t, "torus"));
+  SlicingOptions o;
+  o.spacing = 0.4;
+  const SliceSet cut = slice_surfaces(surfaces, {Boundary::dentine}, z_frame, o);
+  ASSERT_GE(cut.slices.size(), 6u);
+  const double tol = 0.01;
+  for (const auto& slice : cut.slices) {
+    ASSERT_EQ(slice.contours.size(), 2u) << slice.height;
+    const double w = std::sqrt(small * small - slice.height * slice.height);
+    double area[2];
+    for (std::size_t c = 0; c < 2; ++c) {
+      const auto& pts = slice.contours[c].points;
+      area[c] = signed_area(pts);
+      const double expected = area[c] > 0 ? big + w : big - w;  // outer CCW, hole CW
+      for (const auto& q : pts) EXPECT_NEAR(std::hypot(q[0], q[1]), expected, tol) << slice.height;
+    }
+    EXPECT_LT(area[0] * area[1], 0.0) << "the inner circle is a hole";
+  }
+}
+
+TEST(ToothSurfaceSlicer, EveryReaderGivesTheSameCuts) {
+  Points p;
+  Triangles t;
+  sphere(3.0, 48, 24, p, t);
+  SlicingOptions o;
+  o.spacing = 0.9;  // 6.67 spacings over the diameter: 6 cuts, robust to float STL rounding
+  std::vector<std::size_t> counts;
+  for (const std::string ext : {"off", "ply", "ascii.stl", "binary.stl"}) {
+    const fs::path f = temp_path("sphere." + ext);
+    if (ext == "off") write_off(f, p, t);
+    if (ext == "ply") write_ply(f, p, t);
+    if (ext == "ascii.stl") write_stl_ascii(f, p, t);
+    if (ext == "binary.stl") write_stl_binary(f, p, t);
+    std::vector<Surface> s;
+    s.push_back(Surface::load(f));
+    EXPECT_EQ(s[0].vertex_count(), p.size()) << ext;
+    EXPECT_EQ(s[0].face_count(), t.size()) << ext;
+    const SliceSet cut = slice_surfaces(s, {Boundary::enamel}, z_frame, o);
+    EXPECT_EQ(cut.slices.size(), 6u) << ext;
+    counts.push_back(cut.point_count());
+    fs::remove(f);
+  }
+  for (std::size_t c : counts) EXPECT_EQ(c, counts[0]);
+}
+
+void expect_input_error(const std::function<void()>& f, const std::string& needle) {
+  try {
+    f();
+    ADD_FAILURE() << "no error; expected \"" << needle << "\"";
+  } catch (const triangulation::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(ToothSurfaceSlicer, OpenSurfaceIsAnError) {
+  Points p;
+  Triangles t;
+  sphere(3.0, 24, 12, p, t);
+  t.erase(t.begin() + 30);
+  expect_input_error([&] { Surface::from_triangles(p, t, "holey"); }, "not closed");
+  const fs::path f = temp_path("holey.off");
+  write_off(f, p, t);
+  expect_input_error([&] { Surface::load(f); }, f.string());
+  fs::remove(f);
+}
+
+TEST(ToothSurfaceSlicer, NonManifoldSurfacesAreErrors) {
+  Points p;
+  Triangles t;
+  sphere(3.0, 24, 12, p, t);
+  // A fin: a third face on an existing edge.
+  Points fin = p;
+  Triangles fin_t = t;
+  fin.push_back({0, 0, 10});
+  fin_t.push_back({t[40][0], t[40][1], fin.size() - 1});
+  expect_input_error([&] { Surface::from_triangles(fin, fin_t, "fin"); }, "non-manifold");
+  // Two closed tetrahedra sharing one vertex (a pinched vertex).
+  const Points two{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
+  const Triangles two_t{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {0, 4, 5}, {0, 6, 4}, {0, 5, 6}, {4, 6, 5}};
+  expect_input_error([&] { Surface::from_triangles(two, two_t, "pinched"); }, "non-manifold");
+}
+
+TEST(ToothSurfaceSlicer, UnreadableFilesAreErrors) {
+  const fs::path f = temp_path("garbage.stl");
+  {
+    std::ofstream os(f);
+    os << "solid nothing\n facet normal 0 0 0\n  outer loop\n   vertex 1 2\n";
+  }
+  expect_input_error([&] { Surface::load(f); }, f.string());
+  fs::remove(f);
+  expect_input_error([&] { Surface::load(temp_path("missing.off")); }, "cannot open");
+  const fs::path g = temp_path("mesh.obj");
+  { std::ofstream os(g); os << "v 0 0 0\n"; }
+  expect_input_error([&] { Surface::load(g); }, "unknown surface format");
+  fs::remove(g);
+}
+
+TEST(ToothSurfaceSlicer, TeethAxesFrame) {
+  const fs::path f = temp_path("axes.json");
+  {
+    std::ofstream os(f);
+    os << R"({"7": {"c": [1, 2, 3], "x": [1, 2, 5], "y": [4, 2, 3], "z": [1, 7, 3]}})";
+  }
+  const SliceFrame fr = frame_from_teeth_axes(f, "7");
+  EXPECT_EQ(fr.origin, (std::array<double, 3>{1, 2, 3}));
+  EXPECT_NEAR(fr.axis[1], 1.0, 1e-15);
+  EXPECT_NEAR(fr.u[2], 1.0, 1e-15);
+  // Right-handed: v = axis × u = (1, 0, 0).
+  EXPECT_NEAR(fr.v[0], 1.0, 1e-15);
+  expect_input_error([&] { frame_from_teeth_axes(f, "8"); }, "no tooth");
+  fs::remove(f);
+}
+
+}  // namespace
+}  // namespace molar::tooth

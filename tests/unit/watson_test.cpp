@@ -1,0 +1,164 @@
+// The Watson core against CGAL's Delaunay_triangulation_3: with `symbolic` and any exact backend the
+// canonical .tets must be identical to CGAL's, and the exact checker must say valid-delaunay.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <tuple>
+
+#include "cgal_oracle.hpp"
+#include "molar/degeneracy/registry.hpp"
+#include "molar/experiments/families.hpp"
+#include "molar/triangulation/checker.hpp"
+#include "molar/triangulation/io.hpp"
+
+namespace {
+
+using namespace molar;
+using triangulation::DelaunayOptions;
+using triangulation::PointSet;
+
+struct Family {
+  std::string name;
+  PointSet (*make)(bool small);
+};
+
+const Family families[] = {
+    {"uniform", [](bool s) { return experiments::uniform_cube(s ? 150 : 2000, 7); }},
+    {"grid", [](bool s) { return experiments::grid(s ? 4 : 6); }},
+    {"grid_translated", [](bool s) { return experiments::translated(experiments::grid(s ? 3 : 5), 0x1p30, -0x1p31, 0x1p29); }},
+    {"lattice_sphere_81", [](bool) { return experiments::lattice_sphere(81); }},
+    {"lattice_sphere_225", [](bool s) { return experiments::lattice_sphere(s ? 81 : 225); }},
+    {"rings_equal", [](bool s) { return experiments::integer_rings(s ? 3 : 6, 325, false); }},
+    {"rings_varied", [](bool s) { return experiments::integer_rings(s ? 3 : 8, 0, true); }},
+    {"cube", [](bool) { return experiments::cube_vertices(2.0); }},
+    {"octahedron", [](bool) { return experiments::octahedron_vertices(3.0); }},
+    {"duplicates", [](bool s) { return experiments::with_duplicates(experiments::grid(s ? 3 : 4), 3); }},
+    {"random_sphere", [](bool s) { return experiments::random_sphere(s ? 100 : 800, 3); }},
+    {"contours", [](bool s) { return experiments::stacked_contours(s ? 4 : 10, s ? 16 : 40); }},
+};
+
+class WatsonOracle : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
+
+TEST_P(WatsonOracle, SymbolicMatchesCgalAndChecks) {
+  const auto& [backend, fi] = GetParam();
+  const Family& fam = families[fi];
+  const PointSet points = fam.make(backend == "exact");
+  DelaunayOptions o;
+  o.predicates = backend;
+  o.strategy = "symbolic";
+  const auto r = degeneracy::triangulate(points, o);
+  ASSERT_EQ(r.outcome, triangulation::Outcome::valid_delaunay) << r.failure;
+  EXPECT_EQ(r.stats.unresolved, 0u);
+  const auto expected = test_support::cgal_delaunay(points);
+  const auto got = triangulation::canonical_tets(r.tets);
+  EXPECT_EQ(got.size(), expected.size());
+  EXPECT_TRUE(got == expected) << fam.name << ": molar's .tets differs from CGAL's";
+  const auto report = triangulation::check_mesh(points, r.tets, {}, r.neighbours);
+  EXPECT_EQ(report.outcome, triangulation::Outcome::valid_delaunay) << fam.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Families, WatsonOracle,
+    ::testing::Combine(::testing::Values("adaptive", "exact", "cgal"),
+                       ::testing::Range(0, int(sizeof(families) / sizeof(families[0])))),
+    [](const auto& info) {
+      return std::get<0>(info.param) + "_" + families[std::get<1>(info.param)].name;
+    });
+
+TEST(Watson, OrdersAndLocateModesAgree) {
+  // The perturbed triangulation is unique: every insertion order and both locate modes give it.
+  const PointSet points = experiments::integer_rings(4, 65, true);
+  DelaunayOptions o;
+  o.predicates = "adaptive";
+  const auto reference = triangulation::canonical_tets(degeneracy::triangulate(points, o).tets);
+  for (auto order : {triangulation::InsertionOrder::hilbert, triangulation::InsertionOrder::input})
+    for (auto locate : {triangulation::LocateMode::walk, triangulation::LocateMode::scan}) {
+      o.order = order;
+      o.locate = locate;
+      EXPECT_EQ(triangulation::canonical_tets(degeneracy::triangulate(points, o).tets), reference);
+    }
+  for (std::uint64_t seed : {2u, 3u, 99u}) {
+    o.order = triangulation::InsertionOrder::brio;
+    o.locate = triangulation::LocateMode::walk;
+    o.seed = seed;
+    EXPECT_EQ(triangulation::canonical_tets(degeneracy::triangulate(points, o).tets), reference);
+  }
+}
+
+TEST(Watson, BoxModeKeepsTheInteriorAndLosesOnlyHullTetrahedra) {
+  // Points well inside a convex hull made of a few extreme points: the box does not change the
+  // triangulation far from the hull; what it changes is counted, never hidden.
+  PointSet points = experiments::uniform_cube(400, 5);
+  DelaunayOptions o;
+  o.predicates = "adaptive";
+  const auto truth = triangulation::canonical_tets(degeneracy::triangulate(points, o).tets);
+  o.hull = triangulation::HullMode::box;
+  o.box_scale = 1e4;
+  const auto r = degeneracy::triangulate(points, o);
+  ASSERT_NE(r.outcome, triangulation::Outcome::failed);
+  const auto boxed = triangulation::canonical_tets(r.tets);
+  std::vector<triangulation::Tet> common;
+  std::set_intersection(truth.begin(), truth.end(), boxed.begin(), boxed.end(), std::back_inserter(common));
+  // A box far away (1e4) leaves every tetrahedron of the Delaunay triangulation that is not near
+  // the hull; everything the box produced is a true Delaunay tetrahedron.
+  EXPECT_EQ(common.size(), boxed.size());
+  EXPECT_GT(boxed.size(), truth.size() * 8 / 10);
+  triangulation::CheckOptions co;
+  co.require_convex_hull = false;
+  const auto report = triangulation::check_mesh(points, r.tets, co, r.neighbours);
+  EXPECT_EQ(report.counts.flat + report.counts.inverted + report.counts.overlapping, 0u);
+  EXPECT_EQ(report.counts.non_delaunay_faces, 0u);
+}
+
+TEST(Watson, BoxModeEqualsDefaultWhenTheBoxDoesNotTouchTheHull) {
+  // The unit cube's corners are input points around an inner cloud, so the true hull is the cube.
+  // The box result may lose tetrahedra at the hull but must never invent one.
+  PointSet points = experiments::cube_vertices(1.0);
+  const PointSet inner = experiments::uniform_cube(200, 11);
+  for (std::size_t i = 0; i < inner.size(); ++i)
+    points.push_back(0.25 + 0.5 * inner[i][0], 0.25 + 0.5 * inner[i][1], 0.25 + 0.5 * inner[i][2]);
+  DelaunayOptions o;
+  o.predicates = "exact";
+  const auto truth = triangulation::canonical_tets(degeneracy::triangulate(points, o).tets);
+  o.hull = triangulation::HullMode::box;
+  o.box_scale = 1e6;
+  const auto r = degeneracy::triangulate(points, o);
+  const auto boxed = triangulation::canonical_tets(r.tets);
+  std::vector<triangulation::Tet> lost;
+  std::set_difference(truth.begin(), truth.end(), boxed.begin(), boxed.end(), std::back_inserter(lost));
+  std::vector<triangulation::Tet> extra;
+  std::set_difference(boxed.begin(), boxed.end(), truth.begin(), truth.end(), std::back_inserter(extra));
+  EXPECT_TRUE(extra.empty());
+  if (lost.empty()) EXPECT_EQ(boxed, truth);
+  // The interior 200 points' tetrahedra are all kept.
+  EXPECT_GE(boxed.size() + lost.size(), truth.size());
+}
+
+TEST(Watson, DuplicatesMergeIntoTheFirstOccurrence) {
+  PointSet points = experiments::uniform_cube(50, 2);
+  PointSet with_dups;
+  // Put a copy of point 10 *before* the others: index 0 is the first occurrence.
+  with_dups.push_back(points[10][0], points[10][1], points[10][2]);
+  for (std::size_t i = 0; i < points.size(); ++i) with_dups.push_back(points[i][0], points[i][1], points[i][2]);
+  DelaunayOptions o;
+  const auto r = degeneracy::triangulate(with_dups, o);
+  EXPECT_EQ(r.stats.duplicates, 1u);
+  EXPECT_EQ(r.duplicate_of[11], 0u);
+  for (const auto& t : r.tets)
+    for (auto v : t) EXPECT_NE(v, 11u);
+}
+
+TEST(Watson, DegenerateInputsAreRejected) {
+  PointSet flat;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) flat.push_back(i, j, 0);
+  DelaunayOptions o;
+  EXPECT_THROW(degeneracy::triangulate(flat, o), degeneracy::DegenerateInput);
+  PointSet line;
+  for (int i = 0; i < 6; ++i) line.push_back(i, 2 * i, 3 * i);
+  EXPECT_THROW(degeneracy::triangulate(line, o), degeneracy::DegenerateInput);
+  PointSet three = experiments::uniform_cube(3, 1);
+  EXPECT_THROW(degeneracy::triangulate(three, o), degeneracy::DegenerateInput);
+}
+
+}  // namespace

@@ -1,0 +1,71 @@
+#pragma once
+/// \file delaunay_types.hpp
+/// Options and results of one Delaunay run, shared by the core, the strategies, the registry and
+/// the command line.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "molar/triangulation/mesh_data.hpp"
+#include "molar/triangulation/outcome.hpp"
+#include "molar/triangulation/spatial_sort.hpp"
+
+namespace molar::triangulation {
+
+enum class HullMode { infinite, box };
+enum class LocateMode { walk, scan };
+
+struct DelaunayOptions {
+  std::string predicates = "adaptive";  ///< floating | adaptive | exact | cgal
+  std::string strategy = "symbolic";    ///< none | symbolic (| reject | perturb | steiner)
+  HullMode hull = HullMode::infinite;
+  LocateMode locate = LocateMode::walk;
+  InsertionOrder order = InsertionOrder::brio;
+  std::uint64_t seed = 1;
+  /// Box mode: the box's half-width is `box_scale` times the points' largest half-extent, around
+  /// the bounding box centre (the paper only says "far from them").
+  double box_scale = 10.0;
+  /// Walk: at most this many steps times (4 + sqrt(#tets)) before the run fails (a cycle under an
+  /// inexact backend becomes `failed`, never a hang).
+  double walk_step_factor = 64.0;
+  /// Called every `progress_every` insertions with (inserted, total) when set.
+  std::function<void(std::size_t, std::size_t)> progress;
+  std::size_t progress_every = 1u << 15;
+};
+
+/// What the core measured. Times in seconds.
+struct DelaunayStats {
+  std::size_t points = 0;
+  std::size_t vertices = 0;
+  std::size_t duplicates = 0;
+  std::size_t tetrahedra = 0;
+  std::size_t unresolved = 0;  ///< points that could not be inserted (reported, not dropped)
+  std::size_t walk_steps = 0;
+  std::size_t conflict_tests = 0;
+  std::size_t cavity_tets = 0;  ///< total over insertions
+  std::size_t max_cavity = 0;
+  std::size_t inconsistent_cavities = 0;
+  std::size_t box_lost_points = 0;
+  double seconds_order = 0;
+  double seconds_insert = 0;
+  double seconds_extract = 0;
+  std::size_t mesh_bytes = 0;
+};
+
+struct DelaunayResult {
+  Outcome outcome = Outcome::failed;  ///< the core's own verdict: failed if it gave up, else
+                                      ///< provisional valid-delaunay until the checker speaks
+  std::string failure;                ///< reason when failed
+  std::vector<Tet> tets;              ///< finite tetrahedra, input indices, positively oriented
+  std::vector<Index> neighbours;      ///< 4 per tet (4*t+f), no_index on the boundary
+  std::vector<Index> duplicate_of;    ///< per input point: the vertex it merged into, or itself
+  std::vector<Index> unresolved;      ///< input points not inserted
+  DelaunayStats stats;
+  nlohmann::json predicate_stats;
+  nlohmann::json strategy_stats;
+};
+
+}  // namespace molar::triangulation

@@ -1,0 +1,29 @@
+#pragma once
+/// \file spatial_sort.hpp
+/// Insertion orders. `brio` is the biased randomized insertion order of Amenta, Choi and Rote
+/// ("Incremental constructions con BRIO", SoCG 2003): points are shuffled, split into rounds of
+/// geometrically growing size (each round half of what remains), and each round is sorted along a
+/// Hilbert curve, so walks are short while the randomisation keeps the expected cost optimal.
+/// The 3D Hilbert index is computed by Skilling's transpose algorithm ("Programming the Hilbert
+/// curve", AIP Conf. Proc. 707, 2004) on a 2^21 grid over the bounding box.
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "molar/triangulation/mesh_data.hpp"
+
+namespace molar::triangulation {
+
+enum class InsertionOrder { brio, hilbert, input };
+
+/// 63-bit Hilbert index of a point whose coordinates are already scaled to [0, 2^21).
+std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z) noexcept;
+
+/// Sorts `indices` (into `points`) along the Hilbert curve of their common bounding box.
+void hilbert_sort(const PointSet& points, std::span<Index> indices);
+
+/// The insertion order of all points for `order`; `seed` drives the shuffle of `brio`.
+std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order, std::uint64_t seed);
+
+}  // namespace molar::triangulation

@@ -1,0 +1,101 @@
+#pragma once
+/// \file tet_mesh.hpp
+/// `TetMesh`: tetrahedra in flat 32-bit arrays, after Geogram's `cell_to_v_` / `cell_to_cell_`
+/// and HXT's neighbour encoding.
+///
+/// - `vertex(t, i)`: vertex i of tetrahedron t (one `Tet` = 4 indices per slot, so the final mesh
+///   can be compacted in place and handed out without a copy). Tetrahedra are positively
+///   oriented (sign.hpp). The ghost vertex `infinite_vertex` stands for the point at infinity:
+///   a ghost tetrahedron is a convex-hull face plus the ghost vertex, stored so that replacing the
+///   ghost vertex *in place* by a point beyond the hull face gives a positive orientation.
+/// - `neighbour(t, f)`: `4*u+g` where u is the tetrahedron across face f (the face opposite vertex
+///   f) and g the index of that face in u; `no_index` on an open boundary.
+/// - Freed slots are marked dead (`vertex(t,0) == no_index`) and reused first; capacity is
+///   reserved up front, so no insertion allocates once the mesh has grown.
+/// - `mark(t)`: one 32-bit word per tetrahedron used by the core as a visit stamp (Geogram's
+///   double use of one field for conflict list and stamp).
+#include <cassert>
+#include <cstdint>
+#include <vector>
+
+#include "molar/triangulation/mesh_data.hpp"
+
+namespace molar::triangulation {
+
+inline constexpr Index infinite_vertex = 0xFFFFFFFEu;
+
+class TetMesh {
+ public:
+  void reserve(std::size_t tets) {
+    v_.reserve(tets);
+    n_.reserve(4 * tets);
+    mark_.reserve(tets);
+  }
+  void clear() {
+    v_.clear();
+    n_.clear();
+    mark_.clear();
+    free_.clear();
+  }
+
+  std::size_t slots() const noexcept { return mark_.size(); }
+  std::size_t alive() const noexcept { return mark_.size() - free_.size(); }
+
+  Index vertex(Index t, int i) const noexcept { return v_[t][i]; }
+  Index& vertex(Index t, int i) noexcept { return v_[t][i]; }
+  const Index* vertices(Index t) const noexcept { return v_[t].data(); }
+  Index* vertices(Index t) noexcept { return v_[t].data(); }
+  Index neighbour(Index t, int f) const noexcept { return n_[4 * t + f]; }
+  Index& neighbour(Index t, int f) noexcept { return n_[4 * t + f]; }
+  Index& neighbour_code(Index code) noexcept { return n_[code]; }
+  std::uint32_t& mark(Index t) noexcept { return mark_[t]; }
+  std::uint32_t mark(Index t) const noexcept { return mark_[t]; }
+
+  bool is_dead(Index t) const noexcept { return v_[t][0] == no_index; }
+
+  /// Slot of the ghost vertex in t, or 4 for a finite tetrahedron.
+  int ghost_slot(Index t) const noexcept {
+    const Index* v = vertices(t);
+    return v[0] == infinite_vertex ? 0
+           : v[1] == infinite_vertex ? 1
+           : v[2] == infinite_vertex ? 2
+           : v[3] == infinite_vertex ? 3
+                                     : 4;
+  }
+  bool is_ghost(Index t) const noexcept { return ghost_slot(t) != 4; }
+
+  /// A fresh slot (reused if one is free). Its contents are undefined until written.
+  Index allocate() {
+    if (!free_.empty()) {
+      const Index t = free_.back();
+      free_.pop_back();
+      return t;
+    }
+    const Index t = static_cast<Index>(mark_.size());
+    v_.emplace_back();
+    n_.resize(n_.size() + 4);
+    mark_.push_back(0);
+    return t;
+  }
+  void release(Index t) {
+    v_[t][0] = no_index;
+    free_.push_back(t);
+  }
+
+  /// Bytes held by the arrays (capacity, not size): the mesh's share of peak memory.
+  std::size_t bytes() const noexcept {
+    return v_.capacity() * sizeof(Tet) + (n_.capacity() + mark_.capacity() + free_.capacity()) * sizeof(Index);
+  }
+
+  std::vector<Tet>& vertex_array() noexcept { return v_; }
+  std::vector<Index>& neighbour_array() noexcept { return n_; }
+  std::vector<std::uint32_t>& mark_array() noexcept { return mark_; }
+
+ private:
+  std::vector<Tet> v_;
+  std::vector<Index> n_;
+  std::vector<std::uint32_t> mark_;
+  std::vector<Index> free_;
+};
+
+}  // namespace molar::triangulation

@@ -1,0 +1,450 @@
+#pragma once
+/// \file watson.hpp
+/// The Watson (Bowyer–Watson) insertion core, templated on a PredicateBackend `B` and a
+/// DegeneracyStrategy `S` (DESIGN.md, "The two plug points"). One core serves every combination:
+/// geometry is reached only through `B`'s static predicates, and every zero sign in a conflict test
+/// goes to `S`.
+///
+/// Insertion of point p (Watson 1981, "Computing the n-dimensional Delaunay tessellation with
+/// application to Voronoi polytopes"): find the tetrahedra whose circumsphere contains p (the
+/// cavity), delete them, and connect p to the cavity's boundary faces.
+/// - locate: a visibility walk (Devillers, Pion, Teillaud, "Walking in a triangulation", 2002) from
+///   the last created tetrahedron, faces tried in random order, with a step bound; or `scan`, the
+///   paper's Table 1: test every tetrahedron.
+/// - cavity: breadth-first search over neighbours from the located tetrahedron; the tetrahedron's
+///   mark says "tested, not in conflict" or holds its position in the cavity list.
+/// - re-triangulation: each boundary face (c, f) becomes c with vertex f replaced *in place* by p
+///   (positively oriented because p sees the face from c's side); the new tetrahedra are linked
+///   to each other through the cavity-boundary edges they share, found by turning around each
+///   edge inside the old cavity. Everything is computed into reused buffers first and committed only if consistent and
+///   accepted by the strategy, so an inexact backend can make the core refuse a point (reported as
+///   unresolved) but never corrupt the mesh.
+/// - the problem is bounded by a ghost vertex (`infinite_vertex`): a ghost tetrahedron is a hull
+///   face plus the ghost; it conflicts with p when p is strictly beyond the face, or in the face's
+///   plane and inside its circumcircle (CGAL's Delaunay_triangulation_3::side_of_sphere). Box mode
+///   (the paper's) is run by the driver as 8 box corners inserted first.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "molar/predicates/coplanar.hpp"
+#include "molar/predicates/sign.hpp"
+#include "molar/triangulation/delaunay_types.hpp"
+#include "molar/triangulation/tet_mesh.hpp"
+
+namespace molar::triangulation {
+
+/// What a strategy's `accept` hook sees: the point and the tetrahedra about to be created.
+struct CavityView {
+  Index point;
+  std::span<const Index> new_vertices;  ///< 4 per new tetrahedron (infinite_vertex for ghosts)
+  const double* coords;                 ///< 3 per vertex id
+  const double* at(Index v) const noexcept { return coords + 3 * std::size_t(v); }
+};
+
+template <class B, class S>
+class Watson {
+ public:
+  using Sign = predicates::Sign;
+
+  /// `coords` holds 3 doubles per vertex id (input points, then any extra points).
+  Watson(const std::vector<double>& coords, S& strategy, const DelaunayOptions& options)
+      : coords_(coords), strategy_(strategy), options_(options) {}
+
+  /// Inserts the points of `order` (vertex ids into coords). Fills the mesh; returns false with
+  /// `failure_` set when the run cannot go on (walk bound exceeded, all points coplanar).
+  bool run(std::span<const Index> order, std::size_t id_count) {
+    duplicate_of_.assign(id_count, no_index);
+    unresolved_.clear();
+    mesh_.clear();
+    mesh_.reserve(7 * order.size() + 64);
+    std::vector<Index> rest;
+    Index first[4];
+    if (!initial_tetrahedron(order, first, rest)) return false;
+    build_initial(first);
+    const std::size_t total = order.size();
+    std::size_t done = 4;
+    Index hint = 0;
+    for (Index pi : rest) {
+      if (!insert(pi, hint)) return false;
+      ++done;
+      if (options_.progress && done % options_.progress_every == 0) options_.progress(done, total);
+    }
+    if (options_.progress) options_.progress(total, total);
+    return true;
+  }
+
+  const TetMesh& mesh() const noexcept { return mesh_; }
+  TetMesh& mesh() noexcept { return mesh_; }
+  const std::vector<Index>& duplicate_of() const noexcept { return duplicate_of_; }
+  const std::vector<Index>& unresolved() const noexcept { return unresolved_; }
+  const std::string& failure() const noexcept { return failure_; }
+  DelaunayStats& stats() noexcept { return stats_; }
+  std::size_t buffer_bytes() const noexcept {
+    return (cavity_.capacity() + boundary_.capacity() + new_v_.capacity() + new_outer_.capacity() +
+            links_.capacity() + slot_.capacity() + face_new_.capacity()) *
+           sizeof(Index);
+  }
+
+ private:
+  const double* pt(Index v) const noexcept { return coords_.data() + 3 * std::size_t(v); }
+
+  std::uint32_t next_random() noexcept {  // xorshift32: face order of the walk
+    rng_ ^= rng_ << 13;
+    rng_ ^= rng_ >> 17;
+    rng_ ^= rng_ << 5;
+    return rng_;
+  }
+
+  bool same_point(const double* a, const double* b) const noexcept {
+    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+  }
+
+  // ---- start ---------------------------------------------------------------------------------
+
+  bool initial_tetrahedron(std::span<const Index> order, Index first[4], std::vector<Index>& rest) {
+    const std::size_t n = order.size();
+    std::size_t ib = n, ic = n, id = n;
+    if (n >= 1) {
+      const double* a = pt(order[0]);
+      for (std::size_t i = 1; i < n && ib == n; ++i)
+        if (!same_point(a, pt(order[i]))) ib = i;
+      if (ib < n) {
+        const double* b = pt(order[ib]);
+        for (std::size_t i = ib + 1; i < n && ic == n; ++i) {
+          const double* c = pt(order[i]);
+          bool collinear = true;
+          for (int k = 0; k < 3 && collinear; ++k)
+            collinear = predicates::projected_orient2d<B>(a, b, c, k) == Sign::zero;
+          if (!collinear) ic = i;
+        }
+        if (ic < n) {
+          const double* c = pt(order[ic]);
+          for (std::size_t i = ic + 1; i < n && id == n; ++i)
+            if (B::orient3d(a, b, c, pt(order[i])) != Sign::zero) id = i;
+        }
+      }
+    }
+    if (id == n) {
+      failure_ = ib == n ? "all points coincide" : ic == n ? "all points are collinear" : "all points are coplanar";
+      degenerate_input_ = true;
+      return false;
+    }
+    first[0] = order[0];
+    first[1] = order[ib];
+    first[2] = order[ic];
+    first[3] = order[id];
+    rest.reserve(n - 4);
+    for (std::size_t i = 1; i < n; ++i)
+      if (i != ib && i != ic && i != id) rest.push_back(order[i]);
+    return true;
+  }
+
+  void build_initial(Index first[4]) {
+    if (B::orient3d(pt(first[0]), pt(first[1]), pt(first[2]), pt(first[3])) == Sign::negative)
+      std::swap(first[1], first[2]);
+    Index t[5];
+    for (auto& x : t) x = mesh_.allocate();
+    for (int i = 0; i < 4; ++i) mesh_.vertex(t[0], i) = first[i];
+    // Ghost across face f: the face's vertices with the ghost in slot f, two slots swapped so that
+    // replacing the ghost by a point beyond the face is positive.
+    for (int f = 0; f < 4; ++f) {
+      Index* g = mesh_.vertices(t[1 + f]);
+      for (int i = 0; i < 4; ++i) g[i] = first[i];
+      g[f] = infinite_vertex;
+      std::swap(g[(f + 1) & 3], g[(f + 2) & 3]);
+    }
+    // Link the five by shared faces (brute force over 5 tetrahedra).
+    for (int a = 0; a < 5; ++a)
+      for (int fa = 0; fa < 4; ++fa)
+        for (int b = 0; b < 5; ++b) {
+          if (a == b) continue;
+          for (int fb = 0; fb < 4; ++fb)
+            if (same_face(t[a], fa, t[b], fb)) mesh_.neighbour(t[a], fa) = 4 * t[b] + fb;
+        }
+    for (int i = 0; i < 4; ++i) duplicate_of_[first[i]] = first[i];
+    stats_.vertices = 4;
+  }
+
+  bool same_face(Index t, int f, Index u, int g) const {
+    Index a[3], b[3];
+    for (int i = 0, k = 0; i < 4; ++i)
+      if (i != f) a[k++] = mesh_.vertex(t, i);
+    for (int i = 0, k = 0; i < 4; ++i)
+      if (i != g) b[k++] = mesh_.vertex(u, i);
+    std::sort(a, a + 3);
+    std::sort(b, b + 3);
+    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+  }
+
+  // ---- predicates on the mesh ---------------------------------------------------------------
+
+  /// Watson's test: is p inside the circumsphere of t (for a ghost: beyond its hull face)?
+  bool in_conflict(Index t, const double* p) {
+    ++stats_.conflict_tests;
+    const Index* v = mesh_.vertices(t);
+    const int g = v[0] == infinite_vertex   ? 0
+                  : v[1] == infinite_vertex ? 1
+                  : v[2] == infinite_vertex ? 2
+                  : v[3] == infinite_vertex ? 3
+                                            : 4;
+    if (g == 4) {
+      const Sign s = B::insphere(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p);
+      if (s != Sign::zero) return s == Sign::positive;
+      return strategy_.template sphere_tie<B>(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p);
+    }
+    const double* q[4];
+    for (int i = 0; i < 4; ++i) q[i] = i == g ? p : pt(v[i]);
+    const Sign o = B::orient3d(q[0], q[1], q[2], q[3]);
+    if (o != Sign::zero) return o == Sign::positive;
+    const double* f[3];
+    for (int i = 0, k = 0; i < 4; ++i)
+      if (i != g) f[k++] = q[i];
+    const Sign c = predicates::coplanar_side_of_circle<B>(f[0], f[1], f[2], p);
+    if (c != Sign::zero) return c == Sign::positive;
+    return strategy_.template circle_tie<B>(f[0], f[1], f[2], p);
+  }
+
+  /// Sign of t with vertex f replaced by p: negative when p is strictly across face f.
+  Sign side(Index t, int f, const double* p) const {
+    const Index* v = mesh_.vertices(t);
+    const double* q[4] = {pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3])};
+    q[f] = p;
+    return B::orient3d(q[0], q[1], q[2], q[3]);
+  }
+
+  // ---- locate ---------------------------------------------------------------------------------
+
+  /// Visibility walk. Returns the tetrahedron containing p (or a ghost whose face p sees), or
+  /// no_index when the step bound is exceeded.
+  Index walk(const double* p, Index t) {
+    if (const int g = mesh_.ghost_slot(t); g != 4) t = mesh_.neighbour(t, g) >> 2;
+    const double bound = options_.walk_step_factor * (4.0 + std::sqrt(double(mesh_.alive())));
+    const std::size_t max_steps = static_cast<std::size_t>(std::min(bound, 4.0e9)) + 16 * mesh_.alive();
+    Index previous = no_index;
+    for (std::size_t step = 0; step < max_steps; ++step) {
+      if (mesh_.is_ghost(t)) return t;
+      const std::uint32_t r = next_random();
+      bool moved = false;
+      for (int k = 0; k < 4; ++k) {
+        const int f = static_cast<int>((r + k) & 3u);
+        const Index u = mesh_.neighbour(t, f) >> 2;
+        if (u == previous) continue;
+        if (side(t, f, p) == Sign::negative) {
+          previous = t;
+          t = u;
+          moved = true;
+          break;
+        }
+      }
+      ++stats_.walk_steps;
+      if (!moved) return t;
+    }
+    return no_index;
+  }
+
+  // ---- insert ---------------------------------------------------------------------------------
+
+  bool insert(Index pi, Index& hint) {
+    const double* p = pt(pi);
+    Index start = no_index;
+    if (options_.locate == LocateMode::walk) {
+      start = walk(p, hint);
+      if (start == no_index) {
+        failure_ = "walk did not terminate (step bound exceeded) inserting point " + std::to_string(pi);
+        return false;
+      }
+      if (!mesh_.is_ghost(start)) {
+        const Index* v = mesh_.vertices(start);
+        for (int i = 0; i < 4; ++i)
+          if (same_point(pt(v[i]), p)) {
+            duplicate_of_[pi] = v[i];
+            ++stats_.duplicates;
+            return true;
+          }
+      }
+    } else if (is_scan_duplicate(pi)) {
+      return true;
+    }
+
+    // Marks: `base` = tested and not in conflict; base+1+i = the i-th cavity tetrahedron. Older
+    // insertions left smaller values, so nothing needs clearing.
+    if (stamp_ > 0xF0000000u) reset_marks();
+    base_ = stamp_;
+    cavity_.clear();
+    boundary_.clear();
+    if (options_.locate == LocateMode::walk) {
+      // The located tetrahedron contains p, so it is in conflict under exact predicates; an
+      // inexact backend may disagree, and then p could not be inserted consistently.
+      add_to_cavity(start);
+    } else {
+      for (Index t = 0; t < mesh_.slots(); ++t)
+        if (!mesh_.is_dead(t) && in_conflict(t, p)) add_to_cavity(t);
+    }
+    for (std::size_t i = 0; i < cavity_.size(); ++i) {
+      const Index c = cavity_[i];
+      for (int f = 0; f < 4; ++f) {
+        const Index u = mesh_.neighbour(c, f) >> 2;
+        const std::uint32_t m = mesh_.mark(u);
+        if (m > base_) continue;
+        if (m != base_ && options_.locate == LocateMode::walk) {
+          if (in_conflict(u, p)) {
+            add_to_cavity(u);
+            continue;
+          }
+          mesh_.mark(u) = base_;
+        }
+        boundary_.push_back(4 * c + f);
+      }
+    }
+    stamp_ = base_ + static_cast<std::uint32_t>(cavity_.size()) + 2;
+    stats_.cavity_tets += cavity_.size();
+    stats_.max_cavity = std::max(stats_.max_cavity, cavity_.size());
+
+    if (!build_new_tets(pi) ||
+        !strategy_.accept(CavityView{pi, std::span<const Index>(new_v_), coords_.data()})) {
+      ++stats_.inconsistent_cavities;
+      unresolved_.push_back(pi);
+      return true;
+    }
+    hint = commit();
+    duplicate_of_[pi] = pi;
+    ++stats_.vertices;
+    return true;
+  }
+
+  bool is_scan_duplicate(Index pi) {
+    // Scan mode has no located tetrahedron to compare with: look the point up among the vertices.
+    const double* p = pt(pi);
+    for (Index t = 0; t < mesh_.slots(); ++t) {
+      if (mesh_.is_dead(t)) continue;
+      for (int i = 0; i < 4; ++i) {
+        const Index v = mesh_.vertex(t, i);
+        if (v != infinite_vertex && same_point(pt(v), p)) {
+          duplicate_of_[pi] = v;
+          ++stats_.duplicates;
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  void add_to_cavity(Index t) {
+    mesh_.mark(t) = base_ + 1 + static_cast<std::uint32_t>(cavity_.size());
+    cavity_.push_back(t);
+  }
+  std::size_t cavity_position(Index t) const noexcept { return mesh_.mark(t) - base_ - 1; }
+
+  void reset_marks() {
+    for (Index t = 0; t < mesh_.slots(); ++t) mesh_.mark(t) = 0;
+    stamp_ = 1;
+  }
+
+  static int slot_of(const Index* v, Index x) noexcept {
+    return v[0] == x ? 0 : v[1] == x ? 1 : v[2] == x ? 2 : v[3] == x ? 3 : 4;
+  }
+
+  /// Computes the new tetrahedra into new_v_/new_outer_/links_ without touching the mesh.
+  /// Two new tetrahedra are neighbours across (a, b, p) when their boundary faces share the edge
+  /// ab; the partner is found by turning around ab through the old cavity tetrahedra (which are
+  /// still intact) until the rotation leaves the cavity — the face it leaves by is the partner's
+  /// boundary face. Returns false when the cavity boundary is not a closed 2-manifold (only
+  /// possible with inexact predicates).
+  bool build_new_tets(Index pi) {
+    const std::size_t nb = boundary_.size(), nc = cavity_.size();
+    if (nb == 0) return false;
+    new_v_.resize(4 * nb);
+    new_outer_.resize(nb);
+    links_.assign(4 * nb, no_index);
+    face_new_.assign(4 * nc, no_index);
+    for (std::size_t k = 0; k < nb; ++k) {
+      const Index c = boundary_[k] >> 2;
+      face_new_[4 * cavity_position(c) + (boundary_[k] & 3u)] = static_cast<Index>(k);
+    }
+    for (std::size_t k = 0; k < nb; ++k) {
+      const Index c = boundary_[k] >> 2;
+      const int f = static_cast<int>(boundary_[k] & 3u);
+      Index* nv = new_v_.data() + 4 * k;
+      const Index* cv = mesh_.vertices(c);
+      for (int i = 0; i < 4; ++i) nv[i] = cv[i];
+      nv[f] = pi;
+      new_outer_[k] = mesh_.neighbour(c, f);
+      links_[4 * k + f] = outer_link;
+      for (int j = 0; j < 4; ++j) {
+        if (j == f || links_[4 * k + j] != no_index) continue;
+        // Turn around the edge opposite faces f and j of c: cross face q of t, whose vertices
+        // are the edge and z.
+        Index t = c;
+        int q = j;
+        Index z = cv[f];
+        for (std::size_t step = 0;; ++step) {
+          if (step > nc) return false;
+          const Index code = mesh_.neighbour(t, q);
+          const Index u = code >> 2;
+          if (mesh_.mark(u) <= base_) {
+            const Index kk = face_new_[4 * cavity_position(t) + q];
+            const int sz = slot_of(mesh_.vertices(t), z);
+            if (kk == no_index || sz == 4 || links_[4 * kk + sz] != no_index) return false;
+            links_[4 * k + j] = 4 * kk + sz;
+            links_[4 * kk + sz] = static_cast<Index>(4 * k + j);
+            break;
+          }
+          const Index* uv = mesh_.vertices(u);
+          const int next = slot_of(uv, z);
+          if (next == 4) return false;
+          z = uv[code & 3u];
+          t = u;
+          q = next;
+        }
+      }
+    }
+    return true;
+  }
+
+  /// Replaces the cavity by the new tetrahedra; returns one of them (the next walk's start).
+  Index commit() {
+    const std::size_t nb = boundary_.size(), nc = cavity_.size();
+    slot_.resize(nb);
+    for (std::size_t k = 0; k < nb; ++k) slot_[k] = k < nc ? cavity_[k] : mesh_.allocate();
+    for (std::size_t k = nb; k < nc; ++k) mesh_.release(cavity_[k]);
+    for (std::size_t k = 0; k < nb; ++k) {
+      const Index s = slot_[k];
+      Index* v = mesh_.vertices(s);
+      for (int i = 0; i < 4; ++i) {
+        v[i] = new_v_[4 * k + i];
+        const Index l = links_[4 * k + i];
+        if (l == outer_link) {
+          mesh_.neighbour(s, i) = new_outer_[k];
+          mesh_.neighbour_code(new_outer_[k]) = 4 * s + i;
+        } else {
+          mesh_.neighbour(s, i) = 4 * slot_[l >> 2] + (l & 3u);
+        }
+      }
+    }
+    return slot_[nb - 1];
+  }
+
+  const std::vector<double>& coords_;
+  S& strategy_;
+  const DelaunayOptions& options_;
+  TetMesh mesh_;
+  std::vector<Index> duplicate_of_;
+  std::vector<Index> unresolved_;
+  std::string failure_;
+  bool degenerate_input_ = false;
+  DelaunayStats stats_;
+  std::uint32_t rng_ = 0x9E3779B9u;
+  static constexpr Index outer_link = no_index - 1;
+  std::uint32_t stamp_ = 1;
+  std::uint32_t base_ = 0;
+  std::vector<Index> cavity_, boundary_, new_v_, new_outer_, links_, slot_, face_new_;
+
+ public:
+  bool degenerate_input() const noexcept { return degenerate_input_; }
+};
+
+}  // namespace molar::triangulation

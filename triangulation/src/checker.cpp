@@ -1,0 +1,442 @@
+// The exact checker (checker.hpp). It trusts nothing the builder computed: face adjacency is rebuilt
+// here from the vertex indices, and every sign comes from CGAL's Epick predicates, which are exact
+// (static filter, then interval arithmetic, then exact arithmetic) and already use molar's sign
+// conventions (sign.hpp): orientation > 0 = positively oriented, side_of_oriented_sphere > 0 = inside.
+//
+// Cost, for T tetrahedra on n vertices: one orientation per tetrahedron, one in-sphere per interior
+// face, and face matching by a counting sort on the smallest vertex of each face followed by a small
+// sort per bucket — no hash maps, 4 bytes per face slot plus 4 per vertex of extra memory.
+#include "molar/triangulation/checker.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace molar::triangulation {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using P3 = Kernel::Point_3;
+
+/// Per-tetrahedron state: the exact orientation sign, or `bad` for a tetrahedron whose indices are
+/// out of range or repeated (it takes part in no further check).
+constexpr std::int8_t bad = 2;
+
+/// Face slots 4t+f use the low 30 bits of an entry in match_faces; the top two hold a side.
+constexpr Index slot_mask = 0x3FFFFFFFu;
+constexpr Index side_positive = 0x40000000u;
+constexpr Index side_negative = 0x80000000u;
+
+/// The face of a tetrahedron opposite vertex f, its vertices ascending, and the sign of the
+/// permutation taking the tetrahedron's order to (a, b, c, apex). Then
+/// orientation(a, b, c, apex) = orientation(tet) * parity, without evaluating a predicate.
+struct Face {
+  Index a, b, c, apex;
+  int parity;
+};
+
+Face face_of(const Tet& t, int f) {
+  Index v[3];
+  int k = 0;
+  for (int i = 0; i < 4; ++i)
+    if (i != f) v[k++] = t[i];
+  // Moving the apex from position f to the end is 3 - f transpositions.
+  int parity = ((3 - f) % 2 == 0) ? 1 : -1;
+  if (v[0] > v[1]) std::swap(v[0], v[1]), parity = -parity;
+  if (v[1] > v[2]) std::swap(v[1], v[2]), parity = -parity;
+  if (v[0] > v[1]) std::swap(v[0], v[1]), parity = -parity;
+  return {v[0], v[1], v[2], t[f], parity};
+}
+
+int sign_of(CGAL::Sign s) { return static_cast<int>(s); }
+
+class Checker {
+ public:
+  Checker(const PointSet& points, std::span<const Tet> tets, const CheckOptions& options,
+          std::span<const Index> neighbours)
+      : points_(points), tets_(tets), options_(options), neighbours_(neighbours) {}
+
+  CheckReport run() {
+    if (tets_.size() > (slot_mask >> 2))
+      throw std::length_error("check_mesh: more than 2^28 tetrahedra do not fit 30-bit face slots");
+    c_.tetrahedra = tets_.size();
+    check_tets();
+    check_points();
+    if (!neighbours_.empty() && neighbours_.size() != 4 * tets_.size()) {
+      // An adjacency of the wrong size cannot be compared entry by entry: every entry is suspect.
+      c_.asymmetric_neighbours = std::max<std::size_t>(1, 4 * tets_.size());
+      neighbours_ = {};
+    }
+    match_faces();
+    if (options_.require_convex_hull) check_boundary();
+    check_winding();
+    return {outcome(), c_};
+  }
+
+ private:
+  P3 point(Index i) const {
+    const double* p = points_[i];
+    return P3(p[0], p[1], p[2]);
+  }
+
+  /// Indices, distinctness and exact orientation of every tetrahedron.
+  void check_tets() {
+    const std::size_t n = points_.size();
+    orient_.assign(tets_.size(), bad);
+    used_.assign(n, 0);
+    for (std::size_t t = 0; t < tets_.size(); ++t) {
+      const Tet& v = tets_[t];
+      bool ok = true;
+      for (int i = 0; i < 4 && ok; ++i) {
+        if (v[i] >= n) ok = false;
+        for (int j = 0; j < i && ok; ++j)
+          if (v[i] == v[j]) ok = false;
+      }
+      if (!ok) {
+        ++c_.bad_tets;
+        continue;
+      }
+      for (int i = 0; i < 4; ++i) used_[v[i]] = 1;
+      const int o = sign_of(CGAL::orientation(point(v[0]), point(v[1]), point(v[2]), point(v[3])));
+      orient_[t] = static_cast<std::int8_t>(o);
+      if (o == 0) ++c_.flat;
+      if (o < 0) ++c_.inverted;
+    }
+    c_.vertices = static_cast<std::size_t>(std::count(used_.begin(), used_.end(), 1));
+  }
+
+  /// Every input point (below options.input_points) is a vertex or has the exact coordinates of one.
+  void check_points() {
+    const std::size_t inputs = std::min(options_.input_points, points_.size());
+    std::vector<Index> unused;
+    for (std::size_t i = 0; i < inputs; ++i)
+      if (!used_[i]) unused.push_back(static_cast<Index>(i));
+    if (unused.empty()) return;
+    auto less = [this](Index i, Index j) {
+      const double *p = points_[i], *q = points_[j];
+      return std::lexicographical_compare(p, p + 3, q, q + 3);
+    };
+    std::vector<Index> vertices;
+    vertices.reserve(c_.vertices);
+    for (std::size_t i = 0; i < points_.size(); ++i)
+      if (used_[i]) vertices.push_back(static_cast<Index>(i));
+    std::sort(vertices.begin(), vertices.end(), less);
+    for (Index i : unused) {
+      auto it = std::lower_bound(vertices.begin(), vertices.end(), i, less);
+      if (it != vertices.end() && !less(i, *it))
+        ++c_.duplicates;
+      else
+        ++c_.missing_points;
+    }
+  }
+
+  /// Groups the face slots 4t+f of all good tetrahedra by their vertex triple: a counting sort on the
+  /// smallest vertex id of each face, then a sort of each (small) bucket on the other two ids. Each
+  /// group is judged at once. Buckets are laid out and visited in the order in which the vertices
+  /// first appear in the tetrahedron array, not by id: builders emit tetrahedra in a spatially
+  /// coherent order while input ids are arbitrary, so this keeps the tetrahedra and points a bucket
+  /// touches in cache (measured about 2x faster than id order on 1M random points).
+  void match_faces() {
+    const std::size_t n = points_.size();
+    // The face opposite vertex f has the tetrahedron's smallest id as its minimum, unless f holds
+    // that smallest id; then its minimum is the second smallest.
+    const auto bucket_of = [](const Tet& v, int f) {
+      Index lo = no_index, second = no_index;
+      for (int i = 0; i < 4; ++i) {
+        if (v[i] < lo)
+          second = lo, lo = v[i];
+        else if (v[i] < second)
+          second = v[i];
+      }
+      return v[f] == lo ? second : lo;
+    };
+    std::vector<Index> order;  // vertices by first appearance
+    order.reserve(c_.vertices);
+    std::vector<Index> first(n, 0), fill(n, 0);  // fill: first counts, then the insertion point
+    {
+      std::vector<std::uint8_t> seen(n, 0);
+      for (std::size_t t = 0; t < tets_.size(); ++t) {
+        if (orient_[t] == bad) continue;
+        const Tet& v = tets_[t];
+        for (int f = 0; f < 4; ++f) {
+          if (!seen[v[f]]) seen[v[f]] = 1, order.push_back(v[f]);
+          ++fill[bucket_of(v, f)];
+        }
+      }
+    }
+    Index total = 0;
+    for (Index v : order) {
+      first[v] = total;
+      total += fill[v];
+      fill[v] = first[v];
+    }
+    // Each slot entry carries, in its top two bits, the side of the face on which the slot's apex
+    // lies (orientation(a, b, c, apex) = orientation(tet) * parity), so the bucket pass need not
+    // look up the tetrahedron's orientation again.
+    std::vector<Index> slots(total);
+    for (std::size_t t = 0; t < tets_.size(); ++t) {
+      if (orient_[t] == bad) continue;
+      for (int f = 0; f < 4; ++f) {
+        const Face face = face_of(tets_[t], f);
+        const int side = orient_[t] * face.parity;
+        const Index code = side > 0 ? side_positive : (side < 0 ? side_negative : 0);
+        slots[fill[face.a]++] = static_cast<Index>(4 * t + f) | code;
+      }
+    }
+
+    struct Entry {
+      std::uint64_t key;  // (b << 32) | c of the face's ascending ids (a, b, c); a is the bucket's
+      Index slot;
+      std::int8_t side;    // orientation(a, b, c, apex): the apex's side of the face
+      std::int8_t orient;  // the slot's tetrahedron's orientation
+    };
+    std::vector<Entry> bucket;
+    for (Index lo : order) {
+      bucket.clear();
+      for (Index k = first[lo]; k < fill[lo]; ++k) {
+        const Index s = slots[k] & slot_mask;
+        const int side = (slots[k] & side_positive) ? 1 : ((slots[k] & side_negative) ? -1 : 0);
+        const Face face = face_of(tets_[s / 4], static_cast<int>(s % 4));
+        bucket.push_back({(static_cast<std::uint64_t>(face.b) << 32) | face.c, s, static_cast<std::int8_t>(side),
+                          static_cast<std::int8_t>(side * face.parity)});
+      }
+      std::sort(bucket.begin(), bucket.end(), [](const Entry& x, const Entry& y) {
+        return x.key != y.key ? x.key < y.key : x.slot < y.slot;
+      });
+      for (std::size_t i = 0; i < bucket.size();) {
+        std::size_t j = i + 1;
+        while (j < bucket.size() && bucket[j].key == bucket[i].key) ++j;
+        if (j - i == 1)
+          boundary_face(bucket[i].slot);
+        else if (j - i == 2)
+          interior_face(bucket[i], bucket[i + 1]);
+        else
+          ++c_.overshared_faces;
+        i = j;
+      }
+    }
+  }
+
+  void boundary_face(Index slot) {
+    ++c_.boundary_faces;
+    if (!neighbours_.empty() && neighbours_[slot] != no_index) ++c_.asymmetric_neighbours;
+    boundary_.push_back(slot);
+  }
+
+  template <class Entry>
+  void interior_face(const Entry& e1, const Entry& e2) {
+    const Index s1 = e1.slot, s2 = e2.slot;
+    ++c_.interior_faces;
+    if (!neighbours_.empty()) {
+      if (neighbours_[s1] != s2) ++c_.asymmetric_neighbours;
+      if (neighbours_[s2] != s1) ++c_.asymmetric_neighbours;
+    }
+    // The two apexes must lie on opposite sides of the common face (a, b, c).
+    if (e1.side != 0 && e1.side == e2.side) {
+      ++c_.overlapping;
+      return;
+    }
+    if (e1.orient <= 0 || e2.orient <= 0) return;  // flat or inverted, counted already
+    const Tet& t = tets_[s1 / 4];
+    const CGAL::Oriented_side s = CGAL::side_of_oriented_sphere(point(t[0]), point(t[1]), point(t[2]),
+                                                                point(t[3]), point(tets_[s2 / 4][s2 % 4]));
+    if (s == CGAL::ON_POSITIVE_SIDE) ++c_.non_delaunay_faces;
+  }
+
+  /// The boundary faces form a closed surface (each boundary edge in exactly two of them) that is
+  /// locally convex: across every boundary edge, the far vertex of each face is not strictly outside
+  /// the other face's plane; and it is one piece (faces connected through edges). A closed,
+  /// connected, locally convex surface bounds a convex body (Tietze 1928, Nakajima 1928); with every
+  /// input point a vertex, that body is the convex hull of the points.
+  void check_boundary() {
+    struct Edge {
+      std::uint64_t key;
+      Index face;  // index into boundary_
+      Index other; // the face's third vertex
+    };
+    std::vector<Edge> edges;
+    edges.reserve(3 * boundary_.size());
+    for (std::size_t i = 0; i < boundary_.size(); ++i) {
+      const Face f = face_of(tets_[boundary_[i] / 4], static_cast<int>(boundary_[i] % 4));
+      const auto key = [](Index u, Index v) { return (static_cast<std::uint64_t>(u) << 32) | v; };
+      const auto fi = static_cast<Index>(i);
+      edges.push_back({key(f.a, f.b), fi, f.c});
+      edges.push_back({key(f.a, f.c), fi, f.b});
+      edges.push_back({key(f.b, f.c), fi, f.a});
+    }
+    std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
+      return x.key != y.key ? x.key < y.key : x.face < y.face;
+    });
+    // Union-find over boundary faces joined by shared edges, for the component count.
+    std::vector<Index> parent(boundary_.size());
+    for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<Index>(i);
+    const auto find = [&parent](Index x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    std::size_t components = boundary_.size();
+    for (std::size_t i = 0; i < edges.size();) {
+      std::size_t j = i + 1;
+      while (j < edges.size() && edges[j].key == edges[i].key) ++j;
+      if (j - i != 2)
+        ++c_.open_boundary_edges;
+      else if (strictly_outside(edges[i].face, edges[i + 1].other) ||
+               strictly_outside(edges[i + 1].face, edges[i].other))
+        ++c_.nonconvex_boundary_edges;
+      for (std::size_t k = i + 1; k < j; ++k) {
+        const Index x = find(edges[i].face), y = find(edges[k].face);
+        if (x != y) parent[x] = y, --components;
+      }
+      i = j;
+    }
+    c_.extra_boundary_components = components > 1 ? components - 1 : 0;
+  }
+
+  /// Whether vertex v lies strictly on the outer side of boundary face `face` (the side away from
+  /// its tetrahedron's apex).
+  bool strictly_outside(Index face, Index v) const {
+    const Index slot = boundary_[face];
+    const Face f = face_of(tets_[slot / 4], static_cast<int>(slot % 4));
+    const int inner = orient_[slot / 4] * f.parity;
+    if (inner == 0) return false;  // flat tetrahedron: no plane side to speak of, counted already
+    const int s = sign_of(CGAL::orientation(point(f.a), point(f.b), point(f.c), point(v)));
+    return s == -inner;
+  }
+
+  /// The tetrahedra cover the region once: at a sample point strictly inside one tetrahedron and on
+  /// no face of any, the signed count of tetrahedra containing it (inverted ones count -1) is 1.
+  /// Local checks cannot see a mesh that wraps twice around its boundary; this can. Valid meshes
+  /// always pass, in box mode too, so it runs for both modes.
+  void check_winding() {
+    // Candidate samples: weighted averages of a positively oriented tetrahedron's vertices, rounded
+    // to doubles. A candidate is used only if it is exactly strictly inside its own tetrahedron and
+    // on no face of any tetrahedron, so rounding cannot fake an error on a valid mesh.
+    static constexpr std::array<std::array<double, 4>, 4> weights{
+        {{0.25, 0.25, 0.25, 0.25}, {0.1, 0.2, 0.3, 0.4}, {0.4, 0.3, 0.2, 0.1}, {0.3, 0.1, 0.4, 0.2}}};
+    constexpr int max_attempts = 32;
+    int attempts = 0;
+    for (std::size_t t = 0; t < tets_.size() && attempts < max_attempts; ++t) {
+      if (orient_[t] != 1) continue;
+      for (const auto& w : weights) {
+        if (attempts++ >= max_attempts) break;
+        double q[3] = {0, 0, 0};
+        for (int i = 0; i < 4; ++i)
+          for (int k = 0; k < 3; ++k) q[k] += w[i] * points_[tets_[t][i]][k];
+        if (contains(t, q) != 1) continue;
+        long winding = 0;
+        bool degenerate = false;
+        for (std::size_t u = 0; u < tets_.size() && !degenerate; ++u) {
+          const int in = contains(u, q);
+          if (in == 2) degenerate = true;
+          winding += in;
+        }
+        if (degenerate) continue;
+        c_.winding_errors = static_cast<std::size_t>(winding > 1 ? winding - 1 : 1 - winding);
+        return;
+      }
+    }
+    // No usable sample (no positive tetrahedron, or every candidate on a face): not verified, and an
+    // unverified mesh is never called valid.
+    c_.winding_errors = 1;
+  }
+
+  /// +1 (-1) if q is strictly inside the positively (negatively) oriented tetrahedron t, 0 if
+  /// strictly outside it or t is flat or bad, 2 if q is on its boundary.
+  int contains(std::size_t t, const double* q) const {
+    const int o = orient_[t];
+    if (o == 0 || o == bad) return 0;
+    const Tet& v = tets_[t];
+    // Exact bounding-box rejection first: a closed box test on doubles needs no predicate.
+    for (int k = 0; k < 3; ++k) {
+      double lo = points_[v[0]][k], hi = lo;
+      for (int i = 1; i < 4; ++i) {
+        lo = std::min(lo, points_[v[i]][k]);
+        hi = std::max(hi, points_[v[i]][k]);
+      }
+      if (q[k] < lo || q[k] > hi) return 0;
+    }
+    const P3 pq(q[0], q[1], q[2]);
+    bool on_boundary = false;
+    for (int i = 0; i < 4; ++i) {
+      P3 p[4] = {point(v[0]), point(v[1]), point(v[2]), point(v[3])};
+      p[i] = pq;
+      const int s = sign_of(CGAL::orientation(p[0], p[1], p[2], p[3]));
+      if (s == -o) return 0;
+      if (s == 0) on_boundary = true;
+    }
+    return on_boundary ? 2 : o;
+  }
+
+  Outcome outcome() const {
+    const bool invalid = c_.missing_points || c_.bad_tets || c_.flat || c_.inverted || c_.overshared_faces ||
+                         c_.overlapping || c_.asymmetric_neighbours || c_.open_boundary_edges ||
+                         c_.nonconvex_boundary_edges || c_.extra_boundary_components || c_.winding_errors;
+    if (invalid) return Outcome::invalid;
+    return c_.non_delaunay_faces ? Outcome::valid_not_delaunay : Outcome::valid_delaunay;
+  }
+
+  const PointSet& points_;
+  std::span<const Tet> tets_;
+  const CheckOptions& options_;
+  std::span<const Index> neighbours_;
+  CheckCounts c_;
+  std::vector<std::int8_t> orient_;
+  std::vector<std::uint8_t> used_;
+  std::vector<Index> boundary_;  // face slots 4t+f of boundary faces
+};
+
+}  // namespace
+
+CheckReport check_mesh(const PointSet& points, std::span<const Tet> tets, const CheckOptions& options,
+                       std::span<const Index> neighbours) {
+  return Checker(points, tets, options, neighbours).run();
+}
+
+std::size_t orient_positively(const PointSet& points, std::span<Tet> tets) {
+  const std::size_t n = points.size();
+  const auto point = [&points](Index i) { return P3(points[i][0], points[i][1], points[i][2]); };
+  std::size_t swapped = 0;
+  for (Tet& t : tets) {
+    if (t[0] >= n || t[1] >= n || t[2] >= n || t[3] >= n) continue;
+    if (CGAL::orientation(point(t[0]), point(t[1]), point(t[2]), point(t[3])) == CGAL::NEGATIVE) {
+      std::swap(t[0], t[1]);
+      ++swapped;
+    }
+  }
+  return swapped;
+}
+
+nlohmann::json to_json(const CheckCounts& c) {
+  return {{"vertices", c.vertices},
+          {"tetrahedra", c.tetrahedra},
+          {"missing_points", c.missing_points},
+          {"duplicates", c.duplicates},
+          {"bad_tets", c.bad_tets},
+          {"flat", c.flat},
+          {"inverted", c.inverted},
+          {"overshared_faces", c.overshared_faces},
+          {"overlapping", c.overlapping},
+          {"asymmetric_neighbours", c.asymmetric_neighbours},
+          {"open_boundary_edges", c.open_boundary_edges},
+          {"nonconvex_boundary_edges", c.nonconvex_boundary_edges},
+          {"winding_errors", c.winding_errors},
+          {"boundary_faces", c.boundary_faces},
+          {"interior_faces", c.interior_faces},
+          {"extra_boundary_components", c.extra_boundary_components},
+          {"non_delaunay_faces", c.non_delaunay_faces}};
+}
+
+nlohmann::json to_json(const CheckReport& r) {
+  nlohmann::json j = to_json(r.counts);
+  j["outcome"] = std::string(to_string(r.outcome));
+  return j;
+}
+
+}  // namespace molar::triangulation
