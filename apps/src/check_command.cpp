@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstddef>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -43,7 +44,8 @@ void print_summary(std::ostream& out, const tri::CheckReport& report, std::size_
   const tri::CheckCounts& c = report.counts;
   out << "outcome: " << tri::to_string(report.outcome) << '\n';
   out << "  " << points << " points, " << c.vertices << " vertices, " << c.tetrahedra << " tetrahedra, "
-      << c.boundary_faces << " boundary faces (checked in " << seconds << " s)\n";
+      << c.boundary_faces << " boundary faces (checked in " << std::setprecision(3) << seconds
+      << " s)\n";
   // Every count except the sizes printed above; only the non-zero ones, so a clean mesh prints none.
   const nlohmann::json counts = tri::to_json(c);
   for (const auto& [key, value] : counts.items()) {
@@ -95,9 +97,10 @@ void add_check_command(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("check",
                                  "Judge a tetrahedral mesh with exact predicates: MESH, or POINTS MESH.tets.\n"
                                  "Exit code 0 valid (Delaunay or not), 1 invalid, 2 bad input.");
-  cmd->add_option("inputs", args->inputs, "MESH (.vtu .node .ele .msh .mesh), or POINTS and MESH.tets")
+  cmd->add_option("files", args->inputs, "MESH (.vtu .node .ele .msh .mesh), or POINTS and MESH.tets")
       ->required()
-      ->expected(1, 2);
+      ->expected(1, 2)
+      ->type_name("MESH | POINTS MESH.tets");
   cmd->add_flag("--no-hull", args->no_hull,
                 "do not require the boundary to be the convex hull (box-mode meshes)");
   cmd->add_option("--json", args->json_file, "write the report (outcome and every count) to FILE");

@@ -20,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace molar::tooth;
 
-struct Run {
+struct CliRun {
   int code;
   std::string out, err;
 };
@@ -34,7 +34,7 @@ class SlicesCli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  Run run(const std::string& args) const {
+  CliRun run(const std::string& args) const {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
     const std::string cmd = std::string("'") + MOLAR_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
     const int status = std::system(cmd.c_str());
@@ -56,14 +56,14 @@ const fs::path shared = fs::path(MOLAR_SHARED_DATA_DIR) / "open-full-jaw";
 
 TEST_F(SlicesCli, EveryCommandHasHelp) {
   for (const char* sub : {"slices", "slices phantom", "slices from-stl", "slices points", "slices check"}) {
-    const Run r = run(std::string(sub) + " --help");
+    const CliRun r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
   }
 }
 
 TEST_F(SlicesCli, PhantomDefaultIsTwelveCutsOfOneMillimetre) {
-  const Run r = run("slices phantom -o " + path("ph.json"));
+  const CliRun r = run("slices phantom -o " + path("ph.json"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << "no progress on stderr when it is not a terminal: " << r.err;
   const SliceSet set = read_slices(path("ph.json"));
@@ -72,7 +72,7 @@ TEST_F(SlicesCli, PhantomDefaultIsTwelveCutsOfOneMillimetre) {
   EXPECT_DOUBLE_EQ(set.slices.back().height, 6.5);
   EXPECT_EQ(run("slices check " + path("ph.json")).code, 0);
 
-  const Run small = run("slices phantom --slices 3 --spacing 0.5 --start 1 -o " + path("p3.json"));
+  const CliRun small = run("slices phantom --slices 3 --spacing 0.5 --start 1 -o " + path("p3.json"));
   ASSERT_EQ(small.code, 0) << small.err;
   const SliceSet three = read_slices(path("p3.json"));
   ASSERT_EQ(three.slices.size(), 3u);
@@ -81,7 +81,7 @@ TEST_F(SlicesCli, PhantomDefaultIsTwelveCutsOfOneMillimetre) {
 
 TEST_F(SlicesCli, PointsFromThePhantomAreAFewThousand) {
   ASSERT_EQ(run("slices phantom -o " + path("ph.json")).code, 0);
-  const Run r = run("slices points " + path("ph.json") + " -o " + path("ph.xyz"));
+  const CliRun r = run("slices points " + path("ph.json") + " -o " + path("ph.xyz"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("max deviation"), std::string::npos) << r.out;
   const PointCloud cloud = read_labelled_xyz(path("ph.xyz"));
@@ -116,16 +116,16 @@ TEST_F(SlicesCli, BadSliceFilesExitTwoNamingSliceAndContour) {
   };
   for (const auto& c : cases) {
     write(std::string(c.name) + ".json", head + c.body + "]}");
-    const Run r = run("slices check " + path(std::string(c.name) + ".json"));
+    const CliRun r = run("slices check " + path(std::string(c.name) + ".json"));
     EXPECT_EQ(r.code, 2) << c.name;
     EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.name << ": " << r.err;
     EXPECT_NE(r.err.find(std::string(c.name) + ".json"), std::string::npos) << "names the file: " << r.err;
-    const Run p = run("slices points " + path(std::string(c.name) + ".json") + " -o " + path("never.xyz"));
+    const CliRun p = run("slices points " + path(std::string(c.name) + ".json") + " -o " + path("never.xyz"));
     EXPECT_EQ(p.code, 2) << c.name;
     EXPECT_FALSE(fs::exists(path("never.xyz"))) << "nothing written on bad input";
   }
   write("truncated.json", head + R"({"height": 0, "contours": [)");
-  const Run t = run("slices check " + path("truncated.json"));
+  const CliRun t = run("slices check " + path("truncated.json"));
   EXPECT_EQ(t.code, 2);
   EXPECT_NE(t.err.find("truncated.json:1:"), std::string::npos) << t.err;
 }
@@ -133,13 +133,13 @@ TEST_F(SlicesCli, BadSliceFilesExitTwoNamingSliceAndContour) {
 TEST_F(SlicesCli, OpenSurfaceExitsTwoAndWritesNothing) {
   // A tetrahedron with one face missing.
   write("open.off", "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n");
-  const Run r = run("slices from-stl " + path("open.off") + " -o " + path("out.json"));
+  const CliRun r = run("slices from-stl " + path("open.off") + " -o " + path("out.json"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("not closed"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(path("out.json")));
   // A closed tetrahedron slices into triangles.
   write("tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
-  const Run ok = run("slices from-stl " + path("tet.off") + " --spacing 0.25 -o " + path("tet.json"));
+  const CliRun ok = run("slices from-stl " + path("tet.off") + " --spacing 0.25 --min-area 0 -o " + path("tet.json"));
   ASSERT_EQ(ok.code, 0) << ok.err;
   const SliceSet set = read_slices(path("tet.json"));
   EXPECT_EQ(set.slices.size(), 4u);
@@ -166,13 +166,13 @@ TEST_F(SlicesCli, Tooth19SlicesAtOneAndHalfMillimetre) {
   if (!fs::exists(shared / "tooth_19.stl")) GTEST_SKIP() << "tooth_19.stl not in " << shared;
   for (const char* spacing : {"1.0", "0.5"}) {
     const std::string out = path(std::string("t19_") + spacing + ".json");
-    const Run r = run("slices from-stl " + (shared / "tooth_19.stl").string() + " --axes " +
+    const CliRun r = run("slices from-stl " + (shared / "tooth_19.stl").string() + " --axes " +
                       (shared / "teeth_axes_mandible.json").string() + " --tooth 19 --spacing " + spacing + " -o " + out);
     ASSERT_EQ(r.code, 0) << r.err;
     const SliceSet set = read_slices(out);  // validates closure, simplicity, nesting
     EXPECT_GE(set.slices.size(), std::string(spacing) == "1.0" ? 18u : 37u);
     for (const auto& s : set.slices) EXPECT_FALSE(s.contours.empty()) << s.height;
-    const Run p = run("slices points " + out + " -o " + path("t19.xyz"));
+    const CliRun p = run("slices points " + out + " -o " + path("t19.xyz"));
     ASSERT_EQ(p.code, 0) << p.err;
     EXPECT_GT(read_labelled_xyz(path("t19.xyz")).points.size(), 1000u);
   }

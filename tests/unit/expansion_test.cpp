@@ -253,8 +253,8 @@ TEST(Expansions, CompressKeepsValueAndShrinks) {
   const int n = ex::compress(4, z, out);
   EXPECT_EQ(sum(std::vector<double>(out, out + n)), q(1.0) + q(0x1p-60));
   EXPECT_EQ(n, 2);
-  double w[3] = {0x1p-53, -0x1p-53, 0.0};  // not an expansion of distinct magnitudes, but value 0
-  EXPECT_EQ(ex::compress(1, w + 2, out), 1);
+  const double zero[1] = {0.0};
+  EXPECT_EQ(ex::compress(1, zero, out), 1);
   EXPECT_EQ(out[0], 0.0);
 }
 
