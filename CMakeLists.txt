@@ -17,6 +17,7 @@ option(MOLAR_WERROR "Treat warnings as errors" OFF)
 option(MOLAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOLAR_BUILD_TESTS "Build the test suite" ON)
 option(MOLAR_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(MOLAR_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; scripts/fuzz --target)" OFF)
 
 # Exact-arithmetic tricks (error-free transformations) need IEEE double rounding of every
 # operation: no contraction into FMA, no reassociation, SSE2 rather than x87 extended precision.
@@ -27,6 +28,11 @@ endif()
 if(MOLAR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(MOLAR_FUZZ)
+  # Coverage instrumentation for everything the fuzz targets link; libFuzzer's main is linked
+  # into the targets only (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Boost 1.74 REQUIRED)
@@ -67,4 +73,7 @@ add_subdirectory(apps)
 if(MOLAR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(MOLAR_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -16,6 +17,7 @@
 #include "commands.hpp"
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/families.hpp"
+#include "molar/experiments/isolation.hpp"
 #include "molar/triangulation/checker.hpp"
 #include "molar/triangulation/io.hpp"
 
@@ -43,6 +45,9 @@ struct DelaunayArgs {
   std::string stats_file;
   bool no_check = false;
   bool quiet = false;
+  bool isolate = false;
+  double timeout = 0;
+  std::size_t memory_limit_mb = 0;
   DelaunayOptions options;
 };
 
@@ -67,6 +72,9 @@ nlohmann::json stats_json(const DelaunayStats& s) {
           {"cavity_tets", s.cavity_tets},
           {"max_cavity", s.max_cavity},
           {"inconsistent_cavities", s.inconsistent_cavities},
+          {"refused", s.refused},
+          {"deferred", s.deferred},
+          {"steiner_points", s.steiner_points},
           {"mesh_bytes", s.mesh_bytes}};
 }
 
@@ -88,10 +96,175 @@ nlohmann::json compare_box(const PointSet& points, const DelaunayArgs& a, const 
           {"box_scale", a.options.box_scale}};
 }
 
+/// The options part of the stats JSON (everything that decides the result).
+nlohmann::json options_json(const DelaunayArgs& a, const DelaunayOptions& options) {
+  const StrategyOptions& so = options.strategy_options;
+  return {{"predicates", options.predicates},
+          {"strategy", options.strategy},
+          {"hull", options.hull == HullMode::box ? "box" : "infinite"},
+          {"locate", options.locate == LocateMode::scan ? "scan" : "walk"},
+          {"order", options.order == InsertionOrder::brio      ? "brio"
+                    : options.order == InsertionOrder::hilbert ? "hilbert"
+                                                               : "input"},
+          {"seed", a.seed},
+          {"box_scale", options.box_scale},
+          {"retries", so.retries},
+          {"perturbation", so.perturbation},
+          {"strategy_seed", so.seed},
+          {"steiner_offset", so.steiner_offset},
+          {"isolate", a.isolate},
+          {"timeout", a.timeout},
+          {"memory_limit_mb", a.memory_limit_mb}};
+}
+
+/// Triangulate, check and write: everything that may crash or hang with a weak combination, so
+/// that --isolate can run it in a child. Returns the stats JSON (without the stats file written).
+/// Throws InputError for an input with no 3D triangulation.
+nlohmann::json compute(PointSet points, const std::string& source, const DelaunayArgs& a,
+                       const DelaunayOptions& options, double t_read) {
+  DelaunayResult r;
+  try {
+    r = degeneracy::triangulate(points, options);
+  } catch (const degeneracy::DegenerateInput& e) {
+    throw InputError(source, 0, e.what());
+  }
+
+  nlohmann::json j;
+  j["input"] = source;
+  j["options"] = options_json(a, options);
+  j.update(stats_json(r.stats));
+  j["predicates"] = r.predicate_stats;
+  j["strategy"] = r.strategy_stats;
+
+  // Steiner points follow the input points (DESIGN.md): the checker and the writers see both, and
+  // the checker requires only the input points to be vertices.
+  const std::size_t n = points.size();
+  const std::size_t steiner = r.steiner_points.size() / 3;
+  if (steiner) points.xyz.insert(points.xyz.end(), r.steiner_points.begin(), r.steiner_points.end());
+
+  Outcome outcome = r.outcome;
+  double t_check = 0;
+  if (r.outcome == Outcome::failed) {
+    j["failure"] = r.failure;
+  } else if (!a.no_check) {
+    auto tc = clock_type::now();
+    CheckOptions co;
+    co.require_convex_hull = options.hull == HullMode::infinite;
+    co.input_points = n;
+    const CheckReport report = check_mesh(points, r.tets, co, r.neighbours);
+    t_check = since(tc);
+    outcome = report.outcome;
+    j["check"] = to_json(report.counts);
+  } else {
+    j["check"] = nullptr;
+  }
+  if (options.hull == HullMode::box && r.outcome != Outcome::failed) {
+    PointSet input;
+    input.xyz.assign(points.xyz.begin(), points.xyz.begin() + 3 * std::ptrdiff_t(n));
+    j["box"] = compare_box(input, a, r);
+  }
+  j["outcome"] = a.no_check && outcome != Outcome::failed ? "unchecked" : std::string(to_string(outcome));
+
+  double t_write = 0;
+  if (!a.output.empty() && r.outcome != Outcome::failed) {
+    auto tw = clock_type::now();
+    MeshData mesh;
+    mesh.points = std::move(points);
+    mesh.tets = std::move(r.tets);
+    if (steiner) {
+      mesh.steiner.assign(n + steiner, 0);
+      std::fill(mesh.steiner.begin() + std::ptrdiff_t(n), mesh.steiner.end(), 1);
+    }
+    write_mesh(a.output, mesh);
+    t_write = since(tw);
+  }
+  j["seconds"] = {{"read", t_read},
+                  {"order", r.stats.seconds_order},
+                  {"insert", r.stats.seconds_insert},
+                  {"build", r.stats.seconds_order + r.stats.seconds_insert},
+                  {"extract", r.stats.seconds_extract},
+                  {"check", t_check},
+                  {"write", t_write}};
+  j["peak_rss_bytes"] = peak_rss_bytes();
+  return j;
+}
+
+/// --isolate: compute() in a child process (experiments/isolation.hpp). A crash or a timeout
+/// becomes the outcome, and the parent still has a stats JSON to write.
+nlohmann::json compute_isolated(const PointSet& points, const std::string& source, const DelaunayArgs& a,
+                                const DelaunayOptions& options, double t_read) {
+  experiments::IsolationLimits limits;
+  limits.timeout_seconds = a.timeout;
+  limits.memory_mb = a.memory_limit_mb;
+  const experiments::IsolatedRun run = experiments::run_isolated(
+      [&](std::string& payload) {
+        try {
+          payload = compute(points, source, a, options, t_read).dump();
+          return 0;
+        } catch (const InputError& e) {
+          // what() is "FILE[:LINE]: reason"; send the parts so the parent rethrows the same error.
+          std::string reason = e.what();
+          const std::string prefix = e.file() + (e.line() ? ":" + std::to_string(e.line()) : std::string()) + ": ";
+          if (reason.rfind(prefix, 0) == 0) reason = reason.substr(prefix.size());
+          payload = nlohmann::json{{"input_error", {{"file", e.file()}, {"line", e.line()}, {"reason", reason}}}}.dump();
+          return 2;
+        } catch (const std::bad_alloc&) {
+          payload = nlohmann::json{{"failure", "out of memory (--memory-limit)"}}.dump();
+          return 3;
+        }
+      },
+      limits);
+  using End = experiments::IsolatedRun::End;
+  nlohmann::json j;
+  if (run.end == End::returned && (run.exit_code == 0 || run.exit_code == 2 || run.exit_code == 3)) {
+    const nlohmann::json child = nlohmann::json::parse(run.payload, nullptr, false);
+    if (!child.is_discarded()) {
+      if (run.exit_code == 2 && child.contains("input_error")) {
+        const auto& e = child["input_error"];
+        throw InputError(e.value("file", source), e.value("line", std::size_t{0}), e.value("reason", std::string()));
+      }
+      if (run.exit_code == 0) return child;
+      j = child;
+    }
+  }
+  if (j.is_null()) j = nlohmann::json::object();
+  j["input"] = source;
+  j["options"] = options_json(a, options);
+  switch (run.end) {
+    case End::crashed:
+      j["outcome"] = to_string(Outcome::crashed);
+      j["signal"] = run.signal_name;
+      break;
+    case End::timeout:
+      j["outcome"] = to_string(Outcome::timeout);
+      break;
+    case End::fork_failed:
+      j["outcome"] = to_string(Outcome::failed);
+      j["failure"] = "could not start the isolated child process";
+      break;
+    case End::returned:
+      j["outcome"] = to_string(Outcome::failed);
+      if (!j.contains("failure"))
+        j["failure"] = "child exited with code " + std::to_string(run.exit_code) +
+                       (run.payload.empty() ? std::string() : ": " + run.payload.substr(0, 500));
+      break;
+  }
+  j["seconds"] = {{"read", t_read}, {"child", run.seconds}};
+  return j;
+}
+
 int run_delaunay(const DelaunayArgs& a) {
   const auto t_start = clock_type::now();
   if (a.input.empty() == (a.random_points == 0))
     throw UsageError("give exactly one of INPUT or --random-points N");
+  if (!a.output.empty() && !is_mesh_extension(a.output))
+    throw UsageError("-o " + a.output + ": unknown output extension (expected .tets, .vtu, .node, .msh, .mesh)");
+  try {
+    degeneracy::validate(a.options.strategy_options);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  if (a.timeout < 0 || !std::isfinite(a.timeout)) throw UsageError("--timeout: expected seconds >= 0");
   PointSet points;
   std::string source;
   auto t0 = clock_type::now();
@@ -103,82 +276,39 @@ int run_delaunay(const DelaunayArgs& a) {
     source = a.input;
   }
   const double t_read = since(t0);
-  if (!a.output.empty() && !is_mesh_extension(a.output))
-    throw UsageError("-o " + a.output + ": unknown output extension (expected .tets, .vtu, .node, .msh, .mesh)");
 
   DelaunayOptions options = a.options;
   options.seed = a.seed;
+  const bool isolate = a.isolate || a.timeout > 0 || a.memory_limit_mb > 0;
   options.progress = progress_bar(a.quiet);
-  DelaunayResult r;
-  try {
-    r = degeneracy::triangulate(points, options);
-  } catch (const degeneracy::DegenerateInput& e) {
-    throw InputError(source, 0, e.what());
-  }
-
   nlohmann::json j;
-  j["input"] = source;
-  j["options"] = {{"predicates", options.predicates},
-                  {"strategy", options.strategy},
-                  {"hull", options.hull == HullMode::box ? "box" : "infinite"},
-                  {"locate", options.locate == LocateMode::scan ? "scan" : "walk"},
-                  {"order", options.order == InsertionOrder::brio      ? "brio"
-                            : options.order == InsertionOrder::hilbert ? "hilbert"
-                                                                       : "input"},
-                  {"seed", a.seed},
-                  {"box_scale", options.box_scale}};
-  j.update(stats_json(r.stats));
-  j["predicates"] = r.predicate_stats;
-  j["strategy"] = r.strategy_stats;
-
-  Outcome outcome = r.outcome;
-  double t_check = 0;
-  if (r.outcome == Outcome::failed) {
-    j["failure"] = r.failure;
-  } else if (!a.no_check) {
-    auto tc = clock_type::now();
-    CheckOptions co;
-    co.require_convex_hull = options.hull == HullMode::infinite;
-    const CheckReport report = check_mesh(points, r.tets, co, r.neighbours);
-    t_check = since(tc);
-    outcome = report.outcome;
-    j["check"] = to_json(report.counts);
+  if (isolate) {
+    j = compute_isolated(points, source, a, options, t_read);
   } else {
-    j["check"] = nullptr;
+    j = compute(std::move(points), source, a, options, t_read);
   }
-  if (options.hull == HullMode::box && r.outcome != Outcome::failed) j["box"] = compare_box(points, a, r);
-  j["outcome"] = a.no_check && outcome != Outcome::failed ? "unchecked" : std::string(to_string(outcome));
-
-  double t_write = 0;
-  if (!a.output.empty() && r.outcome != Outcome::failed) {
-    auto tw = clock_type::now();
-    MeshData mesh;
-    mesh.points = std::move(points);
-    mesh.tets = std::move(r.tets);
-    write_mesh(a.output, mesh);
-    t_write = since(tw);
-  }
-  j["seconds"] = {{"read", t_read},
-                  {"order", r.stats.seconds_order},
-                  {"insert", r.stats.seconds_insert},
-                  {"build", r.stats.seconds_order + r.stats.seconds_insert},
-                  {"extract", r.stats.seconds_extract},
-                  {"check", t_check},
-                  {"write", t_write},
-                  {"total", since(t_start)}};
-  j["peak_rss_bytes"] = peak_rss_bytes();
+  j["seconds"]["total"] = since(t_start);
+  if (!isolate) j["peak_rss_bytes"] = peak_rss_bytes();
   if (!a.stats_file.empty())
     write_atomically(a.stats_file, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
 
+  const std::string outcome = j.value("outcome", std::string("failed"));
   if (!a.quiet) {
-    std::cout << "molar delaunay " << source << ": " << options.predicates << "/" << options.strategy << "\n"
-              << "  points " << r.stats.points << ", vertices " << r.stats.vertices << ", duplicates "
-              << r.stats.duplicates << ", unresolved " << r.stats.unresolved << "\n"
-              << "  tetrahedra " << r.stats.tetrahedra << ", build " << r.stats.seconds_order + r.stats.seconds_insert
-              << " s, peak " << double(peak_rss_bytes()) / double(std::max<std::size_t>(r.stats.points, 1))
-              << " bytes/point\n";
+    const auto num = [&](const char* k) { return j.value(k, std::size_t{0}); };
+    std::cout << "molar delaunay " << source << ": " << options.predicates << "/" << options.strategy
+              << (isolate ? " (isolated)" : "") << "\n";
+    if (j.contains("tetrahedra")) {
+      const double build = j["seconds"].value("build", 0.0);
+      std::cout << "  points " << num("points") << ", vertices " << num("vertices") << ", duplicates "
+                << num("duplicates") << ", unresolved " << num("unresolved") << ", steiner "
+                << num("steiner_points") << "\n"
+                << "  tetrahedra " << num("tetrahedra") << ", build " << build << " s, peak "
+                << double(num("peak_rss_bytes")) / double(std::max<std::size_t>(num("points"), 1))
+                << " bytes/point\n";
+    }
     if (j.contains("box")) std::cout << "  box: " << j["box"].dump() << "\n";
-    if (r.outcome == Outcome::failed) std::cout << "  failed: " << r.failure << "\n";
+    if (j.contains("failure")) std::cout << "  failed: " << j["failure"].get<std::string>() << "\n";
+    if (j.contains("signal")) std::cout << "  crashed: " << j["signal"].get<std::string>() << "\n";
     if (j.contains("check") && !j["check"].is_null()) {
       std::cout << "  check:";
       for (auto& [k, v] : j["check"].items())
@@ -186,10 +316,10 @@ int run_delaunay(const DelaunayArgs& a) {
           std::cout << " " << k << "=" << v;
       std::cout << "\n";
     }
-    std::cout << "  outcome " << j["outcome"].get<std::string>() << "\n";
+    std::cout << "  outcome " << outcome << "\n";
   }
-  if (a.no_check) return outcome == Outcome::failed ? 1 : 0;
-  return outcome == Outcome::valid_delaunay ? 0 : 1;
+  if (a.no_check) return outcome == "unchecked" ? 0 : 1;
+  return outcome == "valid-delaunay" ? 0 : 1;
 }
 
 }  // namespace
@@ -227,13 +357,36 @@ void add_delaunay_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--order", args->options.order, "insertion order")
       ->transform(CLI::CheckedTransformer(orders))
       ->default_str("brio");
+  StrategyOptions& so = args->options.strategy_options;
+  cmd->add_option("--retries", so.retries,
+                  "reject, steiner: deferrals (retries after the other points) of a refused point before it is "
+                  "perturbed; 0..50")
+      ->capture_default_str();
+  cmd->add_option("--perturbation", so.perturbation,
+                  "perturb, reject, steiner: random move per coordinate, relative to the bounding box's largest "
+                  "side; in (0, 1)")
+      ->capture_default_str();
+  cmd->add_option("--strategy-seed", so.seed, "seed of the strategies' perturbations")->capture_default_str();
+  cmd->add_option("--steiner-offset", so.steiner_offset,
+                  "steiner: distance of a Steiner point off the offending face, relative to the face's longest edge; "
+                  "in (0, 1)")
+      ->capture_default_str();
+  cmd->add_flag("--isolate", args->isolate,
+                "run the triangulation in a child process: a crash becomes the outcome 'crashed' (with the signal), "
+                "a hang 'timeout'; the stats JSON is still written");
+  cmd->add_option("--timeout", args->timeout, "with --isolate (implied): kill the child after S seconds (0 = none)")
+      ->capture_default_str();
+  cmd->add_option("--memory-limit", args->memory_limit_mb,
+                  "with --isolate (implied): address-space limit of the child in MiB (0 = none)")
+      ->capture_default_str();
   cmd->add_option("-o,--output", args->output, "mesh file: .tets, .vtu, .node (+.ele), .msh, .mesh");
   cmd->add_option("--stats", args->stats_file, "write statistics as JSON");
   cmd->add_flag("--no-check", args->no_check, "skip the exact checker");
   cmd->add_flag("--quiet", args->quiet, "print nothing on success");
   cmd->callback([args, &exit_code] { exit_code = run_delaunay(*args); });
   cmd->footer(
-      "Exit codes: 0 valid Delaunay, 1 the check failed (invalid, not Delaunay, failed), 2 bad input or usage.");
+      "Exit codes: 0 valid Delaunay, 1 the check failed (invalid, not Delaunay, failed, crashed, timeout), 2 bad "
+      "input or usage.");
 }
 
 }  // namespace molar::apps

@@ -70,18 +70,26 @@ void summarise(const tooth::SliceSet& set, const std::string& output) {
     lo = std::min(lo, s.contours.size());
     hi = std::max(hi, s.contours.size());
   }
-  std::cout << "wrote " << output << ": " << set.slices.size() << " slices (heights " << set.slices.front().height << " to "
-            << set.slices.back().height << " mm), " << set.contour_count() << " contours (" << lo << " to " << hi
-            << " per slice), " << set.point_count() << " contour points\n";
+  std::cout << "wrote " << output << ": " << set.slices.size() << " slices (heights "
+            << set.slices.front().height << " to " << set.slices.back().height << " mm), "
+            << set.contour_count() << " contours (" << lo << " to " << hi << " per slice), "
+            << set.point_count() << " contour points\n";
 }
 
 void add_phantom(CLI::App& cmd, int& exit_code) {
   auto a = std::make_shared<PhantomArgs>();
   auto* sub = cmd.add_subcommand("phantom", "Cut the built-in lower first molar phantom into a slice file");
-  sub->add_option("--slices", a->slices, "number of cuts")->check(CLI::Range(1, 100000))->capture_default_str();
-  sub->add_option("--spacing", a->spacing, "distance between cuts (mm)")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--start", a->start, "height of the lowest cut above the cemento-enamel junction (mm) [-4.5]");
-  sub->add_option("--grid", a->grid, "contour tracing grid step (mm)")->check(CLI::Range(1e-3, 1.0))->capture_default_str();
+  sub->add_option("--slices", a->slices, "number of cuts")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  sub->add_option("--spacing", a->spacing, "distance between cuts (mm)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--start", a->start,
+                  "height of the lowest cut above the cemento-enamel junction (mm) [-4.5]");
+  sub->add_option("--grid", a->grid, "contour tracing grid step (mm)")
+      ->check(CLI::Range(1e-3, 1.0))
+      ->capture_default_str();
   sub->add_option("-o,--output", a->output, "slice file to write (.json)")->required();
   sub->callback([a, &exit_code] {
     tooth::TraceOptions trace;
@@ -97,44 +105,62 @@ void add_phantom(CLI::App& cmd, int& exit_code) {
 
 void add_from_stl(CLI::App& cmd, int& exit_code) {
   auto a = std::make_shared<FromStlArgs>();
-  auto* sub = cmd.add_subcommand("from-stl", "Cut closed triangle surfaces (STL, OFF, PLY), one per material, into a slice file");
-  sub->add_option("surfaces", a->surfaces, "closed surface files (.stl ASCII or binary, .off, .ply)")->required()->check(CLI::ExistingFile);
+  auto* sub = cmd.add_subcommand(
+      "from-stl", "Cut closed triangle surfaces (STL, OFF, PLY), one per material, into a slice file");
+  sub->add_option("surfaces", a->surfaces, "closed surface files (.stl ASCII or binary, .off, .ply)")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option("--material", a->materials,
-                  "boundary each surface traces, in order: enamel (outer crown surface), dentine, pulp [enamel for a single surface]")
+                  "boundary each surface traces, in order: enamel (outer crown surface), dentine, pulp "
+                  "[enamel for a single surface]")
       ->check(CLI::IsMember({"enamel", "dentine", "pulp"}));
-  sub->add_option("--spacing", a->spacing, "distance between cuts (mm)")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--start", a->start, "height of the first cut (default: cuts centred on the surfaces' extent)");
+  sub->add_option("--spacing", a->spacing, "distance between cuts (mm)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--start", a->start,
+                  "height of the first cut (default: cuts centred on the surfaces' extent)");
   sub->add_option("--slices", a->count, "at most this many cuts")->check(CLI::PositiveNumber);
-  auto* axis = sub->add_option("--axis", a->axis, "slicing direction X,Y,Z (default 0,0,1); origin: the first surface's box centre")
-                   ->delimiter(',')
-                   ->expected(3);
-  auto* axes = sub->add_option("--axes", a->axes_file, "teeth axes JSON (Open-Full-Jaw teeth_axes_*.json): cut across the tooth's long axis")
-                   ->check(CLI::ExistingFile);
+  auto* axis =
+      sub->add_option("--axis", a->axis,
+                      "slicing direction X,Y,Z (default 0,0,1); origin: the first surface's box centre")
+          ->delimiter(',')
+          ->expected(3);
+  auto* axes =
+      sub->add_option("--axes", a->axes_file,
+                      "teeth axes JSON (Open-Full-Jaw teeth_axes_*.json): cut across the tooth's long axis")
+          ->check(CLI::ExistingFile);
   auto* tooth_opt = sub->add_option("--tooth", a->tooth, "tooth id in --axes (e.g. 19)");
   axes->needs(tooth_opt);
   tooth_opt->needs(axes);
   axis->excludes(axes);
-  sub->add_option("--cej", a->cej, "height of the cemento-enamel junction: enamel contours below it become dentine (whole-tooth surfaces)");
-  sub->add_option("--min-area", a->min_area, "drop contours smaller than this (mm²)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub->add_option("--cej", a->cej,
+                  "height of the cemento-enamel junction: enamel contours below it become dentine "
+                  "(whole-tooth surfaces)");
+  sub->add_option("--min-area", a->min_area, "drop contours smaller than this (mm²)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   sub->add_option("-o,--output", a->output, "slice file to write (.json)")->required();
   sub->callback([a, &exit_code] {
     if (!a->materials.empty() && a->materials.size() != a->surfaces.size())
-      throw UsageError("from-stl: give one --material per surface (" + std::to_string(a->surfaces.size()) + " surfaces, " +
-                       std::to_string(a->materials.size()) + " materials)");
-    if (a->materials.empty() && a->surfaces.size() > 1) throw UsageError("from-stl: several surfaces need one --material each");
+      throw UsageError("from-stl: give one --material per surface (" + std::to_string(a->surfaces.size()) +
+                       " surfaces, " + std::to_string(a->materials.size()) + " materials)");
+    if (a->materials.empty() && a->surfaces.size() > 1)
+      throw UsageError("from-stl: several surfaces need one --material each");
     std::vector<tooth::Surface> surfaces;
     std::vector<tooth::Boundary> boundaries;
     for (std::size_t i = 0; i < a->surfaces.size(); ++i) {
       if (stderr_is_terminal()) std::cerr << "reading " << a->surfaces[i] << "...\n";
       surfaces.push_back(tooth::Surface::load(a->surfaces[i]));
-      boundaries.push_back(a->materials.empty() ? tooth::Boundary::enamel : *tooth::parse_boundary(a->materials[i]));
+      boundaries.push_back(a->materials.empty() ? tooth::Boundary::enamel
+                                                : *tooth::parse_boundary(a->materials[i]));
     }
     tooth::SliceFrame frame;
     if (!a->axes_file.empty()) {
       frame = tooth::frame_from_teeth_axes(a->axes_file, a->tooth);
     } else {
-      const std::array<double, 3> dir = a->axis.empty() ? std::array<double, 3>{0, 0, 1}
-                                                         : std::array<double, 3>{a->axis[0], a->axis[1], a->axis[2]};
+      const std::array<double, 3> dir = a->axis.empty()
+                                            ? std::array<double, 3>{0, 0, 1}
+                                            : std::array<double, 3>{a->axis[0], a->axis[1], a->axis[2]};
       try {
         frame = tooth::frame_from_axis(dir, surfaces.front().centre());
       } catch (const std::invalid_argument& e) {
@@ -156,18 +182,25 @@ void add_from_stl(CLI::App& cmd, int& exit_code) {
 
 void add_points(CLI::App& cmd, int& exit_code) {
   auto a = std::make_shared<PointsArgs>();
-  auto* sub = cmd.add_subcommand("points", "Fit closed B-splines to the contours, resample them, write a labelled .xyz cloud");
+  auto* sub = cmd.add_subcommand(
+      "points", "Fit closed B-splines to the contours, resample them, write a labelled .xyz cloud");
   sub->add_option("slices", a->input, "slice file (.json)")->required()->check(CLI::ExistingFile);
   sub->add_option("--point-spacing", a->point_spacing, "arc length between resampled points (mm)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  sub->add_option("--knot-spacing", a->knot_spacing, "arc length between B-spline knots (mm); smaller follows corners closer")
+  sub->add_option("--knot-spacing", a->knot_spacing,
+                  "arc length between B-spline knots (mm); smaller follows corners closer")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  sub->add_option("--min-points", a->min_points, "at least this many points per contour")->check(CLI::Range(3, 1000000))->capture_default_str();
+  sub->add_option("--min-points", a->min_points, "at least this many points per contour")
+      ->check(CLI::Range(3, 1000000))
+      ->capture_default_str();
   sub->add_flag("--raw", a->raw, "keep the digitised contour vertices (no B-spline)");
-  sub->add_flag("--world", a->world, "write the surfaces' own coordinates instead of the slice frame (x, y in-plane, z height)");
-  sub->add_option("-o,--output", a->output, "labelled point file to write (.xyz: x y z slice boundary contour)")->required();
+  sub->add_flag("--world", a->world,
+                "write the surfaces' own coordinates instead of the slice frame (x, y in-plane, z height)");
+  sub->add_option("-o,--output", a->output,
+                  "labelled point file to write (.xyz: x y z slice boundary contour)")
+      ->required();
   sub->callback([a, &exit_code] {
     const auto set = tooth::read_slices(a->input);
     tooth::PointCloudOptions o;
@@ -179,24 +212,26 @@ void add_points(CLI::App& cmd, int& exit_code) {
     const auto cloud = tooth::contours_to_points(set, o);
     tooth::write_labelled_xyz(a->output, cloud, a->input);
     const auto n = cloud.counts();
-    std::cout << "wrote " << a->output << ": " << cloud.points.size() << " points (enamel " << n[1] << ", dentine " << n[2]
-              << ", pulp " << n[3] << ") from " << set.slices.size() << " slices, " << set.contour_count() << " contours\n";
+    std::cout << "wrote " << a->output << ": " << cloud.points.size() << " points (enamel " << n[1]
+              << ", dentine " << n[2] << ", pulp " << n[3] << ") from " << set.slices.size() << " slices, "
+              << set.contour_count() << " contours\n";
     if (!a->raw)
-      std::cout << "B-spline fit: max deviation " << std::setprecision(3) << cloud.max_deviation << " mm (slice "
-                << cloud.worst_slice << ", contour " << cloud.worst_contour << "), max area change "
-                << 100.0 * cloud.max_area_change << " %\n";
+      std::cout << "B-spline fit: max deviation " << std::setprecision(3) << cloud.max_deviation
+                << " mm (slice " << cloud.worst_slice << ", contour " << cloud.worst_contour
+                << "), max area change " << 100.0 * cloud.max_area_change << " %\n";
     exit_code = 0;
   });
 }
 
 void add_check(CLI::App& cmd, int& exit_code) {
   auto input = std::make_shared<std::string>();
-  auto* sub = cmd.add_subcommand("check", "Validate a slice file (closed, simple, nested contours; increasing heights)");
+  auto* sub = cmd.add_subcommand(
+      "check", "Validate a slice file (closed, simple, nested contours; increasing heights)");
   sub->add_option("slices", *input, "slice file (.json)")->required();
   sub->callback([input, &exit_code] {
     const auto set = tooth::read_slices(*input);
-    std::cout << *input << ": valid, " << set.slices.size() << " slices, " << set.contour_count() << " contours, "
-              << set.point_count() << " contour points\n";
+    std::cout << *input << ": valid, " << set.slices.size() << " slices, " << set.contour_count()
+              << " contours, " << set.point_count() << " contour points\n";
     exit_code = 0;
   });
 }
@@ -204,7 +239,8 @@ void add_check(CLI::App& cmd, int& exit_code) {
 }  // namespace
 
 void add_slices_command(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand("slices", "Slice contours of a tooth: the phantom, real surfaces, labelled point clouds");
+  auto* cmd = app.add_subcommand(
+      "slices", "Slice contours of a tooth: the phantom, real surfaces, labelled point clouds");
   cmd->require_subcommand(1);
   add_phantom(*cmd, exit_code);
   add_from_stl(*cmd, exit_code);

@@ -9,10 +9,20 @@ const std::vector<std::string>& backend_names() {
   return names;
 }
 const std::vector<std::string>& strategy_names() {
-  static const std::vector<std::string> names{"none", "symbolic"};
+  static const std::vector<std::string> names{"none", "symbolic", "reject", "perturb", "steiner"};
   return names;
 }
 bool is_exact_backend(const std::string& backend) { return backend != "floating"; }
+
+void validate(const triangulation::StrategyOptions& o) {
+  if (o.retries < 0 || o.retries > 50)
+    throw std::invalid_argument("--retries " + std::to_string(o.retries) + ": expected 0..50");
+  if (!(o.perturbation > 0 && o.perturbation < 1))
+    throw std::invalid_argument("--perturbation " + std::to_string(o.perturbation) + ": expected a size in (0, 1)");
+  if (!(o.steiner_offset > 0 && o.steiner_offset < 1))
+    throw std::invalid_argument("--steiner-offset " + std::to_string(o.steiner_offset) +
+                                ": expected a size in (0, 1)");
+}
 
 triangulation::DelaunayResult triangulate(const triangulation::PointSet& points,
                                           const triangulation::DelaunayOptions& options) {

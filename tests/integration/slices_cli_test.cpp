@@ -1,5 +1,6 @@
 // `molar slices` end to end: runs the real executable (MOLAR_BINARY) and checks exit codes (0 ok,
 // 2 bad input or usage), messages and the files written.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -8,8 +9,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "molar/tooth/points.hpp"
 #include "molar/tooth/slices.hpp"
@@ -36,7 +35,8 @@ class SlicesCli : public ::testing::Test {
 
   CliRun run(const std::string& args) const {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + MOLAR_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+    const std::string cmd =
+        std::string("'") + MOLAR_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
   }
@@ -106,11 +106,14 @@ TEST_F(SlicesCli, BadSliceFilesExitTwoNamingSliceAndContour) {
     std::string body;
     const char* needle;
   } cases[] = {
-      {"open", R"({"height": 0, "contours": [{"boundary": "enamel", "points": [[0,0],[4,0],[4,4]]}]})", "contour 0 (enamel): not closed"},
-      {"bowtie", R"({"height": 0, "contours": [{"boundary": "pulp", "points": [[0,0],[1,1],[1,0],[0,1],[0,0]]}]})",
+      {"open", R"({"height": 0, "contours": [{"boundary": "enamel", "points": [[0,0],[4,0],[4,4]]}]})",
+       "contour 0 (enamel): not closed"},
+      {"bowtie",
+       R"({"height": 0, "contours": [{"boundary": "pulp", "points": [[0,0],[1,1],[1,0],[0,1],[0,0]]}]})",
        "contour 0 (pulp): self-intersecting"},
-      {"outside", R"({"height": 0, "contours": [{"boundary": "dentine", "points": )" + square +
-                      R"(}, {"boundary": "pulp", "points": [[5,5],[6,5],[6,6],[5,5]]}]})",
+      {"outside",
+       R"({"height": 0, "contours": [{"boundary": "dentine", "points": )" + square +
+           R"(}, {"boundary": "pulp", "points": [[5,5],[6,5],[6,6],[5,5]]}]})",
        "contour 1 (pulp): pulp contour lies outside the dentine"},
       {"order", R"({"height": 1, "contours": []}, {"height": 0.5, "contours": []})", "slice 1 (height 0.5)"},
   };
@@ -139,7 +142,8 @@ TEST_F(SlicesCli, OpenSurfaceExitsTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(path("out.json")));
   // A closed tetrahedron slices into triangles.
   write("tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
-  const CliRun ok = run("slices from-stl " + path("tet.off") + " --spacing 0.25 --min-area 0 -o " + path("tet.json"));
+  const CliRun ok =
+      run("slices from-stl " + path("tet.off") + " --spacing 0.25 --min-area 0 -o " + path("tet.json"));
   ASSERT_EQ(ok.code, 0) << ok.err;
   const SliceSet set = read_slices(path("tet.json"));
   EXPECT_EQ(set.slices.size(), 4u);
@@ -153,10 +157,15 @@ TEST_F(SlicesCli, UsageErrorsExitTwo) {
   write("tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
   EXPECT_EQ(run("slices phantom").code, 2) << "-o is required";
   EXPECT_EQ(run("slices phantom --spacing -1 -o " + path("x.json")).code, 2);
-  EXPECT_EQ(run("slices from-stl " + path("tet.off") + " --material enamel --material pulp -o " + path("x.json")).code, 2);
+  EXPECT_EQ(
+      run("slices from-stl " + path("tet.off") + " --material enamel --material pulp -o " + path("x.json"))
+          .code,
+      2);
   EXPECT_EQ(run("slices from-stl " + path("tet.off") + " --material bone -o " + path("x.json")).code, 2);
   EXPECT_EQ(run("slices from-stl " + path("tet.off") + " --axis 0,0,0 -o " + path("x.json")).code, 2);
-  EXPECT_EQ(run("slices from-stl " + path("tet.off") + " --axes " + path("tet.off") + " -o " + path("x.json")).code, 2)
+  EXPECT_EQ(
+      run("slices from-stl " + path("tet.off") + " --axes " + path("tet.off") + " -o " + path("x.json")).code,
+      2)
       << "--axes needs --tooth";
   EXPECT_EQ(run("slices from-stl " + path("missing.stl") + " -o " + path("x.json")).code, 2);
   EXPECT_FALSE(fs::exists(path("x.json")));
@@ -167,7 +176,8 @@ TEST_F(SlicesCli, Tooth19SlicesAtOneAndHalfMillimetre) {
   for (const char* spacing : {"1.0", "0.5"}) {
     const std::string out = path(std::string("t19_") + spacing + ".json");
     const CliRun r = run("slices from-stl " + (shared / "tooth_19.stl").string() + " --axes " +
-                      (shared / "teeth_axes_mandible.json").string() + " --tooth 19 --spacing " + spacing + " -o " + out);
+                         (shared / "teeth_axes_mandible.json").string() + " --tooth 19 --spacing " + spacing +
+                         " -o " + out);
     ASSERT_EQ(r.code, 0) << r.err;
     const SliceSet set = read_slices(out);  // validates closure, simplicity, nesting
     EXPECT_GE(set.slices.size(), std::string(spacing) == "1.0" ? 18u : 37u);

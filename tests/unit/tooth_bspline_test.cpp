@@ -1,9 +1,9 @@
 // Closed B-spline fitting and arc-length resampling (tooth/bspline.hpp, tooth/points.hpp).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "molar/tooth/bspline.hpp"
 #include "molar/tooth/phantom.hpp"
@@ -95,7 +95,8 @@ TEST(ToothBSpline, PhantomCloudHasAFewThousandPointsAndKeepsAreas) {
   SliceSet again = set;
   for (auto& s : again.slices)
     for (auto& c : s.contours) c.points.clear();
-  for (const auto& p : cloud.points) again.slices[p.slice].contours[p.contour].points.push_back({p.xyz[0], p.xyz[1]});
+  for (const auto& p : cloud.points)
+    again.slices[p.slice].contours[p.contour].points.push_back({p.xyz[0], p.xyz[1]});
   EXPECT_NO_THROW(validate_slices(again, "resampled phantom"));
   // Raw keeps the digitised vertices.
   PointCloudOptions raw;

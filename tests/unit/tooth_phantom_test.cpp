@@ -1,11 +1,11 @@
 // The lower first molar phantom against the literature targets of issue 6 (tooth/README.md):
 // measured from the implicit fields and from traced cuts, never from the parameter values.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 #include "molar/tooth/phantom.hpp"
 
@@ -62,8 +62,10 @@ TEST(ToothPhantom, TwoRootsAboutThirteenMillimetres) {
   double mesial_apex = 0, distal_apex = 0;
   for (double z = -8.0; z > -16.0; z -= 0.05)
     for (const auto& loop : cut(Boundary::dentine, z)) {
-      if (loop[0][0] > 0) mesial_apex = std::min(mesial_apex, z);
-      else distal_apex = std::min(distal_apex, z);
+      if (loop[0][0] > 0)
+        mesial_apex = std::min(mesial_apex, z);
+      else
+        distal_apex = std::min(distal_apex, z);
     }
   EXPECT_NEAR(-mesial_apex, 13.0, 0.5);
   EXPECT_NEAR(-distal_apex, 13.0, 0.6);
@@ -130,13 +132,15 @@ TEST(ToothPhantom, DefaultCutsArePaperLike) {
 }
 
 TEST(ToothPhantom, TraceOfACircleIsACircle) {
-  const auto loops = trace_zero_set([](double x, double y) { return std::hypot(x - 0.3, y + 0.2) - 2.0; }, -3, -3, 3, 3);
+  const auto loops =
+      trace_zero_set([](double x, double y) { return std::hypot(x - 0.3, y + 0.2) - 2.0; }, -3, -3, 3, 3);
   ASSERT_EQ(loops.size(), 1u);
   for (const auto& p : loops[0]) EXPECT_NEAR(std::hypot(p[0] - 0.3, p[1] + 0.2), 2.0, 1e-3);
   EXPECT_GT(signed_area(loops[0]), 0.0) << "outer loops counter-clockwise";
   EXPECT_NEAR(signed_area(loops[0]), std::acos(-1.0) * 4.0, 0.01);
   // An annulus: an outer loop counter-clockwise and a hole clockwise.
-  const auto ring = trace_zero_set([](double x, double y) { return std::abs(std::hypot(x, y) - 2.0) - 0.5; }, -3, -3, 3, 3);
+  const auto ring =
+      trace_zero_set([](double x, double y) { return std::abs(std::hypot(x, y) - 2.0) - 0.5; }, -3, -3, 3, 3);
   ASSERT_EQ(ring.size(), 2u);
   EXPECT_LT(signed_area(ring[0]) * signed_area(ring[1]), 0.0);
 }

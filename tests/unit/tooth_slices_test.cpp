@@ -1,10 +1,10 @@
 // The slice file format (tooth/slices.hpp): round trip, and every validation rule triggered by an
 // input that breaks it, with the error naming the slice and the contour.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <functional>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "molar/tooth/slices.hpp"
 #include "molar/triangulation/io.hpp"
@@ -41,13 +41,15 @@ void expect_error(const std::string& text, const std::vector<std::string>& needl
   } catch (const triangulation::InputError& e) {
     const std::string what = e.what();
     EXPECT_EQ(what.rfind("test.json:", 0), 0u) << what;
-    for (const auto& n : needles) EXPECT_NE(what.find(n), std::string::npos) << "\"" << n << "\" not in: " << what;
+    for (const auto& n : needles)
+      EXPECT_NE(what.find(n), std::string::npos) << "\"" << n << "\" not in: " << what;
   }
 }
 
 std::string with_contour(const std::string& boundary, const std::string& points, double height = 0.0) {
-  return R"({"format": "molar-slices", "version": 1, "units": "mm", "slices": [{"height": )" + std::to_string(height) +
-         R"(, "contours": [{"boundary": ")" + boundary + R"(", "points": )" + points + "}]}]}";
+  return R"({"format": "molar-slices", "version": 1, "units": "mm", "slices": [{"height": )" +
+         std::to_string(height) + R"(, "contours": [{"boundary": ")" + boundary + R"(", "points": )" +
+         points + "}]}]}";
 }
 
 TEST(ToothSlices, RoundTripIsExact) {
@@ -77,12 +79,14 @@ TEST(ToothSlices, ClosedSquareIsAccepted) {
 }
 
 TEST(ToothSlices, OpenContourIsRejected) {
-  expect_error(with_contour("enamel", "[[0,0],[1,0],[1,1],[0,1]]"), {"slice 0", "contour 0 (enamel)", "not closed"});
+  expect_error(with_contour("enamel", "[[0,0],[1,0],[1,1],[0,1]]"),
+               {"slice 0", "contour 0 (enamel)", "not closed"});
 }
 
 TEST(ToothSlices, SelfIntersectingContourIsRejected) {
   // A bow tie.
-  expect_error(with_contour("dentine", "[[0,0],[1,1],[1,0],[0,1],[0,0]]"), {"slice 0", "contour 0 (dentine)", "self-intersecting"});
+  expect_error(with_contour("dentine", "[[0,0],[1,1],[1,0],[0,1],[0,0]]"),
+               {"slice 0", "contour 0 (dentine)", "self-intersecting"});
 }
 
 TEST(ToothSlices, DegenerateContoursAreRejected) {
@@ -109,7 +113,8 @@ TEST(ToothSlices, HeightsMustStrictlyIncrease) {
 TEST(ToothSlices, CrossingContoursAreRejected) {
   SliceSet set = good_set();
   set.slices[0].contours[3].points = square(3.9, 0, 0.5);  // pulp crossing the dentine
-  expect_error(slices_to_json(set), {"slice 0", "contour 3 (pulp)", "crosses or touches contour 1 (dentine)"});
+  expect_error(slices_to_json(set),
+               {"slice 0", "contour 3 (pulp)", "crosses or touches contour 1 (dentine)"});
   set = good_set();
   set.slices[0].contours[3].points = square(-0.5, 0, 0.5);  // two pulp contours overlapping
   expect_error(slices_to_json(set), {"slice 0", "contour 3 (pulp)", "crosses or touches contour 2 (pulp)"});
@@ -123,7 +128,8 @@ TEST(ToothSlices, NestingFollowsTheMaterials) {
   set.slices[0].contours[1].points = square(0, 0, 6);  // dentine around the enamel
   expect_error(slices_to_json(set), {"slice 0", "contour", "outside the enamel"});
   set = good_set();
-  set.slices[1].contours.push_back({Boundary::dentine, square(0, 0, 0.5)});  // dentine inside the enamel's hole
+  set.slices[1].contours.push_back(
+      {Boundary::dentine, square(0, 0, 0.5)});  // dentine inside the enamel's hole
   expect_error(slices_to_json(set), {"slice 1", "contour 2 (dentine)", "outside the enamel"});
   // Pulp without dentine but inside enamel is consistent ("where both exist").
   set = good_set();
@@ -133,7 +139,9 @@ TEST(ToothSlices, NestingFollowsTheMaterials) {
 
 TEST(ToothSlices, MalformedFilesNameTheLine) {
   try {
-    parse_slices("{\n  \"format\": \"molar-slices\",\n  \"version\": 1,\n  \"slices\": [\n    {\"height\": 1,,}\n", "bad.json");
+    parse_slices(
+        "{\n  \"format\": \"molar-slices\",\n  \"version\": 1,\n  \"slices\": [\n    {\"height\": 1,,}\n",
+        "bad.json");
     ADD_FAILURE();
   } catch (const triangulation::InputError& e) {
     EXPECT_EQ(e.line(), 5u) << e.what();
@@ -142,13 +150,16 @@ TEST(ToothSlices, MalformedFilesNameTheLine) {
   expect_error(R"({"format": "molar-slices", "version": 2, "slices": []})", {"unsupported version 2"});
   expect_error(R"({"format": "molar-slices", "version": 1, "slices": []})", {"no slices"});
   expect_error(R"({"format": "molar-slices", "version": 1, "units": "inch", "slices": []})", {"units"});
-  expect_error(with_contour("cementum", "[[0,0],[1,0],[1,1],[0,0]]"), {"slice 0", "contour 0", "unknown boundary"});
-  expect_error(R"({"format": "molar-slices", "version": 1, "frame": {"origin": [0,0,0], "u": [1,0,0], "v": [0,0,1], "axis": [0,1,0]}, "slices": []})",
-               {"right-handed"});
+  expect_error(with_contour("cementum", "[[0,0],[1,0],[1,1],[0,0]]"),
+               {"slice 0", "contour 0", "unknown boundary"});
+  expect_error(
+      R"({"format": "molar-slices", "version": 1, "frame": {"origin": [0,0,0], "u": [1,0,0], "v": [0,0,1], "axis": [0,1,0]}, "slices": []})",
+      {"right-handed"});
 }
 
 TEST(ToothSlices, ReadsAndWritesFiles) {
-  const auto file = std::filesystem::temp_directory_path() / ("molar_tooth_slices_" + std::to_string(::getpid()) + ".json");
+  const auto file =
+      std::filesystem::temp_directory_path() / ("molar_tooth_slices_" + std::to_string(::getpid()) + ".json");
   write_slices(file, good_set());
   const SliceSet back = read_slices(file);
   EXPECT_EQ(back.contour_count(), good_set().contour_count());

@@ -1,16 +1,16 @@
 // Slicing closed triangle surfaces (tooth/surface_slicer.hpp): analytic surfaces against their exact
 // cross-sections, every reader, and the rejection of open and non-manifold surfaces.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <numbers>
 #include <string>
-#include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include "molar/tooth/surface_slicer.hpp"
 #include "molar/triangulation/io.hpp"
@@ -77,7 +77,8 @@ void write_off(const fs::path& f, const Points& p, const Triangles& t) {
 void write_ply(const fs::path& f, const Points& p, const Triangles& t) {
   std::ofstream os(f);
   os.precision(17);
-  os << "ply\nformat ascii 1.0\nelement vertex " << p.size() << "\nproperty double x\nproperty double y\nproperty double z\n"
+  os << "ply\nformat ascii 1.0\nelement vertex " << p.size()
+     << "\nproperty double x\nproperty double y\nproperty double z\n"
      << "element face " << t.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
   for (const auto& v : p) os << v[0] << ' ' << v[1] << ' ' << v[2] << '\n';
   for (const auto& tr : t) os << "3 " << tr[0] << ' ' << tr[1] << ' ' << tr[2] << '\n';
@@ -105,7 +106,9 @@ void write_stl_binary(const fs::path& f, const Points& p, const Triangles& t) {
   for (const auto& tr : t) {
     float buf[12] = {};
     for (int k = 0; k < 3; ++k)
-      for (int c = 0; c < 3; ++c) buf[3 + 3 * k + c] = static_cast<float>(p[tr[static_cast<std::size_t>(k)]][static_cast<std::size_t>(c)]);
+      for (int c = 0; c < 3; ++c)
+        buf[3 + 3 * k + c] =
+            static_cast<float>(p[tr[static_cast<std::size_t>(k)]][static_cast<std::size_t>(c)]);
     os.write(reinterpret_cast<const char*>(buf), sizeof buf);
     const std::uint16_t attr = 0;
     os.write(reinterpret_cast<const char*>(&attr), 2);
@@ -237,7 +240,8 @@ TEST(ToothSurfaceSlicer, NonManifoldSurfacesAreErrors) {
   expect_input_error([&] { Surface::from_triangles(fin, fin_t, "fin"); }, "non-manifold");
   // Two closed tetrahedra sharing one vertex (a pinched vertex).
   const Points two{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
-  const Triangles two_t{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {0, 4, 5}, {0, 6, 4}, {0, 5, 6}, {4, 6, 5}};
+  const Triangles two_t{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3},
+                        {0, 4, 5}, {0, 6, 4}, {0, 5, 6}, {4, 6, 5}};
   expect_input_error([&] { Surface::from_triangles(two, two_t, "pinched"); }, "non-manifold");
 }
 
@@ -251,7 +255,10 @@ TEST(ToothSurfaceSlicer, UnreadableFilesAreErrors) {
   fs::remove(f);
   expect_input_error([&] { Surface::load(temp_path("missing.off")); }, "cannot open");
   const fs::path g = temp_path("mesh.obj");
-  { std::ofstream os(g); os << "v 0 0 0\n"; }
+  {
+    std::ofstream os(g);
+    os << "v 0 0 0\n";
+  }
   expect_input_error([&] { Surface::load(g); }, "unknown surface format");
   fs::remove(g);
 }

@@ -1,8 +1,8 @@
 // The real lower first molar (Open-Full-Jaw patient 26, tooth 19; ../shared/data/open-full-jaw,
 // see PROVENANCE.md there) cut across its long axis at 1 mm and 0.5 mm. Skipped when absent.
-#include <filesystem>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "molar/tooth/points.hpp"
 #include "molar/tooth/surface_slicer.hpp"
@@ -42,7 +42,9 @@ void expect_clean_cuts(const SliceSet& set, double spacing, double length) {
   EXPECT_GE(set.slices.size(), static_cast<std::size_t>(length / spacing) - 1);
   for (std::size_t s = 0; s < set.slices.size(); ++s) {
     EXPECT_FALSE(set.slices[s].contours.empty()) << "slice " << s;
-    if (s > 0) EXPECT_NEAR(set.slices[s].height - set.slices[s - 1].height, spacing, 1e-9);
+    if (s > 0) {
+      EXPECT_NEAR(set.slices[s].height - set.slices[s - 1].height, spacing, 1e-9);
+    }
   }
   // Round trip through the file format re-validates everything.
   EXPECT_NO_THROW(parse_slices(slices_to_json(set), "tooth_19 slices"));
@@ -73,7 +75,8 @@ TEST_F(Tooth19, CejRetagsTheRootAsDentine) {
   o.cej = -1.0;
   const SliceSet set = slice_surfaces(surfaces(), {Boundary::enamel}, frame(), o);
   for (const auto& s : set.slices)
-    for (const auto& c : s.contours) EXPECT_EQ(c.boundary, s.height < -1.0 ? Boundary::dentine : Boundary::enamel);
+    for (const auto& c : s.contours)
+      EXPECT_EQ(c.boundary, s.height < -1.0 ? Boundary::dentine : Boundary::enamel);
 }
 
 TEST_F(Tooth19, BSplineCloudKeepsAreas) {

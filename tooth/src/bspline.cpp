@@ -1,12 +1,11 @@
 // Closed cubic B-spline fitting and arc-length resampling (bspline.hpp).
 #include "molar/tooth/bspline.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <Eigen/Dense>
 
 namespace molar::tooth {
 
@@ -19,7 +18,8 @@ constexpr int degree = 3;
 /// make it periodic with C² continuity at u = 0 (The NURBS Book §12.3).
 ClosedBSpline::Spline::KnotVectorType periodic_knots(std::size_t m) {
   ClosedBSpline::Spline::KnotVectorType knots(static_cast<Eigen::Index>(m + 2 * degree + 1));
-  for (Eigen::Index k = 0; k < knots.size(); ++k) knots(k) = static_cast<double>(k - degree) / static_cast<double>(m);
+  for (Eigen::Index k = 0; k < knots.size(); ++k)
+    knots(k) = static_cast<double>(k - degree) / static_cast<double>(m);
   return knots;
 }
 
@@ -127,8 +127,9 @@ void measure_deviation(BSplineFit& fit, const std::vector<Point2>& polygon) {
     const auto centre = static_cast<std::ptrdiff_t>(std::lround(fit.params[i] * static_cast<double>(nd)));
     double best = std::numeric_limits<double>::infinity();
     for (std::ptrdiff_t k = centre - window; k <= centre + window; ++k) {
-      const auto a = static_cast<std::size_t>(((k % static_cast<std::ptrdiff_t>(nd)) + static_cast<std::ptrdiff_t>(nd)) %
-                                              static_cast<std::ptrdiff_t>(nd));
+      const auto a =
+          static_cast<std::size_t>(((k % static_cast<std::ptrdiff_t>(nd)) + static_cast<std::ptrdiff_t>(nd)) %
+                                   static_cast<std::ptrdiff_t>(nd));
       best = std::min(best, point_segment_distance(polygon[i], dense[a], dense[(a + 1) % nd]));
     }
     max_d = std::max(max_d, best);

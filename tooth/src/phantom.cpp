@@ -24,7 +24,8 @@ double ellipse_field(double dx, double dy, double rx, double ry) {
 /// −cd ≤ x ≤ cm, |y| ≤ w (w ≤ 0: no band). With w equal to the ellipses' ry it is a rounded
 /// rectangle, the shape of a molar crown seen occlusally; with w shrinking it pinches into two
 /// roots at the furcation.
-double outline(double x, double y, double cm, double rxm, double rym, double cd, double rxd, double ryd, double w) {
+double outline(double x, double y, double cm, double rxm, double rym, double cd, double rxd, double ryd,
+               double w) {
   double f = std::min(ellipse_field(x - cm, y, rxm, rym), ellipse_field(x + cd, y, rxd, ryd));
   if (w > 0.0) f = std::min(f, std::max({x - cm, -cd - x, std::abs(y) - w}));
   return f;
@@ -65,7 +66,8 @@ double MolarPhantom::dentine_top(double x, double y) const {
   // dentine's top stays under the occlusal surface everywhere.
   double h = p_.fossa_height - p_.enamel_fossa + p_.fossa_curvature * (x * x + y * y);
   for (const Cusp& c : p_.cusps)
-    h = std::max(h, c.tip - p_.enamel_cusp - p_.cusp_curvature * ((x - c.x) * (x - c.x) + (y - c.y) * (y - c.y)));
+    h = std::max(
+        h, c.tip - p_.enamel_cusp - p_.cusp_curvature * ((x - c.x) * (x - c.x) + (y - c.y) * (y - c.y)));
   return h;
 }
 
@@ -81,7 +83,8 @@ std::array<double, 2> crown_half_widths(const PhantomParameters& p, double z) {
     const double q = (z - zc) / (p.crown_height - zc);
     return max - (max - occlusal) * q * q;
   };
-  return {0.5 * profile(p.cervix_md, p.crown_md, p.occlusal_md), 0.5 * profile(p.cervix_bl, p.crown_bl, p.occlusal_bl)};
+  return {0.5 * profile(p.cervix_md, p.crown_md, p.occlusal_md),
+          0.5 * profile(p.cervix_bl, p.crown_bl, p.occlusal_bl)};
 }
 
 }  // namespace
@@ -107,23 +110,27 @@ double MolarPhantom::dentine(double x, double y, double z) const {
   const double rx0 = 0.5 * p_.cervix_md - c, ry0 = 0.5 * p_.cervix_bl;
   const double cm = c + p_.root_splay * sm, cd = c + p_.root_splay * sd;
   const double w = -z < p_.root_trunk ? ry0 * std::sqrt(1.0 + z / p_.root_trunk) : 0.0;
-  return outline(x, y, cm, rx0 * root_scale(sm, p_.root_taper_md), ry0 * root_scale(sm, p_.mesial_taper_bl), cd,
-                 rx0 * root_scale(sd, p_.root_taper_md), ry0 * root_scale(sd, p_.distal_taper_bl), w);
+  return outline(x, y, cm, rx0 * root_scale(sm, p_.root_taper_md), ry0 * root_scale(sm, p_.mesial_taper_bl),
+                 cd, rx0 * root_scale(sd, p_.root_taper_md), ry0 * root_scale(sd, p_.distal_taper_bl), w);
 }
 
 double MolarPhantom::pulp(double x, double y, double z) const {
   // Chamber: a superellipsoid (exponent 2.5 across, 4 along z: flat-ish roof and floor, but no
   // planar face a cut could coincide with).
   const double ax = 0.5 * p_.chamber_md, ay = 0.5 * p_.chamber_bl;
-  const double zc = 0.5 * (p_.chamber_roof + p_.chamber_floor), hz = 0.5 * (p_.chamber_roof - p_.chamber_floor);
-  const double s = std::pow(std::abs(x) / ax, 2.5) + std::pow(std::abs(y) / ay, 2.5) + std::pow(std::abs(z - zc) / hz, 4.0);
+  const double zc = 0.5 * (p_.chamber_roof + p_.chamber_floor),
+               hz = 0.5 * (p_.chamber_roof - p_.chamber_floor);
+  const double s = std::pow(std::abs(x) / ax, 2.5) + std::pow(std::abs(y) / ay, 2.5) +
+                   std::pow(std::abs(z - zc) / hz, 4.0);
   double f = (std::pow(s, 1.0 / 2.5) - 1.0) * std::min({ax, ay, hz});
   // Horns: cones from the chamber's mid-height up to their tips, with rounded tips.
   for (const Cusp& h : p_.horns) {
     const double d = std::hypot(x - h.x, y - h.y);
     double g;
-    if (z >= h.tip) g = std::hypot(d, z - h.tip);
-    else g = std::max(d - p_.horn_radius * (h.tip - z) / (h.tip - zc), zc - z);
+    if (z >= h.tip)
+      g = std::hypot(d, z - h.tip);
+    else
+      g = std::max(d - p_.horn_radius * (h.tip - z) / (h.tip - zc), zc - z);
     f = std::min(f, g);
   }
   // Canals: tapered tubes that follow their root centre, starting inside the chamber.
@@ -159,24 +166,29 @@ double MolarPhantom::pulp(double x, double y, double z) const {
 
 double MolarPhantom::field(Boundary b, double x, double y, double z) const {
   switch (b) {
-    case Boundary::enamel: return enamel(x, y, z);
-    case Boundary::dentine: return dentine(x, y, z);
-    case Boundary::pulp: return pulp(x, y, z);
+    case Boundary::enamel:
+      return enamel(x, y, z);
+    case Boundary::dentine:
+      return dentine(x, y, z);
+    case Boundary::pulp:
+      return pulp(x, y, z);
   }
   return 1.0;
 }
 
 std::vector<double> phantom_heights(int count, double spacing, std::optional<double> start) {
   if (count < 1) throw std::invalid_argument("phantom_heights: at least one slice");
-  if (!(spacing > 0.0) || !std::isfinite(spacing)) throw std::invalid_argument("phantom_heights: spacing must be > 0");
+  if (!(spacing > 0.0) || !std::isfinite(spacing))
+    throw std::invalid_argument("phantom_heights: spacing must be > 0");
   const double z0 = start.value_or(-4.5);
   std::vector<double> h;
   for (int i = 0; i < count; ++i) h.push_back(z0 + spacing * i);
   return h;
 }
 
-std::vector<std::vector<Point2>> trace_zero_set(const std::function<double(double, double)>& field, double x0, double y0,
-                                                double x1, double y1, const TraceOptions& options) {
+std::vector<std::vector<Point2>> trace_zero_set(const std::function<double(double, double)>& field, double x0,
+                                                double y0, double x1, double y1,
+                                                const TraceOptions& options) {
   const double h = options.grid_step;
   if (!(h > 0.0)) throw std::invalid_argument("trace_zero_set: grid step must be > 0");
   const auto nx = static_cast<std::size_t>(std::ceil((x1 - x0) / h));
@@ -210,7 +222,8 @@ std::vector<std::vector<Point2>> trace_zero_set(const std::function<double(doubl
     for (std::size_t i = 0; i < nx; ++i) {
       // Corners counter-clockwise c0..c3 and edges e_k from c_k to c_{k+1}.
       const bool in[4] = {val(i, j) < 0, val(i + 1, j) < 0, val(i + 1, j + 1) < 0, val(i, j + 1) < 0};
-      const std::size_t edge[4] = {2 * (j * w + i), 2 * (j * w + i + 1) + 1, 2 * ((j + 1) * w + i), 2 * (j * w + i) + 1};
+      const std::size_t edge[4] = {2 * (j * w + i), 2 * (j * w + i + 1) + 1, 2 * ((j + 1) * w + i),
+                                   2 * (j * w + i) + 1};
       int crossings[4];
       int n = 0;
       for (int k = 0; k < 4; ++k)
@@ -240,18 +253,21 @@ std::vector<std::vector<Point2>> trace_zero_set(const std::function<double(doubl
     while (!used[cur]) {
       used[cur] = 1;
       const Point2 p = crossing(cur);
-      if (loop.empty() || std::hypot(p[0] - loop.back()[0], p[1] - loop.back()[1]) > 1e-7 * h) loop.push_back(p);
+      if (loop.empty() || std::hypot(p[0] - loop.back()[0], p[1] - loop.back()[1]) > 1e-7 * h)
+        loop.push_back(p);
       cur = next[cur];
       if (cur == none) throw std::logic_error("trace_zero_set: open loop");
     }
-    while (loop.size() > 1 && std::hypot(loop.front()[0] - loop.back()[0], loop.front()[1] - loop.back()[1]) <= 1e-7 * h)
+    while (loop.size() > 1 &&
+           std::hypot(loop.front()[0] - loop.back()[0], loop.front()[1] - loop.back()[1]) <= 1e-7 * h)
       loop.pop_back();
     if (loop.size() >= 3 && std::abs(signed_area(loop)) >= options.min_area) loops.push_back(std::move(loop));
   }
   return loops;
 }
 
-SliceSet phantom_slices(const MolarPhantom& phantom, const std::vector<double>& heights, const TraceOptions& options) {
+SliceSet phantom_slices(const MolarPhantom& phantom, const std::vector<double>& heights,
+                        const TraceOptions& options) {
   SliceSet set;
   set.source = "phantom";
   const auto& p = phantom.parameters();
@@ -264,7 +280,8 @@ SliceSet phantom_slices(const MolarPhantom& phantom, const std::vector<double>& 
       // their digitisation error (an inscribed polygon's area loss) well under 1 %.
       TraceOptions o = options;
       if (b == Boundary::pulp) o.grid_step = 0.4 * options.grid_step;
-      auto loops = trace_zero_set([&](double x, double y) { return phantom.field(b, x, y, z); }, -half, -half, half, half, o);
+      auto loops = trace_zero_set([&](double x, double y) { return phantom.field(b, x, y, z); }, -half, -half,
+                                  half, half, o);
       for (auto& loop : loops) slice.contours.push_back({b, std::move(loop)});
     }
     set.slices.push_back(std::move(slice));

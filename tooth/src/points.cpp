@@ -41,29 +41,34 @@ PointCloud contours_to_points(const SliceSet& set, const PointCloudOptions& opti
           cloud.worst_contour = c;
         }
         const double length = fit.curve.length();
-        const double spacing = std::min(options.point_spacing, length / static_cast<double>(std::max<std::size_t>(options.min_points, 3)));
+        const double spacing =
+            std::min(options.point_spacing,
+                     length / static_cast<double>(std::max<std::size_t>(options.min_points, 3)));
         pts = resample_by_arc_length(fit.curve, spacing);
         const double a0 = std::abs(signed_area(contour.points));
-        cloud.max_area_change = std::max(cloud.max_area_change, std::abs(std::abs(signed_area(pts)) - a0) / a0);
+        cloud.max_area_change =
+            std::max(cloud.max_area_change, std::abs(std::abs(signed_area(pts)) - a0) / a0);
       }
       for (const auto& p : pts) {
-        const std::array<double, 3> xyz =
-            options.world ? set.frame.to_world(p[0], p[1], slice.height) : std::array<double, 3>{p[0], p[1], slice.height};
-        cloud.points.push_back({xyz, static_cast<std::uint32_t>(s), contour.boundary, static_cast<std::uint32_t>(c)});
+        const std::array<double, 3> xyz = options.world ? set.frame.to_world(p[0], p[1], slice.height)
+                                                        : std::array<double, 3>{p[0], p[1], slice.height};
+        cloud.points.push_back(
+            {xyz, static_cast<std::uint32_t>(s), contour.boundary, static_cast<std::uint32_t>(c)});
       }
     }
   }
   return cloud;
 }
 
-void write_labelled_xyz(const std::filesystem::path& file, const PointCloud& cloud, const std::string& source) {
+void write_labelled_xyz(const std::filesystem::path& file, const PointCloud& cloud,
+                        const std::string& source) {
   triangulation::write_atomically(file, [&](std::ostream& os) {
     os << "# molar labelled points, version 1" << (source.empty() ? "" : ", from " + source) << "\n";
     os << "# columns: x y z slice boundary contour (boundary 1 = enamel, 2 = dentine, 3 = pulp)\n";
     os << std::setprecision(17);
     for (const auto& p : cloud.points)
-      os << p.xyz[0] << ' ' << p.xyz[1] << ' ' << p.xyz[2] << ' ' << p.slice << ' ' << static_cast<int>(p.boundary) << ' '
-         << p.contour << '\n';
+      os << p.xyz[0] << ' ' << p.xyz[1] << ' ' << p.xyz[2] << ' ' << p.slice << ' '
+         << static_cast<int>(p.boundary) << ' ' << p.contour << '\n';
   });
 }
 
@@ -85,7 +90,8 @@ PointCloud read_labelled_xyz(const std::filesystem::path& file) {
     if (!std::isfinite(p.xyz[0]) || !std::isfinite(p.xyz[1]) || !std::isfinite(p.xyz[2]))
       throw triangulation::InputError(file.string(), number, "non-finite coordinate");
     if (boundary < 1 || boundary > 3)
-      throw triangulation::InputError(file.string(), number, "boundary must be 1 (enamel), 2 (dentine) or 3 (pulp)");
+      throw triangulation::InputError(file.string(), number,
+                                      "boundary must be 1 (enamel), 2 (dentine) or 3 (pulp)");
     p.boundary = static_cast<Boundary>(boundary);
     cloud.points.push_back(p);
   }

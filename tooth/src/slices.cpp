@@ -1,17 +1,17 @@
 // The slice file: JSON reading, writing and validation (slices.hpp, tooth/README.md).
 #include "molar/tooth/slices.hpp"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2_algorithms.h>
+#include <CGAL/intersections.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <limits>
-#include <sstream>
-
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_2_algorithms.h>
-#include <CGAL/intersections.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "molar/triangulation/io.hpp"
 
@@ -22,8 +22,8 @@ namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using CgalPoint = Kernel::Point_2;
 using CgalSegment = Kernel::Segment_2;
-using triangulation::InputError;
 using nlohmann::json;
+using triangulation::InputError;
 
 constexpr int format_version = 1;
 
@@ -73,12 +73,14 @@ bool boundaries_meet(const std::vector<CgalPoint>& a, const std::vector<CgalPoin
   for (std::size_t j = 0; j < nb; ++j) {
     const auto& q0 = b[j];
     const auto& q1 = b[(j + 1) % nb];
-    bb[j] = {std::min(q0.x(), q1.x()), std::min(q0.y(), q1.y()), std::max(q0.x(), q1.x()), std::max(q0.y(), q1.y())};
+    bb[j] = {std::min(q0.x(), q1.x()), std::min(q0.y(), q1.y()), std::max(q0.x(), q1.x()),
+             std::max(q0.y(), q1.y())};
   }
   for (std::size_t i = 0; i < na; ++i) {
     const auto& p0 = a[i];
     const auto& p1 = a[(i + 1) % na];
-    const Box ba{std::min(p0.x(), p1.x()), std::min(p0.y(), p1.y()), std::max(p0.x(), p1.x()), std::max(p0.y(), p1.y())};
+    const Box ba{std::min(p0.x(), p1.x()), std::min(p0.y(), p1.y()), std::max(p0.x(), p1.x()),
+                 std::max(p0.y(), p1.y())};
     for (std::size_t j = 0; j < nb; ++j) {
       if (!ba.overlaps(bb[j])) continue;
       if (CGAL::do_intersect(CgalSegment(p0, p1), CgalSegment(b[j], b[(j + 1) % nb]))) return true;
@@ -97,7 +99,8 @@ bool inside_region(const CgalPoint& p, const std::vector<const std::vector<CgalP
 
 std::size_t line_of_offset(const std::string& text, std::size_t offset) {
   offset = std::min(offset, text.size());
-  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+  return 1 + static_cast<std::size_t>(
+                 std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
 }
 
 std::array<double, 3> read_vec3(const json& j, const char* key, const std::string& file) {
@@ -116,9 +119,12 @@ double dot(const std::array<double, 3>& a, const std::array<double, 3>& b) {
 
 std::string_view boundary_name(Boundary b) noexcept {
   switch (b) {
-    case Boundary::enamel: return "enamel";
-    case Boundary::dentine: return "dentine";
-    case Boundary::pulp: return "pulp";
+    case Boundary::enamel:
+      return "enamel";
+    case Boundary::dentine:
+      return "dentine";
+    case Boundary::pulp:
+      return "pulp";
   }
   return "unknown";
 }
@@ -174,10 +180,12 @@ void validate_slices(const SliceSet& set, const std::string& file) {
   if (set.slices.empty()) throw InputError(file, 0, "no slices");
   for (std::size_t s = 0; s < set.slices.size(); ++s) {
     const Slice& slice = set.slices[s];
-    if (!std::isfinite(slice.height)) throw InputError(file, 0, where(s, slice.height) + ": height is not finite");
+    if (!std::isfinite(slice.height))
+      throw InputError(file, 0, where(s, slice.height) + ": height is not finite");
     if (s > 0 && !(slice.height > set.slices[s - 1].height))
-      throw InputError(file, 0, where(s, slice.height) + ": heights must strictly increase (previous slice at " +
-                                    std::to_string(set.slices[s - 1].height) + ")");
+      throw InputError(file, 0,
+                       where(s, slice.height) + ": heights must strictly increase (previous slice at " +
+                           std::to_string(set.slices[s - 1].height) + ")");
     std::vector<std::vector<CgalPoint>> polys;
     polys.reserve(slice.contours.size());
     for (std::size_t c = 0; c < slice.contours.size(); ++c) {
@@ -189,7 +197,8 @@ void validate_slices(const SliceSet& set, const std::string& file) {
         if (!std::isfinite(p[0]) || !std::isfinite(p[1]))
           throw InputError(file, 0, at + ": vertex " + std::to_string(i) + " is not finite");
         const auto& q = contour.points[(i + 1) % contour.points.size()];
-        if (p == q) throw InputError(file, 0, at + ": vertex " + std::to_string(i) + " repeats the next vertex");
+        if (p == q)
+          throw InputError(file, 0, at + ": vertex " + std::to_string(i) + " repeats the next vertex");
       }
       polys.push_back(to_cgal(contour.points));
       if (!CGAL::is_simple_2(polys.back().begin(), polys.back().end(), Kernel()))
@@ -199,8 +208,10 @@ void validate_slices(const SliceSet& set, const std::string& file) {
     for (std::size_t a = 0; a < polys.size(); ++a)
       for (std::size_t b = a + 1; b < polys.size(); ++b)
         if (boundaries_meet(polys[a], polys[b]))
-          throw InputError(file, 0, where(s, slice.height, b, slice.contours[b].boundary) + ": crosses or touches contour " +
-                                        std::to_string(a) + " (" + std::string(boundary_name(slice.contours[a].boundary)) + ")");
+          throw InputError(file, 0,
+                           where(s, slice.height, b, slice.contours[b].boundary) +
+                               ": crosses or touches contour " + std::to_string(a) + " (" +
+                               std::string(boundary_name(slice.contours[a].boundary)) + ")");
     // Nesting: pulp inside dentine inside enamel, wherever the slice holds both boundaries.
     auto of = [&](Boundary b) {
       std::vector<const std::vector<CgalPoint>*> out;
@@ -216,8 +227,9 @@ void validate_slices(const SliceSet& set, const std::string& file) {
       if (b == Boundary::pulp && !dentine.empty() && !inside_region(p, dentine))
         throw InputError(file, 0, where(s, slice.height, c, b) + ": pulp contour lies outside the dentine");
       if (b != Boundary::enamel && !enamel.empty() && !inside_region(p, enamel))
-        throw InputError(file, 0, where(s, slice.height, c, b) + ": " + std::string(boundary_name(b)) +
-                                      " contour lies outside the enamel");
+        throw InputError(file, 0,
+                         where(s, slice.height, c, b) + ": " + std::string(boundary_name(b)) +
+                             " contour lies outside the enamel");
     }
   }
 }
@@ -227,7 +239,8 @@ SliceSet parse_slices(const std::string& text, const std::string& file) {
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
-    throw InputError(file, line_of_offset(text, e.byte == 0 ? 0 : e.byte - 1), "malformed JSON: " + std::string(e.what()));
+    throw InputError(file, line_of_offset(text, e.byte == 0 ? 0 : e.byte - 1),
+                     "malformed JSON: " + std::string(e.what()));
   } catch (const json::exception& e) {  // e.g. a number out of range
     throw InputError(file, 0, "malformed JSON: " + std::string(e.what()));
   }
@@ -236,8 +249,9 @@ SliceSet parse_slices(const std::string& text, const std::string& file) {
   if (!j.contains("version") || !j["version"].is_number_integer())
     throw InputError(file, 0, "missing integer \"version\"");
   if (j["version"].get<int>() != format_version)
-    throw InputError(file, 0, "unsupported version " + std::to_string(j["version"].get<int>()) + " (this molar reads version " +
-                                  std::to_string(format_version) + ")");
+    throw InputError(file, 0,
+                     "unsupported version " + std::to_string(j["version"].get<int>()) +
+                         " (this molar reads version " + std::to_string(format_version) + ")");
   SliceSet set;
   try {
     set.units = j.value("units", std::string("mm"));
@@ -259,7 +273,8 @@ SliceSet parse_slices(const std::string& text, const std::string& file) {
       if (!orthonormal || dot(uxv, F.axis) < 0)
         throw InputError(file, 0, "frame: u, v, axis must be orthonormal and right-handed");
     }
-    if (!j.contains("slices") || !j["slices"].is_array()) throw InputError(file, 0, "missing \"slices\" array");
+    if (!j.contains("slices") || !j["slices"].is_array())
+      throw InputError(file, 0, "missing \"slices\" array");
     const json& slices = j["slices"];
     for (std::size_t s = 0; s < slices.size(); ++s) {
       const json& js = slices[s];
@@ -277,12 +292,14 @@ SliceSet parse_slices(const std::string& text, const std::string& file) {
           throw InputError(file, 0, at0 + ": missing \"boundary\"");
         const auto boundary = parse_boundary(jc["boundary"].get<std::string>());
         if (!boundary)
-          throw InputError(file, 0, at0 + ": unknown boundary \"" + jc["boundary"].get<std::string>() +
-                                        "\" (enamel, dentine or pulp)");
+          throw InputError(file, 0,
+                           at0 + ": unknown boundary \"" + jc["boundary"].get<std::string>() +
+                               "\" (enamel, dentine or pulp)");
         Contour contour;
         contour.boundary = *boundary;
         const std::string at = where(s, slice.height, c, *boundary);
-        if (!jc.contains("points") || !jc["points"].is_array()) throw InputError(file, 0, at + ": missing \"points\" array");
+        if (!jc.contains("points") || !jc["points"].is_array())
+          throw InputError(file, 0, at + ": missing \"points\" array");
         for (const json& jp : jc["points"]) {
           if (!jp.is_array() || jp.size() != 2 || !jp[0].is_number() || !jp[1].is_number())
             throw InputError(file, 0, at + ": a point must be [x, y]");
@@ -316,7 +333,9 @@ std::string slices_to_json(const SliceSet& set) {
   // diffable and a few hundred kB) while every double is printed with 17 significant digits.
   std::ostringstream os;
   os << std::setprecision(17);
-  auto vec = [&](const std::array<double, 3>& a) { os << '[' << a[0] << ", " << a[1] << ", " << a[2] << ']'; };
+  auto vec = [&](const std::array<double, 3>& a) {
+    os << '[' << a[0] << ", " << a[1] << ", " << a[2] << ']';
+  };
   os << "{\n  \"format\": \"molar-slices\",\n  \"version\": " << format_version << ",\n";
   os << "  \"units\": " << json(set.units).dump() << ",\n";
   os << "  \"source\": " << json(set.source).dump() << ",\n";
@@ -334,7 +353,8 @@ std::string slices_to_json(const SliceSet& set) {
     os << (s ? "," : "") << "\n    {\"height\": " << slice.height << ", \"contours\": [";
     for (std::size_t c = 0; c < slice.contours.size(); ++c) {
       const Contour& contour = slice.contours[c];
-      os << (c ? "," : "") << "\n      {\"boundary\": \"" << boundary_name(contour.boundary) << "\", \"points\": [";
+      os << (c ? "," : "") << "\n      {\"boundary\": \"" << boundary_name(contour.boundary)
+         << "\", \"points\": [";
       for (std::size_t i = 0; i <= contour.points.size(); ++i) {
         const auto& p = contour.points[i % contour.points.size()];
         os << (i ? ", " : "") << '[' << p[0] << ", " << p[1] << ']';

@@ -1,10 +1,9 @@
 // Slicing closed triangle surfaces with CGAL (surface_slicer.hpp).
+//
+// GCC 12 reports -Wmaybe-uninitialized inside Boost.Graph's edge descriptors as CGAL's slicer
+// instantiates them (a false positive in /usr/include); silenced for this file so -Werror builds pass.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "molar/tooth/surface_slicer.hpp"
-
-#include <algorithm>
-#include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>
@@ -15,7 +14,12 @@
 #include <CGAL/Polygon_mesh_slicer.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "molar/triangulation/io.hpp"
 
@@ -66,7 +70,8 @@ namespace {
 /// Soup → checked, closed, manifold Surface_mesh. CGAL's soup repair merges the duplicate vertices
 /// an STL file repeats per facet; orient_polygon_soup returns false exactly when it had to split a
 /// non-manifold vertex or edge, which we refuse rather than slice a surface that has been altered.
-Mesh mesh_from_soup(std::vector<Point3>& points, std::vector<std::vector<std::size_t>>& polygons, const std::string& name) {
+Mesh mesh_from_soup(std::vector<Point3>& points, std::vector<std::vector<std::size_t>>& polygons,
+                    const std::string& name) {
   if (points.empty() || polygons.empty()) throw InputError(name, 0, "empty surface");
   for (const auto& p : points)
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
@@ -79,16 +84,19 @@ Mesh mesh_from_soup(std::vector<Point3>& points, std::vector<std::vector<std::si
   if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) {
     const std::size_t before = points.size();
     if (!PMP::orient_polygon_soup(points, polygons) || points.size() != before)
-      throw InputError(name, 0, "non-manifold surface (an edge shared by more than two faces or a pinched vertex)");
+      throw InputError(name, 0,
+                       "non-manifold surface (an edge shared by more than two faces or a pinched vertex)");
   }
   Mesh mesh;
   PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
-  if (!mesh.is_valid(false) || mesh.is_empty()) throw InputError(name, 0, "faces do not form a valid surface");
+  if (!mesh.is_valid(false) || mesh.is_empty())
+    throw InputError(name, 0, "faces do not form a valid surface");
   if (!CGAL::is_triangle_mesh(mesh)) throw InputError(name, 0, "not a triangle surface");
   std::size_t border = 0;
   for (auto h : mesh.halfedges())
     if (mesh.is_border(h)) ++border;
-  if (border > 0) throw InputError(name, 0, "surface is not closed (" + std::to_string(border) + " border edges)");
+  if (border > 0)
+    throw InputError(name, 0, "surface is not closed (" + std::to_string(border) + " border edges)");
   for (auto v : mesh.vertices())
     if (!CGAL::is_border(v, mesh) && CGAL::halfedges_around_target(v, mesh).size() < 3)
       throw InputError(name, 0, "degenerate vertex with fewer than three faces");
@@ -101,7 +109,8 @@ Surface Surface::load(const std::filesystem::path& file) {
   const std::string name = file.string();
   if (!std::filesystem::is_regular_file(file)) throw InputError(name, 0, "cannot open surface file");
   std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext != ".stl" && ext != ".off" && ext != ".ply")
     throw InputError(name, 0, "unknown surface format '" + ext + "' (use .stl, .off or .ply)");
   std::vector<Point3> points;
@@ -112,7 +121,8 @@ Surface Surface::load(const std::filesystem::path& file) {
   } catch (const std::exception& e) {
     throw InputError(name, 0, std::string("cannot read surface: ") + e.what());
   }
-  if (!ok) throw InputError(name, 0, "cannot read surface (malformed or truncated " + ext.substr(1) + " file)");
+  if (!ok)
+    throw InputError(name, 0, "cannot read surface (malformed or truncated " + ext.substr(1) + " file)");
   auto impl = std::make_unique<Impl>();
   impl->name = name;
   impl->mesh = mesh_from_soup(points, polygons, name);
@@ -121,7 +131,8 @@ Surface Surface::load(const std::filesystem::path& file) {
 }
 
 Surface Surface::from_triangles(const std::vector<std::array<double, 3>>& pts,
-                                const std::vector<std::array<std::size_t, 3>>& triangles, const std::string& name) {
+                                const std::vector<std::array<std::size_t, 3>>& triangles,
+                                const std::string& name) {
   std::vector<Point3> points;
   for (const auto& p : pts) points.emplace_back(p[0], p[1], p[2]);
   std::vector<std::vector<std::size_t>> polygons;
@@ -166,13 +177,15 @@ std::vector<std::vector<Point2>> Surface::cut(const SliceFrame& frame, double he
     std::vector<Point2> loop;
     for (std::size_t i = 0; i + 1 < line.size(); ++i) {
       const auto& p = line[i];
-      const std::array<double, 3> d{p.x() - frame.origin[0], p.y() - frame.origin[1], p.z() - frame.origin[2]};
+      const std::array<double, 3> d{p.x() - frame.origin[0], p.y() - frame.origin[1],
+                                    p.z() - frame.origin[2]};
       const Point2 q{dot(d, frame.u), dot(d, frame.v)};
       // Merge vertices closer than 1 nm: where the plane passes through a mesh vertex the slicer
       // reports it once per incident edge.
       if (loop.empty() || std::hypot(q[0] - loop.back()[0], q[1] - loop.back()[1]) > 1e-6) loop.push_back(q);
     }
-    while (loop.size() > 1 && std::hypot(loop.front()[0] - loop.back()[0], loop.front()[1] - loop.back()[1]) <= 1e-6)
+    while (loop.size() > 1 &&
+           std::hypot(loop.front()[0] - loop.back()[0], loop.front()[1] - loop.back()[1]) <= 1e-6)
       loop.pop_back();
     if (loop.size() >= 3 && std::abs(signed_area(loop)) >= min_area) loops.push_back(std::move(loop));
   }
@@ -208,10 +221,12 @@ SliceFrame frame_from_teeth_axes(const std::filesystem::path& file, const std::s
   const auto& t = j[tooth];
   auto vec = [&](const char* key) {
     if (!t.is_object() || !t.contains(key) || !t[key].is_array() || t[key].size() != 3)
-      throw InputError(file.string(), 0, "tooth \"" + tooth + "\": \"" + key + "\" must be an array of 3 numbers");
+      throw InputError(file.string(), 0,
+                       "tooth \"" + tooth + "\": \"" + key + "\" must be an array of 3 numbers");
     std::array<double, 3> a{};
     for (std::size_t i = 0; i < 3; ++i) {
-      if (!t[key][i].is_number()) throw InputError(file.string(), 0, "tooth \"" + tooth + "\": non-numeric \"" + key + "\"");
+      if (!t[key][i].is_number())
+        throw InputError(file.string(), 0, "tooth \"" + tooth + "\": non-numeric \"" + key + "\"");
       a[i] = t[key][i].get<double>();
     }
     return a;
@@ -263,7 +278,8 @@ void orient_by_depth(std::vector<Contour>& contours) {
     std::size_t depth = 0;
     for (std::size_t j = 0; j < contours.size(); ++j)
       if (j != i && contours[j].boundary == contours[i].boundary &&
-          CGAL::bounded_side_2(polys[j].begin(), polys[j].end(), polys[i].front(), Kernel()) == CGAL::ON_BOUNDED_SIDE)
+          CGAL::bounded_side_2(polys[j].begin(), polys[j].end(), polys[i].front(), Kernel()) ==
+              CGAL::ON_BOUNDED_SIDE)
         ++depth;
     const bool ccw = signed_area(contours[i].points) > 0;
     if (ccw != (depth % 2 == 0)) std::reverse(contours[i].points.begin(), contours[i].points.end());
@@ -287,14 +303,16 @@ SliceSet slice_surfaces(const std::vector<Surface>& surfaces, const std::vector<
   set.frame = frame;
   for (std::size_t i = 0; i < surfaces.size(); ++i)
     set.source += (i ? ", " : "") + std::filesystem::path(surfaces[i].name()).filename().string();
-  if (heights.empty()) throw InputError(set.source, 0, "no cut falls inside the surface's extent along the axis");
+  if (heights.empty())
+    throw InputError(set.source, 0, "no cut falls inside the surface's extent along the axis");
   for (double z : heights) {
     Slice slice;
     slice.height = z;
     for (std::size_t i = 0; i < surfaces.size(); ++i) {
       Boundary b = boundaries[i];
       if (b == Boundary::enamel && options.cej && z < *options.cej) b = Boundary::dentine;
-      for (auto& loop : surfaces[i].cut(frame, z, options.min_area)) slice.contours.push_back({b, std::move(loop)});
+      for (auto& loop : surfaces[i].cut(frame, z, options.min_area))
+        slice.contours.push_back({b, std::move(loop)});
     }
     orient_by_depth(slice.contours);
     set.slices.push_back(std::move(slice));

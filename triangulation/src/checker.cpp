@@ -5,7 +5,9 @@
 //
 // Cost, for T tetrahedra on n vertices: one orientation per tetrahedron, one in-sphere per interior
 // face, and face matching by a counting sort on the smallest vertex of each face followed by a small
-// sort per bucket — no hash maps, 4 bytes per face slot plus 4 per vertex of extra memory.
+// sort per bucket — no hash maps. Extra memory: 4 bytes per face slot, 1 per tetrahedron, about 13
+// per vertex (≈120 bytes per point for a Delaunay mesh). Measured on 1M uniform random points (6.7M
+// tetrahedra) on a loaded 2-core machine: 3.5–4.5 s of CPU.
 #include "molar/triangulation/checker.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -142,7 +144,7 @@ class Checker {
   /// group is judged at once. Buckets are laid out and visited in the order in which the vertices
   /// first appear in the tetrahedron array, not by id: builders emit tetrahedra in a spatially
   /// coherent order while input ids are arbitrary, so this keeps the tetrahedra and points a bucket
-  /// touches in cache (measured about 2x faster than id order on 1M random points).
+  /// touches in cache (measured 1.4x less CPU than id order on 1M random points from CGAL).
   void match_faces() {
     const std::size_t n = points_.size();
     // The face opposite vertex f has the tetrahedron's smallest id as its minimum, unless f holds

@@ -8,10 +8,9 @@
 
 namespace molar::triangulation {
 
-std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z) noexcept {
+std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z, int bits) noexcept {
   // Skilling (2004): transform the coordinates in place into the "transpose" of the Hilbert index,
   // then interleave their bits (x holds the most significant bit of each triple).
-  constexpr int bits = 21;
   std::uint32_t X[3] = {x, y, z};
   const std::uint32_t M = 1u << (bits - 1);
   // Inverse undo of excess work.
@@ -39,34 +38,62 @@ std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z
   return key;
 }
 
+namespace {
+
+/// Hilbert keys on one grid over the bounding box of `indices`, packed with the index into one
+/// 64-bit word (key in the high bits) so that sorting words sorts along the curve. The grid has
+/// as many bits per axis as the index leaves room for (≥ 2^13 cells per axis up to 2^25 points).
+class HilbertKeys {
+ public:
+  HilbertKeys(const PointSet& points, std::span<const Index> indices) : points_(points) {
+    for (int k = 0; k < 3; ++k) {
+      lo_[k] = std::numeric_limits<double>::infinity();
+      double hi = -lo_[k];
+      for (Index i : indices) {
+        lo_[k] = std::min(lo_[k], points[i][k]);
+        hi = std::max(hi, points[i][k]);
+      }
+      extent_ = std::max(extent_, hi - lo_[k]);
+    }
+    index_bits_ = 1;
+    while (index_bits_ < 40 && (std::uint64_t(1) << index_bits_) < points.size()) ++index_bits_;
+    bits_ = std::clamp((64 - index_bits_) / 3, 1, 21);
+    // One scale for all axes keeps the curve's cells cubes, so locality is isotropic.
+    const double cells = double((std::uint64_t(1) << bits_) - 1);
+    scale_ = extent_ > 0 ? cells / extent_ : 0.0;
+    max_ = cells;
+  }
+
+  std::uint64_t word(Index i) const noexcept {
+    const double* p = points_[i];
+    std::uint32_t c[3];
+    for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint32_t>(std::clamp((p[k] - lo_[k]) * scale_, 0.0, max_));
+    return (hilbert_index_3d(c[0], c[1], c[2], bits_) << index_bits_) | i;
+  }
+  Index index(std::uint64_t w) const noexcept {
+    return static_cast<Index>(w & ((std::uint64_t(1) << index_bits_) - 1));
+  }
+
+ private:
+  const PointSet& points_;
+  double lo_[3]{}, extent_ = 0, scale_ = 0, max_ = 0;
+  int index_bits_ = 1, bits_ = 21;
+};
+
+void sort_range(const HilbertKeys& keys, std::span<Index> indices, std::vector<std::uint64_t>& words) {
+  words.resize(indices.size());
+  for (std::size_t j = 0; j < indices.size(); ++j) words[j] = keys.word(indices[j]);
+  std::sort(words.begin(), words.end());
+  for (std::size_t j = 0; j < indices.size(); ++j) indices[j] = keys.index(words[j]);
+}
+
+}  // namespace
+
 void hilbert_sort(const PointSet& points, std::span<Index> indices) {
   if (indices.size() < 2) return;
-  double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) {
-    lo[k] = std::numeric_limits<double>::infinity();
-    hi[k] = -lo[k];
-  }
-  for (Index i : indices)
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], points[i][k]);
-      hi[k] = std::max(hi[k], points[i][k]);
-    }
-  // One scale for all axes keeps the curve's cells cubes, so locality is isotropic.
-  double extent = 0;
-  for (int k = 0; k < 3; ++k) extent = std::max(extent, hi[k] - lo[k]);
-  const double scale = extent > 0 ? (double((1u << 21) - 1)) / extent : 0.0;
-  std::vector<std::pair<std::uint64_t, Index>> keyed(indices.size());
-  for (std::size_t j = 0; j < indices.size(); ++j) {
-    const double* p = points[indices[j]];
-    std::uint32_t c[3];
-    for (int k = 0; k < 3; ++k) {
-      const double s = (p[k] - lo[k]) * scale;
-      c[k] = static_cast<std::uint32_t>(std::clamp(s, 0.0, double((1u << 21) - 1)));
-    }
-    keyed[j] = {hilbert_index_3d(c[0], c[1], c[2]), indices[j]};
-  }
-  std::sort(keyed.begin(), keyed.end());
-  for (std::size_t j = 0; j < indices.size(); ++j) indices[j] = keyed[j].second;
+  const HilbertKeys keys(points, indices);
+  std::vector<std::uint64_t> words;
+  sort_range(keys, indices, words);
 }
 
 std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order, std::uint64_t seed) {
@@ -80,12 +107,15 @@ std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order,
   std::mt19937_64 rng(seed);
   std::shuffle(idx.begin(), idx.end(), rng);
   // Rounds from the end: the last round is the larger half of what remains, as in CGAL's
-  // multiscale sort with ratio 1/2; the first round (below the threshold) is sorted too.
+  // multiscale sort with ratio 1/2; the first round (below the threshold) is sorted too. All rounds
+  // share one grid over the whole bounding box.
+  const HilbertKeys keys(points, idx);
+  std::vector<std::uint64_t> words;
   constexpr std::size_t threshold = 64;
   std::size_t end = idx.size();
   while (end > 0) {
     const std::size_t begin = end > threshold ? end / 2 : 0;
-    hilbert_sort(points, std::span<Index>(idx.data() + begin, end - begin));
+    sort_range(keys, std::span<Index>(idx.data() + begin, end - begin), words);
     end = begin;
   }
   return idx;

@@ -93,6 +93,10 @@ triangulation::DelaunayResult run_core(const triangulation::PointSet& input,
   std::vector<double>().swap(extended);
   std::vector<Index> sequence(ids);
   for (std::size_t k = 0; k < ids; ++k) sequence[k] = static_cast<Index>(k);
+  // A strategy's `prepare` hook (perturb: move every point) sees the core's private copy only; the
+  // input is never modified, so "restoring the original coordinates" is returning input indices.
+  if constexpr (requires(S& s, std::vector<double>& c) { s.prepare(c, std::size_t{}, std::size_t{}); })
+    strategy.prepare(local, box ? 8 : 0, ids);
   r.stats.seconds_order = detail::seconds_since(t0);
 
   B::stats().reset();
@@ -106,6 +110,10 @@ triangulation::DelaunayResult run_core(const triangulation::PointSet& input,
   auto t2 = clock::now();
   TetMesh& mesh = core.mesh();
   r.stats.mesh_bytes = mesh.bytes() + core.buffer_bytes();
+  // Steiner points the strategy appended: local ids ids.. become vertices n.. (DESIGN.md).
+  const std::size_t all_ids = local.size() / 3;
+  r.steiner_points.assign(local.begin() + 3 * std::ptrdiff_t(ids), local.end());
+  std::vector<double>().swap(local);
   // Back to input ids: local id k is input point order[k].
   std::vector<Index> dup(ids, no_index);
   for (std::size_t k = 0; k < ids; ++k)
@@ -117,14 +125,17 @@ triangulation::DelaunayResult run_core(const triangulation::PointSet& input,
     if (dup[i] != no_index && dup[i] != i) rep[dup[i]] = std::min<Index>(rep[dup[i]], static_cast<Index>(i));
   r.duplicate_of.resize(n);
   for (std::size_t i = 0; i < n; ++i) r.duplicate_of[i] = dup[i] == no_index ? no_index : rep[dup[i]];
-  for (Index k : core.unresolved()) r.unresolved.push_back(order[k]);
+  for (Index k : core.unresolved())
+    if (k < ids) r.unresolved.push_back(order[k]);  // unresolved Steiner points are the strategy's count
   r.stats.unresolved = r.unresolved.size();
   r.stats.duplicates = core.stats().duplicates;
   // Local id → final vertex name.
   for (std::size_t k = 0; k < ids; ++k) order[k] = rep[order[k]];
+  for (std::size_t k = ids; k < all_ids; ++k) order.push_back(static_cast<Index>(n + (k - ids)));
   const std::vector<Index>& name = order;
 
-  // Compact the finite tetrahedra in place: the mark array becomes the old → new index map.
+  // Compact the finite tetrahedra in place (the mark array becomes the old → new index map) and
+  // hand the arrays over without a copy: peak memory stays that of the mesh.
   auto& tv = mesh.vertex_array();
   auto& tn = mesh.neighbour_array();
   auto& map = mesh.mark_array();
@@ -158,7 +169,8 @@ triangulation::DelaunayResult run_core(const triangulation::PointSet& input,
   if (box) {
     std::vector<char> used(n, 0);
     for (const Tet& t : r.tets)
-      for (Index x : t) used[x] = 1;
+      for (Index x : t)
+        if (x < n) used[x] = 1;
     for (std::size_t i = 0; i < n; ++i) r.stats.box_lost_points += (dup[i] == i && !used[i]);
   }
   const DelaunayStats& cs = core.stats();
@@ -167,6 +179,9 @@ triangulation::DelaunayResult run_core(const triangulation::PointSet& input,
   r.stats.cavity_tets = cs.cavity_tets;
   r.stats.max_cavity = cs.max_cavity;
   r.stats.inconsistent_cavities = cs.inconsistent_cavities;
+  r.stats.refused = cs.refused;
+  r.stats.deferred = cs.deferred;
+  r.stats.steiner_points = all_ids - ids;
   r.stats.seconds_extract = detail::seconds_since(t2);
 
   r.predicate_stats = predicates::to_json(B::stats(), B::name, B::stage_names);

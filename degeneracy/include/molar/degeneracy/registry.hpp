@@ -15,6 +15,11 @@ const std::vector<std::string>& backend_names();
 const std::vector<std::string>& strategy_names();
 bool is_exact_backend(const std::string& backend);
 
+/// Throws std::invalid_argument naming the option when a StrategyOptions value is out of range:
+/// retries in [0, 50] (the core gives up after 64 refusals of one point whatever the strategy
+/// says), perturbation and steiner_offset in (0, 1).
+void validate(const triangulation::StrategyOptions& options);
+
 /// Triangulates with options.predicates × options.strategy. Throws std::invalid_argument for an
 /// unknown name and DegenerateInput for an input with no 3D triangulation.
 triangulation::DelaunayResult triangulate(const triangulation::PointSet& points,

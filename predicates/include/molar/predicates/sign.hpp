@@ -12,7 +12,7 @@
 ///   four points are cocircular.
 /// - `orient3d(a, b, c, d)` is **positive** when d lies on the side of the plane through a, b, c
 ///   towards which the right-hand normal (b−a)×(c−a) points; equivalently det[b−a, c−a, d−a] > 0;
-///   equivalently a, b, c appear clockwise when seen from d. A tetrahedron (a, b, c, d) with
+///   equivalently a, b, c appear counter-clockwise when seen from d. A tetrahedron (a, b, c, d) with
 ///   positive orient3d is *positively oriented*. This is CGAL's `orientation` and the opposite of
 ///   the sign returned by Shewchuk's `orient3d` (which is det[a−d, b−d, c−d]).
 /// - `insphere(a, b, c, d, e)` is **positive** when e lies strictly inside the circumsphere of the

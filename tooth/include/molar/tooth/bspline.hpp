@@ -7,11 +7,10 @@
 /// parameters (Piegl & Tiller, The NURBS Book, 2nd ed., §9.4.1 for the least-squares fit and §12.3
 /// for the periodic knot vector); Eigen's `unsupported/Eigen/Splines` evaluates the basis and the
 /// curve, Eigen's LDLT solves the normal equations.
-#include <cstddef>
-#include <vector>
-
 #include <Eigen/Core>
+#include <cstddef>
 #include <unsupported/Eigen/Splines>
+#include <vector>
 
 #include "molar/tooth/slices.hpp"
 
@@ -19,9 +18,9 @@ namespace molar::tooth {
 
 /// Options of the fit.
 struct BSplineFitOptions {
-  double knot_spacing = 0.25;  ///< target arc length between knots (mm); sets the control-point count
-  std::size_t min_controls = 12; ///< lower bound on control points (capped by the vertex count)
-  double smoothing = 1e-6;     ///< weight of the second-difference penalty, relative to the data term
+  double knot_spacing = 0.25;     ///< target arc length between knots (mm); sets the control-point count
+  std::size_t min_controls = 12;  ///< lower bound on control points (capped by the vertex count)
+  double smoothing = 1e-6;        ///< weight of the second-difference penalty, relative to the data term
 };
 
 /// A closed cubic B-spline: m control points, uniform knots on the period [0, 1), stored as an

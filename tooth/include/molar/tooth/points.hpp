@@ -25,8 +25,8 @@ struct PointCloudOptions {
   /// At least this many points per contour, so that small contours (canals) keep their area: an
   /// N-gon inscribed in a circle loses a fraction ≈ 2π²/(3N²) of its area, 0.6 % for N = 32.
   std::size_t min_points = 32;
-  bool raw = false;             ///< keep the digitised vertices instead of fitting and resampling
-  bool world = false;           ///< write source (world) coordinates instead of the slice frame
+  bool raw = false;    ///< keep the digitised vertices instead of fitting and resampling
+  bool world = false;  ///< write source (world) coordinates instead of the slice frame
   BSplineFitOptions fit;
 };
 
@@ -40,10 +40,10 @@ struct LabelledPoint {
 /// The cloud and the fit's report.
 struct PointCloud {
   std::vector<LabelledPoint> points;
-  double max_deviation = 0.0;     ///< largest distance of a digitised vertex to its fitted B-spline
-  std::size_t worst_slice = 0;    ///< where max_deviation occurred
+  double max_deviation = 0.0;   ///< largest distance of a digitised vertex to its fitted B-spline
+  std::size_t worst_slice = 0;  ///< where max_deviation occurred
   std::size_t worst_contour = 0;
-  double max_area_change = 0.0;   ///< largest |area(resampled) − area(digitised)| / area(digitised)
+  double max_area_change = 0.0;  ///< largest |area(resampled) − area(digitised)| / area(digitised)
 
   /// Only the coordinates, for the Delaunay stage.
   triangulation::PointSet point_set() const;
@@ -54,7 +54,8 @@ struct PointCloud {
 PointCloud contours_to_points(const SliceSet& set, const PointCloudOptions& options = {});
 
 /// Writes the labelled `.xyz` atomically, with a header comment naming the columns and codes.
-void write_labelled_xyz(const std::filesystem::path& file, const PointCloud& cloud, const std::string& source = {});
+void write_labelled_xyz(const std::filesystem::path& file, const PointCloud& cloud,
+                        const std::string& source = {});
 
 /// Reads a labelled `.xyz` (six columns); InputError with file and line on malformed lines.
 PointCloud read_labelled_xyz(const std::filesystem::path& file);

@@ -23,7 +23,8 @@ class Surface {
   static Surface load(const std::filesystem::path& file);
   /// From vertex coordinates and triangles (0-based); `name` is used in messages.
   static Surface from_triangles(const std::vector<std::array<double, 3>>& points,
-                                const std::vector<std::array<std::size_t, 3>>& triangles, const std::string& name);
+                                const std::vector<std::array<std::size_t, 3>>& triangles,
+                                const std::string& name);
 
   Surface(Surface&&) noexcept;
   Surface& operator=(Surface&&) noexcept;
@@ -64,10 +65,10 @@ SliceFrame frame_from_axis(const std::array<double, 3>& direction, const std::ar
 SliceFrame frame_from_teeth_axes(const std::filesystem::path& file, const std::string& tooth);
 
 struct SlicingOptions {
-  double spacing = 1.0;                 ///< distance between cuts (mm)
-  std::optional<double> start;          ///< first height; default: cuts centred on the surfaces' extent
-  std::optional<std::size_t> count;     ///< at most this many cuts
-  double min_area = 0.01;               ///< see Surface::cut (mm²; the phantom uses the same)
+  double spacing = 1.0;              ///< distance between cuts (mm)
+  std::optional<double> start;       ///< first height; default: cuts centred on the surfaces' extent
+  std::optional<std::size_t> count;  ///< at most this many cuts
+  double min_area = 0.01;            ///< see Surface::cut (mm²; the phantom uses the same)
   /// Contours of an `enamel` surface below this height are retagged `dentine`: a whole-tooth surface
   /// is enamel on the crown and root dentine below the cemento-enamel junction.
   std::optional<double> cej;

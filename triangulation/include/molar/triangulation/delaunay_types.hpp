@@ -18,6 +18,22 @@ namespace molar::triangulation {
 enum class HullMode { infinite, box };
 enum class LocateMode { walk, scan };
 
+/// Options of the degeneracy cures `reject`, `perturb` and `steiner` (degeneracy/), one struct so
+/// every knob is recorded with the run. Defaults are the command line's.
+struct StrategyOptions {
+  /// reject, steiner: how many times a refused point is deferred (retried after the others) before it
+  /// is given the paper's "small arbitrary perturbation". 0 = perturb at the first refusal.
+  int retries = 2;
+  /// perturb, reject, steiner: size of a random coordinate move, relative to the largest extent of the
+  /// points' bounding box (each coordinate moves by at most this times the extent). In (0, 1).
+  double perturbation = 1e-6;
+  /// Seed of the perturbations (deterministic runs).
+  std::uint64_t seed = 1;
+  /// steiner: how far off the offending face the Steiner point is put, relative to the face's longest
+  /// edge. In (0, 1).
+  double steiner_offset = 1e-3;
+};
+
 struct DelaunayOptions {
   std::string predicates = "adaptive";  ///< floating | adaptive | exact | cgal
   std::string strategy = "symbolic";    ///< none | symbolic (| reject | perturb | steiner)
@@ -34,6 +50,7 @@ struct DelaunayOptions {
   /// Called every `progress_every` insertions with (inserted, total) when set.
   std::function<void(std::size_t, std::size_t)> progress;
   std::size_t progress_every = 1u << 15;
+  StrategyOptions strategy_options;
 };
 
 /// What the core measured. Times in seconds.
@@ -48,6 +65,9 @@ struct DelaunayStats {
   std::size_t cavity_tets = 0;  ///< total over insertions
   std::size_t max_cavity = 0;
   std::size_t inconsistent_cavities = 0;
+  std::size_t refused = 0;   ///< refusals (by `accept` or an inconsistent cavity), retries included
+  std::size_t deferred = 0;  ///< points put on the deferred queue
+  std::size_t steiner_points = 0;  ///< Steiner points appended by the strategy
   std::size_t box_lost_points = 0;
   double seconds_order = 0;
   double seconds_insert = 0;
@@ -63,6 +83,9 @@ struct DelaunayResult {
   std::vector<Index> neighbours;      ///< 4 per tet (4*t+f), no_index on the boundary
   std::vector<Index> duplicate_of;    ///< per input point: the vertex it merged into, or itself
   std::vector<Index> unresolved;      ///< input points not inserted
+  /// Steiner points added by the strategy, 3 doubles each; Steiner point k is vertex n + k of `tets`
+  /// (n = input points), DESIGN.md "Indices are the input's".
+  std::vector<double> steiner_points;
   DelaunayStats stats;
   nlohmann::json predicate_stats;
   nlohmann::json strategy_stats;

@@ -5,7 +5,8 @@
 /// geometrically growing size (each round half of what remains), and each round is sorted along a
 /// Hilbert curve, so walks are short while the randomisation keeps the expected cost optimal.
 /// The 3D Hilbert index is computed by Skilling's transpose algorithm ("Programming the Hilbert
-/// curve", AIP Conf. Proc. 707, 2004) on a 2^21 grid over the bounding box.
+/// curve", AIP Conf. Proc. 707, 2004) on a grid over the bounding box, as fine as fits beside the
+/// point index in one 64-bit sort key.
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -17,8 +18,8 @@ namespace molar::triangulation {
 
 enum class InsertionOrder { brio, hilbert, input };
 
-/// 63-bit Hilbert index of a point whose coordinates are already scaled to [0, 2^21).
-std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z) noexcept;
+/// 3·bits-bit Hilbert index of a point whose coordinates are already scaled to [0, 2^bits), bits ≤ 21.
+std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z, int bits = 21) noexcept;
 
 /// Sorts `indices` (into `points`) along the Hilbert curve of their common bounding box.
 void hilbert_sort(const PointSet& points, std::span<Index> indices);

@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "molar/predicates/coplanar.hpp"
@@ -45,20 +46,45 @@ struct CavityView {
   const double* at(Index v) const noexcept { return coords + 3 * std::size_t(v); }
 };
 
+/// What the core does with a refused point (DESIGN.md, the `recover` hook).
+enum class RecoverAction {
+  defer,    ///< retry after the other points (the deferred queue, processed after the main loop)
+  retry,    ///< retry now: the strategy has moved the point's coordinates (a perturbation)
+  steiner,  ///< insert the point(s) the strategy appended to the coordinates first, then defer
+  give_up   ///< report the point as unresolved (never dropped silently)
+};
+
+/// What a strategy's `recover` hook sees when a point is refused.
+struct RefusalView {
+  Index point;
+  std::size_t refusals;  ///< how many times this point has been refused, this one included
+  bool inconsistent;     ///< the cavity was not a closed 2-manifold (no new tetrahedra to look at)
+  bool appended;         ///< the point was appended during the run (a Steiner point)
+};
+
+/// Refusals of one point after which the core gives up whatever the strategy says: termination does
+/// not depend on the strategy being well written.
+inline constexpr std::size_t max_refusals = 64;
+
 template <class B, class S>
 class Watson {
  public:
   using Sign = predicates::Sign;
 
-  /// `coords` holds 3 doubles per vertex id (input points, then any extra points).
-  Watson(const std::vector<double>& coords, S& strategy, const DelaunayOptions& options)
+  /// `coords` holds 3 doubles per vertex id (input points, then any extra points). The core reads it
+  /// through `coords.data()` at every access, so a strategy's `recover` may move a point or append
+  /// Steiner points (growing the vector) on the refusal path.
+  Watson(std::vector<double>& coords, S& strategy, const DelaunayOptions& options)
       : coords_(coords), strategy_(strategy), options_(options) {}
 
   /// Inserts the points of `order` (vertex ids into coords). Fills the mesh; returns false with
   /// `failure_` set when the run cannot go on (walk bound exceeded, all points coplanar).
   bool run(std::span<const Index> order, std::size_t id_count) {
     duplicate_of_.assign(id_count, no_index);
+    initial_ids_ = id_count;
     unresolved_.clear();
+    deferred_.clear();
+    refusals_.clear();
     mesh_.clear();
     mesh_.reserve(7 * order.size() + 64);
     std::vector<Index> rest;
@@ -72,6 +98,14 @@ class Watson {
       if (!insert(pi, hint)) return false;
       ++done;
       if (options_.progress && done % options_.progress_every == 0) options_.progress(done, total);
+    }
+    // Deferred points, in rounds: a refusal in round r defers to round r+1. Every refusal of a point
+    // counts towards max_refusals, so the rounds end.
+    while (!deferred_.empty()) {
+      std::vector<Index> round;
+      round.swap(deferred_);
+      for (Index pi : round)
+        if (!insert(pi, hint)) return false;
     }
     if (options_.progress) options_.progress(total, total);
     return true;
@@ -304,15 +338,62 @@ class Watson {
     stats_.cavity_tets += cavity_.size();
     stats_.max_cavity = std::max(stats_.max_cavity, cavity_.size());
 
-    if (!build_new_tets(pi) ||
-        !strategy_.accept(CavityView{pi, std::span<const Index>(new_v_), coords_.data()})) {
+    if (!build_new_tets(pi)) {
       ++stats_.inconsistent_cavities;
-      unresolved_.push_back(pi);
-      return true;
+      return refuse(pi, true, hint);
     }
+    if (!strategy_.accept(CavityView{pi, std::span<const Index>(new_v_), coords_.data()}))
+      return refuse(pi, false, hint);
     hint = commit();
     duplicate_of_[pi] = pi;
     ++stats_.vertices;
+    return true;
+  }
+
+  // ---- refusal path (never taken on a successful insertion) ------------------------------------
+
+  /// A refused point: ask the strategy's `recover` (if it has one; otherwise the point is
+  /// unresolved) and act on its answer. The mesh is untouched by the refused attempt.
+  bool refuse(Index pi, bool inconsistent, Index& hint) {
+    ++stats_.refused;
+    const std::size_t refusals = ++refusals_[pi];
+    RecoverAction action = RecoverAction::give_up;
+    if constexpr (requires(S& s, RefusalView v, std::vector<double>& c) { s.recover(v, c); }) {
+      const std::size_t count_before = coords_.size();
+      action = strategy_.recover(RefusalView{pi, refusals, inconsistent, std::size_t(pi) >= initial_ids_},
+                                 coords_);
+      if (coords_.size() % 3 != 0 || (coords_.size() != count_before && action != RecoverAction::steiner)) {
+        coords_.resize(count_before);  // a strategy bug: undo and give up rather than read garbage
+        action = RecoverAction::give_up;
+      }
+    }
+    if (refusals >= max_refusals) action = RecoverAction::give_up;
+    switch (action) {
+      case RecoverAction::defer:
+        ++stats_.deferred;
+        deferred_.push_back(pi);
+        return true;
+      case RecoverAction::retry:
+        return insert(pi, hint);  // recursion bounded by max_refusals
+      case RecoverAction::steiner: {
+        const std::size_t first = duplicate_of_.size(), ids = coords_.size() / 3;
+        if (ids >= std::size_t(infinite_vertex) - 16) {
+          unresolved_.push_back(pi);
+          return true;
+        }
+        duplicate_of_.resize(ids, no_index);
+        for (std::size_t s = first; s < ids; ++s) {
+          ++stats_.steiner_points;
+          if (!insert(static_cast<Index>(s), hint)) return false;
+        }
+        ++stats_.deferred;
+        deferred_.push_back(pi);
+        return true;
+      }
+      case RecoverAction::give_up:
+        break;
+    }
+    unresolved_.push_back(pi);
     return true;
   }
 
@@ -428,12 +509,16 @@ class Watson {
     return slot_[nb - 1];
   }
 
-  const std::vector<double>& coords_;
+  std::vector<double>& coords_;
   S& strategy_;
   const DelaunayOptions& options_;
   TetMesh mesh_;
   std::vector<Index> duplicate_of_;
   std::vector<Index> unresolved_;
+  // Refusal path only: points waiting for the next deferred round, and refusals per point.
+  std::vector<Index> deferred_;
+  std::unordered_map<Index, std::size_t> refusals_;
+  std::size_t initial_ids_ = 0;
   std::string failure_;
   bool degenerate_input_ = false;
   DelaunayStats stats_;

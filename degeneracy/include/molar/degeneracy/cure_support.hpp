@@ -1,0 +1,101 @@
+#pragma once
+/// \file cure_support.hpp
+/// Pieces shared by the three cures of the paper (`reject`, `perturb`, `steiner`): a seeded
+/// generator, the bounding-box extent that perturbation sizes are relative to, the orientation test
+/// of a cavity's new tetrahedra, and the tie rule of the plain Watson algorithm.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "molar/predicates/sign.hpp"
+#include "molar/triangulation/watson.hpp"
+
+namespace molar::degeneracy::cure {
+
+/// splitmix64 (Steele, Lea, Flood, "Fast splittable pseudorandom number generators", 2014): a
+/// portable seeded stream, identical on every platform, so perturbed runs are reproducible.
+class SplitMix64 {
+ public:
+  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next() noexcept {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  /// Uniform in [-1, 1).
+  double symmetric() noexcept { return double(next() >> 11) * 0x1.0p-52 - 1.0; }
+
+ private:
+  std::uint64_t state_;
+};
+
+/// Largest side of the bounding box of points [first, last) of `coords` (1 if they have none).
+inline double extent(const std::vector<double>& coords, std::size_t first, std::size_t last) {
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = std::numeric_limits<double>::infinity();
+    hi[k] = -lo[k];
+  }
+  for (std::size_t i = first; i < last; ++i)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], coords[3 * i + k]);
+      hi[k] = std::max(hi[k], coords[3 * i + k]);
+    }
+  double e = 0;
+  for (int k = 0; k < 3; ++k) e = std::max(e, hi[k] - lo[k]);
+  return e > 0 && std::isfinite(e) ? e : 1.0;
+}
+
+/// Moves point `v` of `coords` by at most `amount` per coordinate (uniform). Returns how many of its
+/// coordinates actually changed: a move below half an ulp of a coordinate rounds away.
+inline int perturb_point(std::vector<double>& coords, std::size_t v, double amount, SplitMix64& rng) {
+  int changed = 0;
+  for (int k = 0; k < 3; ++k) {
+    double& x = coords[3 * v + k];
+    const double moved = x + amount * rng.symmetric();
+    changed += moved != x;
+    x = moved;
+  }
+  return changed;
+}
+
+/// The first new *finite* tetrahedron of the cavity whose orientation with backend B is not
+/// positive (zero: flat; negative: inverted), or -1. Ghost tetrahedra have no volume to test.
+template <class B>
+long first_bad_tet(const triangulation::CavityView& view, bool& flat) {
+  const std::size_t count = view.new_vertices.size() / 4;
+  for (std::size_t k = 0; k < count; ++k) {
+    const triangulation::Index* v = view.new_vertices.data() + 4 * k;
+    if (v[0] == triangulation::infinite_vertex || v[1] == triangulation::infinite_vertex ||
+        v[2] == triangulation::infinite_vertex || v[3] == triangulation::infinite_vertex)
+      continue;
+    const predicates::Sign o = B::orient3d(view.at(v[0]), view.at(v[1]), view.at(v[2]), view.at(v[3]));
+    if (o != predicates::Sign::positive) {
+      flat = o == predicates::Sign::zero;
+      return static_cast<long>(k);
+    }
+  }
+  return -1;
+}
+
+/// Watson's own tie rule, as in `none`: a point on a circumsphere (or a hull face's circumcircle) is
+/// not in conflict. The cures act after the cavity is built, not on its ties.
+struct PlainTies {
+  std::uint64_t sphere_ties = 0;
+  std::uint64_t circle_ties = 0;
+  template <class B>
+  bool sphere_tie(const double*, const double*, const double*, const double*, const double*) noexcept {
+    ++sphere_ties;
+    return false;
+  }
+  template <class B>
+  bool circle_tie(const double*, const double*, const double*, const double*) noexcept {
+    ++circle_ties;
+    return false;
+  }
+};
+
+}  // namespace molar::degeneracy::cure

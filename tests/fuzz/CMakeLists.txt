@@ -1,0 +1,10 @@
+# libFuzzer targets, one per point reader. Configured only with -DMOLAR_FUZZ=ON and clang, which
+# scripts/fuzz --target NAME does in its own build directory; the default build never sees them.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "MOLAR_FUZZ needs clang (libFuzzer): configure with CXX=clang++-14")
+endif()
+foreach(format xyz node off ply)
+  add_executable(fuzz_read_${format} read_${format}_fuzz.cpp)
+  target_link_libraries(fuzz_read_${format} PRIVATE molar::triangulation)
+  target_link_options(fuzz_read_${format} PRIVATE -fsanitize=fuzzer)
+endforeach()

@@ -1,0 +1,6 @@
+// libFuzzer target for the .node point reader (scripts/fuzz --target node).
+#include "reader_fuzz.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return molar::fuzz::read_points_once(data, size, "node");
+}
