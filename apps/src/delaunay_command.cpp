@@ -112,7 +112,7 @@ nlohmann::json options_json(const DelaunayArgs& a, const DelaunayOptions& option
           {"perturbation", so.perturbation},
           {"strategy_seed", so.seed},
           {"steiner_offset", so.steiner_offset},
-          {"isolate", a.isolate},
+          {"isolate", a.isolate || a.timeout > 0 || a.memory_limit_mb > 0},
           {"timeout", a.timeout},
           {"memory_limit_mb", a.memory_limit_mb}};
 }
@@ -182,6 +182,7 @@ nlohmann::json compute(PointSet points, const std::string& source, const Delauna
                   {"order", r.stats.seconds_order},
                   {"insert", r.stats.seconds_insert},
                   {"build", r.stats.seconds_order + r.stats.seconds_insert},
+                  {"build_cpu", r.stats.cpu_seconds_build},
                   {"extract", r.stats.seconds_extract},
                   {"check", t_check},
                   {"write", t_write}};

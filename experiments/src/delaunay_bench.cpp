@@ -75,10 +75,10 @@ ChildResult run_child(const BenchCase& c, bool cgal, const std::string& backend,
         o.strategy = strategy;
         o.seed = seed;
         r.base_bytes = current_rss_bytes();
-        const double c0 = cpu_now();
         const auto res = degeneracy::triangulate(pts, o);
-        // CPU time of the whole call (extraction included) — the robust figure on a busy machine.
-        r.cpu_seconds = cpu_now() - c0;
+        // CPU time of ordering + insertion, as CGAL's is of its constructor (which sorts and
+        // inserts): the robust figure on a busy machine.
+        r.cpu_seconds = res.stats.cpu_seconds_build;
         r.seconds = res.stats.seconds_order + res.stats.seconds_insert;
         r.tetrahedra = res.stats.tetrahedra;
       }

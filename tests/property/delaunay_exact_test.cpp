@@ -22,7 +22,7 @@ MOLAR_PROP(DelaunayExact, SymbolicIsValidDelaunay, 60, 100, ()) {
   const Cloud c = *xp::gen_any_cloud();
   recorded(c, [&] {
     for (const auto& b : exact_backends()) {
-      const Run x = run(c.points, b, "symbolic");
+      const RunResult x = run(c.points, b, "symbolic");
       RC_ASSERT(!x.degenerate);
       RC_ASSERT(x.outcome == triangulation::Outcome::valid_delaunay);
       RC_ASSERT(x.result.unresolved.empty());
@@ -35,7 +35,7 @@ MOLAR_PROP(DelaunayExact, SymbolicMatchesCgal, 60, 100, ()) {
   recorded(c, [&] {
     const auto expected = cgal_delaunay(c.points);
     for (const auto& b : exact_backends()) {
-      const Run x = run(c.points, b, "symbolic");
+      const RunResult x = run(c.points, b, "symbolic");
       RC_ASSERT(!x.degenerate);
       RC_ASSERT(triangulation::canonical_tets(x.result.tets) == expected);
     }
@@ -53,8 +53,8 @@ MOLAR_PROP(DelaunayExact, SymbolicIsIndependentOfInsertionOrder, 40, 100, ()) {
     PointSet shuffled;
     for (auto i : perm) shuffled.push_back(c.points[i][0], c.points[i][1], c.points[i][2]);
     for (const auto& b : exact_backends()) {
-      const Run x = run(c.points, b, "symbolic");
-      const Run y = run(shuffled, b, "symbolic", triangulation::InsertionOrder::input);
+      const RunResult x = run(c.points, b, "symbolic");
+      const RunResult y = run(shuffled, b, "symbolic", triangulation::InsertionOrder::input);
       RC_ASSERT(!x.degenerate && !y.degenerate);
       std::vector<Tet> back = y.result.tets;
       for (auto& t : back)
@@ -108,8 +108,8 @@ MOLAR_PROP(DelaunayExact, SymbolicIsInvariantUnderExactTranslationAndScaling, 40
       }
     RC_TAG(o[0] != 0 ? "translated" : "scaled only");
     for (const auto& b : exact_backends()) {
-      const Run x = run(c.points, b, "symbolic");
-      const Run y = run(moved, b, "symbolic");
+      const RunResult x = run(c.points, b, "symbolic");
+      const RunResult y = run(moved, b, "symbolic");
       RC_ASSERT(!x.degenerate && !y.degenerate);
       RC_ASSERT(triangulation::canonical_tets(y.result.tets) == triangulation::canonical_tets(x.result.tets));
     }

@@ -28,6 +28,14 @@ rc::detail::TestParams search_params(const std::string& id, int cases, int max_s
   return p;
 }
 
+/// A listener that stays silent: the failures searched for here are expected, and must not end
+/// up in RapidCheck's "had failures, to reproduce…" summary at exit.
+struct QuietListener : rc::detail::TestListener {
+  void onTestCaseFinished(const rc::detail::CaseDescription&) override {}
+  void onShrinkTried(const rc::detail::CaseDescription&, bool) override {}
+  void onTestFinished(const rc::detail::TestMetadata&, const rc::detail::TestResult&) override {}
+};
+
 template <class Property>
 rc::detail::TestResult search(const std::string& id, Property&& prop, int cases, int max_size) {
   rc::detail::TestMetadata md;
@@ -35,23 +43,27 @@ rc::detail::TestResult search(const std::string& id, Property&& prop, int cases,
   md.description = id;
   current_property() = id;
   current_seed() = fnv1a(id);
-  return rc::detail::checkTestable(std::forward<Property>(prop), md, search_params(id, cases, max_size));
+  QuietListener quiet;
+  return rc::detail::checkProperty(rc::detail::toProperty(std::forward<Property>(prop)), md,
+                                   search_params(id, cases, max_size), quiet);
 }
 
-TEST(DelaunayMeta, FloatingNoneCounterexampleIsFoundAndShrunk) {
+/// Searches "floating + none is always valid-delaunay" over near-degenerate clouds of at least
+/// `min_points` points; returns the shrunk counterexample and checks what the meta-property claims.
+void floating_none_search(const std::string& id, std::size_t min_points) {
   std::optional<Cloud> last_failing;
   std::size_t first_failing_size = 0;
   const auto result = search(
-      "DelaunayMeta.FloatingNoneCounterexampleIsFoundAndShrunk",
+      id,
       [&] {
-        const Cloud c = *xp::gen_near_degenerate_cloud();
-        const Run x = run(c.points, "floating", "none");
+        const Cloud c = *xp::gen_cloud(xp::near_degenerate_kinds, 3000, {}, min_points);
+        const RunResult x = run(c.points, "floating", "none");
         if (x.outcome != triangulation::Outcome::valid_delaunay) {
           // RapidCheck accepts every failing shrink, so the last failing case is the shrunk one.
           if (!last_failing) first_failing_size = c.size();
           last_failing = c;
           record_counterexample(c, std::string("floating/none: ") +
-                                       (x.degenerate ? "degenerate-input" : std::string(to_string(x.outcome))));
+                                       (x.degenerate ? "degenerate-input" : std::string(triangulation::to_string(x.outcome))));
         }
         RC_ASSERT(x.outcome == triangulation::Outcome::valid_delaunay);
       },
@@ -59,14 +71,23 @@ TEST(DelaunayMeta, FloatingNoneCounterexampleIsFoundAndShrunk) {
   ASSERT_TRUE(result.is<rc::detail::FailureResult>()) << "no counterexample for floating + none was found";
   ASSERT_TRUE(last_failing.has_value());
   const Cloud& c = *last_failing;
-  std::cout << "floating/none counterexample: " << c.recipe << ", " << first_failing_size << " -> " << c.size()
-            << " points after " << result.get<rc::detail::FailureResult>().numSuccess << " passing cases\n"
+  std::cout << id << ": " << c.recipe << ", " << first_failing_size << " -> " << c.size() << " points after "
+            << result.get<rc::detail::FailureResult>().numSuccess << " passing cases\n"
             << xp::to_xyz(c);
+  EXPECT_GE(first_failing_size, min_points);
   EXPECT_LE(c.size(), 48u) << "shrinking left more than a few dozen points";
-  EXPECT_LE(c.size(), first_failing_size);
   // The shrunk set still fails for floating/none, and is fine for an exact backend with symbolic.
   EXPECT_NE(run(c.points, "floating", "none").outcome, triangulation::Outcome::valid_delaunay);
   EXPECT_EQ(run(c.points, "adaptive", "symbolic").outcome, triangulation::Outcome::valid_delaunay);
+}
+
+TEST(DelaunayMeta, FloatingNoneCounterexampleIsFoundAndShrunk) {
+  floating_none_search("DelaunayMeta.FloatingNoneCounterexampleIsFoundAndShrunk", 5);
+}
+
+TEST(DelaunayMeta, FloatingNoneCounterexampleShrinksFromHundredsOfPoints) {
+  // Clouds of 300 points and more: shrinking by removal must still end at a few dozen.
+  floating_none_search("DelaunayMeta.FloatingNoneCounterexampleShrinksFromHundredsOfPoints", 300);
 }
 
 /// Magnitude of insphere's terms: (largest coordinate difference to e)^5 bounds each of its

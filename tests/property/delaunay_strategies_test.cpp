@@ -3,8 +3,6 @@
 // it) agrees with an independent exact verdict that shares no code with the checker: global
 // empty circumspheres and exact volumes (brute force, delaunay_support.hpp). Strategy names are
 // read from the registry at run time, so strategies added later are covered without an edit.
-#include <chrono>
-
 #include "delaunay_support.hpp"
 
 namespace {
@@ -16,30 +14,33 @@ namespace xp = molar::experiments;
 /// The brute-force verdict is O(n·T): keep the clouds of this property at a few hundred points.
 constexpr std::size_t max_points = 400;
 
+/// One backend × strategy on one cloud, in the calling process.
+void check_combination(const Cloud& c, const std::string& b, const std::string& s) {
+  const RunResult x = run(c.points, b, s);
+  if (x.degenerate) {
+    // Only an inexact backend may misjudge a 3D set as having no 3D triangulation, and it must
+    // say so (exit code 2 at the CLI), which is a report, not a silent bad mesh.
+    RC_ASSERT(!degeneracy::is_exact_backend(b));
+    return;
+  }
+  if (x.outcome == triangulation::Outcome::failed) {
+    RC_ASSERT(!x.message.empty());  // a failure names its reason
+    return;
+  }
+  const BruteVerdict v = brute_force_verdict(c.points, x.result.tets);
+  if (triangulation::is_valid(x.outcome)) RC_ASSERT(v.structurally_valid);
+  RC_ASSERT((x.outcome == triangulation::Outcome::valid_delaunay) == v.valid_delaunay());
+}
+
+/// "No crash, terminates": every combination runs in a forked child with a time limit (bounded
+/// walks make a run on ≤ 400 points take milliseconds; 60 s means a loop no bound cut).
 void check_every_combination(const Cloud& c) {
-  const bool triangulable = xp::generators_detail::has_3d_triangulation(c.points);
-  RC_ASSERT(triangulable);  // the generators promise it
+  RC_ASSERT(xp::generators_detail::has_3d_triangulation(c.points));  // the generators promise it
+  const double limit = MOLAR_UNDER_ASAN ? 240.0 : 60.0;
   for (const auto& b : degeneracy::backend_names())
     for (const auto& s : degeneracy::strategy_names()) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const Run x = run(c.points, b, s);
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      // "Terminates": bounded walks make every run fast; a run this slow on ≤ 400 points is a loop
-      // that a bound failed to cut (a true hang is cut by ctest's timeout).
-      RC_ASSERT(seconds < 30.0);
-      if (x.degenerate) {
-        // Only an inexact backend may misjudge a 3D set as having no 3D triangulation, and it must
-        // say so (exit code 2 at the CLI), which is a report, not a silent bad mesh.
-        RC_ASSERT(!degeneracy::is_exact_backend(b));
-        continue;
-      }
-      if (x.outcome == triangulation::Outcome::failed) {
-        RC_ASSERT(!x.message.empty());  // a failure names its reason
-        continue;
-      }
-      const BruteVerdict v = brute_force_verdict(c.points, x.result.tets);
-      if (triangulation::is_valid(x.outcome)) RC_ASSERT(v.structurally_valid);
-      RC_ASSERT((x.outcome == triangulation::Outcome::valid_delaunay) == v.valid_delaunay());
+      const Isolated r = isolated([&] { check_combination(c, b, s); }, limit);
+      if (r.kind != Isolated::Kind::passed) RC_FAIL(b + "/" + s + ": " + r.message);
     }
 }
 

@@ -16,13 +16,19 @@
 #include <rapidcheck.h>
 
 #include <gmpxx.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -130,9 +136,12 @@ inline void record_counterexample(const Cloud& c, const std::string& why) {
   std::filesystem::create_directories(dir);
   const auto file = std::filesystem::path(dir) / (current_property() + ".xyz");
   std::ofstream os(file);
-  std::string first = why.substr(0, why.find('\n'));
-  os << "# counterexample of " << current_property() << ": " << first << "\n"
-     << "# rapidcheck seed " << current_seed() << "; replay: RC_PARAMS=\"seed=" << current_seed()
+  os << "# counterexample of " << current_property() << "\n";
+  std::istringstream lines(why);
+  int count = 0;
+  for (std::string l; std::getline(lines, l) && count < 12;)
+    if (!l.empty()) os << "#   " << l.substr(0, 300) << "\n", ++count;
+  os << "# rapidcheck seed " << current_seed() << "; replay: RC_PARAMS=\"seed=" << current_seed()
      << "\" <test binary> --gtest_filter=" << current_property() << "\n"
      << experiments::to_xyz(c);
 }
@@ -151,8 +160,78 @@ void recorded(const Cloud& c, F&& body) {
   }
 }
 
+/// What an isolated check ended in.
+struct Isolated {
+  enum class Kind { passed, failed, crashed, timeout } kind = Kind::passed;
+  std::string message;  ///< the failure's description, or the signal
+};
+
+/// Runs `check()` in a forked child (process isolation, as the experiment runner does), so a crash
+/// or a hang of the code under test becomes an ordinary, shrinkable property failure instead of
+/// killing the test binary. The child reports an RC_ASSERT failure or exception through a pipe.
+template <class F>
+Isolated isolated(F&& check, double timeout_seconds) {
+  int fd[2];
+  if (pipe(fd) != 0) return {Isolated::Kind::failed, "pipe() failed"};
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fd[0]);
+    close(fd[1]);
+    return {Isolated::Kind::failed, "fork() failed"};
+  }
+  if (pid == 0) {
+    close(fd[0]);
+    std::string msg;
+    int code = 0;
+    try {
+      check();
+    } catch (const rc::detail::CaseResult& r) {
+      msg = r.description;
+      code = 1;
+    } catch (const std::exception& e) {
+      msg = std::string("exception: ") + e.what();
+      code = 1;
+    }
+    if (!msg.empty()) {
+      const ssize_t w = write(fd[1], msg.data(), msg.size());
+      (void)w;
+    }
+    close(fd[1]);
+    _exit(code);
+  }
+  close(fd[1]);
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = 0;
+  Isolated r;
+  for (;;) {
+    const pid_t w = waitpid(pid, &status, WNOHANG);
+    if (w == pid) break;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_seconds) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      r.kind = Isolated::Kind::timeout;
+      r.message = "did not terminate within " + std::to_string(timeout_seconds) + " s";
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  char buf[4096];
+  for (ssize_t k; (k = read(fd[0], buf, sizeof buf)) > 0;) r.message.append(buf, static_cast<std::size_t>(k));
+  close(fd[0]);
+  if (r.kind == Isolated::Kind::timeout) return r;
+  if (WIFSIGNALED(status)) {
+    r.kind = Isolated::Kind::crashed;
+    r.message = std::string("crashed with signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+  } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
+    r.kind = Isolated::Kind::failed;
+    if (r.message.empty()) r.message = "exit code " + std::to_string(WEXITSTATUS(status));
+  }
+  return r;
+}
+
 /// One run through the registry, judged by the exact checker as the CLI does.
-struct Run {
+struct RunResult {
   bool degenerate = false;  ///< DegenerateInput was thrown
   std::string message;
   DelaunayResult result;
@@ -160,13 +239,13 @@ struct Run {
   triangulation::CheckReport report;
 };
 
-inline Run run(const PointSet& points, const std::string& backend, const std::string& strategy,
+inline RunResult run(const PointSet& points, const std::string& backend, const std::string& strategy,
                triangulation::InsertionOrder order = triangulation::InsertionOrder::brio) {
   DelaunayOptions o;
   o.predicates = backend;
   o.strategy = strategy;
   o.order = order;
-  Run x;
+  RunResult x;
   try {
     x.result = degeneracy::triangulate(points, o);
   } catch (const degeneracy::DegenerateInput& e) {

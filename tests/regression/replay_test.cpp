@@ -5,7 +5,9 @@
 //
 // OUTCOME is an outcome name (valid-delaunay, valid-not-delaunay, invalid, failed), `degenerate-input`
 // (DegenerateInput thrown), `not-valid-delaunay` (anything but valid-delaunay), or `matches-cgal`
-// (canonical .tets identical to CGAL's Delaunay_triangulation_3). The outcome is the exact
+// (canonical .tets identical to CGAL's Delaunay_triangulation_3), or `no-crash` (terminates without
+// a crash, whatever the outcome; every expectation is first run in a forked child, so a crash fails
+// only that file's test). The outcome is the exact
 // checker's verdict on the mesh, as `molar delaunay` reports it.
 #include <filesystem>
 #include <fstream>
@@ -55,7 +57,11 @@ TEST_P(Replay, ExpectationsHold) {
   for (const auto& e : expect) {
     SCOPED_TRACE(file.filename().string() + ":" + std::to_string(e.line) + ": " + e.backend + "/" + e.strategy +
                  " " + e.what);
-    const Run x = run(points, e.backend, e.strategy);
+    // First in a forked child, so that a crash or hang fails this file's test, not the binary.
+    const Isolated iso = isolated([&] { run(points, e.backend, e.strategy); }, 120.0);
+    EXPECT_EQ(iso.kind, Isolated::Kind::passed) << iso.message;
+    if (iso.kind != Isolated::Kind::passed || e.what == "no-crash") continue;
+    const RunResult x = run(points, e.backend, e.strategy);
     if (e.what == "degenerate-input") {
       EXPECT_TRUE(x.degenerate);
       continue;

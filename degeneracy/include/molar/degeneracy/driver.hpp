@@ -3,6 +3,7 @@
 /// One Delaunay run for a fixed backend B and strategy S: order, insert, extract. The registry
 /// instantiates it over the product of backends × strategies (registry.hpp).
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -22,6 +23,12 @@ class DegenerateInput : public std::runtime_error {
 };
 
 namespace detail {
+
+inline double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -68,6 +75,7 @@ triangulation::DelaunayResult run_core(const triangulation::PointSet& input,
   const bool box = options.hull == HullMode::box;
 
   auto t0 = clock::now();
+  const double cpu0 = detail::cpu_now();
   // Box mode: the 8 corners get ids n..n+7 and are inserted first.
   std::vector<double> extended;
   if (box) {
@@ -104,6 +112,7 @@ triangulation::DelaunayResult run_core(const triangulation::PointSet& input,
   Watson<B, S> core(local, strategy, options);
   const bool ok = core.run(sequence, ids);
   r.stats.seconds_insert = detail::seconds_since(t1);
+  r.stats.cpu_seconds_build = detail::cpu_now() - cpu0;
   std::vector<Index>().swap(sequence);
   if (!ok && core.degenerate_input()) throw DegenerateInput(core.failure());
 

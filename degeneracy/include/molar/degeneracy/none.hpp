@@ -29,7 +29,10 @@ struct NoneStrategy {
   bool accept(const triangulation::CavityView&) const noexcept { return true; }
 
   nlohmann::json stats() const {
-    return {{"name", name}, {"sphere_ties", sphere_ties}, {"circle_ties", circle_ties}};
+    // The cures' counters too, so every strategy's stats have the same columns (issue 4's table).
+    return {{"name", name},          {"sphere_ties", sphere_ties}, {"circle_ties", circle_ties},
+            {"rejections", 0},       {"retries", 0},               {"perturbations", 0},
+            {"steiner_points", 0}};
   }
 };
 

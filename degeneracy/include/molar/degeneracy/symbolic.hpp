@@ -92,7 +92,12 @@ struct SymbolicStrategy {
     return {{"name", name},
             {"sphere_ties", sphere_ties},
             {"circle_ties", circle_ties},
-            {"unresolved_ties", unresolved_ties}};
+            {"unresolved_ties", unresolved_ties},
+            // The cures' counters too, so every strategy's stats have the same columns.
+            {"rejections", 0},
+            {"retries", 0},
+            {"perturbations", 0},
+            {"steiner_points", 0}};
   }
 };
 

@@ -18,7 +18,7 @@ struct BenchCase {
 
 struct BenchSide {
   std::vector<double> seconds;      ///< build time (wall) of each repetition
-  std::vector<double> cpu_seconds;  ///< CPU time of each repetition (molar: including extraction)
+  std::vector<double> cpu_seconds;  ///< CPU time of each repetition (ordering + insertion)
   std::size_t peak_bytes = 0;   ///< largest peak RSS of the child
   std::size_t base_bytes = 0;   ///< RSS after generating the points, before building
   std::size_t tetrahedra = 0;

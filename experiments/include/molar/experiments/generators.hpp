@@ -493,16 +493,19 @@ inline Cloud make_cloud(Kind kind, std::uint64_t seed, std::size_t target, const
 
 /// RapidCheck generator over the given families: size 0..100 maps to 5..max_points points
 /// (quadratically, so most cases stay small and fast). Shrinks by removing points only.
+/// `min_points` raises the smallest wished size (shrinking may still go below it).
 template <std::size_t N>
-rc::Gen<Cloud> gen_cloud(const Kind (&kinds)[N], std::size_t max_points = 3000, Transforms allowed = {}) {
+rc::Gen<Cloud> gen_cloud(const Kind (&kinds)[N], std::size_t max_points = 3000, Transforms allowed = {},
+                         std::size_t min_points = 5) {
   std::vector<Kind> ks(kinds, kinds + N);
-  return rc::Gen<Cloud>([ks, max_points, allowed](const rc::Random& random, int size) {
+  min_points = std::clamp<std::size_t>(min_points, 5, max_points);
+  return rc::Gen<Cloud>([ks, max_points, allowed, min_points](const rc::Random& random, int size) {
     rc::Random rnd(random);
     const std::uint64_t seed = rnd.next();
     const std::uint64_t pick = rnd.next();
     const double t = std::clamp(double(size) / 100.0, 0.0, 1.0);
-    const std::size_t hi = 5 + static_cast<std::size_t>(t * t * double(max_points - 5));
-    const std::size_t target = 5 + static_cast<std::size_t>(rnd.next() % (hi - 4));
+    const std::size_t hi = min_points + static_cast<std::size_t>(t * t * double(max_points - min_points));
+    const std::size_t target = min_points + static_cast<std::size_t>(rnd.next() % (hi - min_points + 1));
     Cloud c = make_cloud(ks[pick % ks.size()], seed, target, allowed);
     return rc::shrinkable::shrinkRecur(std::move(c), &generators_detail::removal_shrinks);
   });

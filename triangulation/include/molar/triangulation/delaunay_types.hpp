@@ -71,6 +71,7 @@ struct DelaunayStats {
   std::size_t box_lost_points = 0;
   double seconds_order = 0;
   double seconds_insert = 0;
+  double cpu_seconds_build = 0;  ///< CPU time of ordering + insertion (robust on a busy machine)
   double seconds_extract = 0;
   std::size_t mesh_bytes = 0;
 };

@@ -17,8 +17,15 @@
 ///   (positively oriented because p sees the face from c's side); the new tetrahedra are linked
 ///   to each other through the cavity-boundary edges they share, found by turning around each
 ///   edge inside the old cavity. Everything is computed into reused buffers first and committed only if consistent and
-///   accepted by the strategy, so an inexact backend can make the core refuse a point (reported as
-///   unresolved) but never corrupt the mesh.
+///   accepted by the strategy, so an inexact backend can make the core refuse a point but never
+///   corrupt the mesh.
+/// - refusal path (DESIGN.md's `recover` hook; taken only when `accept` or the consistency check
+///   refuses): a strategy with `recover` answers defer (the point joins a deferred queue processed in
+///   rounds after the main loop), retry (it has moved the point), steiner (it has appended points to
+///   the coordinates; they are inserted first, then the point is deferred) or give up; without
+///   `recover` (none, symbolic) the point is reported as unresolved. At most `max_refusals` refusals
+///   per point, so every run terminates whatever the strategy does. The success path is unchanged:
+///   for `none`/`symbolic` `accept` is an inline `return true`.
 /// - the problem is bounded by a ghost vertex (`infinite_vertex`): a ghost tetrahedron is a hull
 ///   face plus the ghost; it conflicts with p when p is strictly beyond the face, or in the face's
 ///   plane and inside its circumcircle (CGAL's Delaunay_triangulation_3::side_of_sphere). Box mode
@@ -261,6 +268,7 @@ class Watson {
     Index previous = no_index;
     for (std::size_t step = 0; step < max_steps; ++step) {
       if (mesh_.is_ghost(t)) return t;
+      for (int f = 0; f < 4; ++f) __builtin_prefetch(mesh_.vertices(mesh_.neighbour(t, f) >> 2));
       const std::uint32_t r = next_random();
       bool moved = false;
       for (int k = 0; k < 4; ++k) {
@@ -320,6 +328,12 @@ class Watson {
     }
     for (std::size_t i = 0; i < cavity_.size(); ++i) {
       const Index c = cavity_[i];
+      // The four neighbours are independent cache misses: start them all before waiting on one.
+      for (int f = 0; f < 4; ++f) {
+        const Index u = mesh_.neighbour(c, f) >> 2;
+        __builtin_prefetch(&mesh_.mark(u));
+        __builtin_prefetch(mesh_.vertices(u));
+      }
       for (int f = 0; f < 4; ++f) {
         const Index u = mesh_.neighbour(c, f) >> 2;
         const std::uint32_t m = mesh_.mark(u);
@@ -332,6 +346,8 @@ class Watson {
           mesh_.mark(u) = base_;
         }
         boundary_.push_back(4 * c + f);
+        // The commit writes the outer tetrahedron's back pointer: fetch its line for writing now.
+        __builtin_prefetch(&mesh_.neighbour_code(mesh_.neighbour(c, f)), 1);
       }
     }
     stamp_ = base_ + static_cast<std::uint32_t>(cavity_.size()) + 2;
@@ -358,8 +374,8 @@ class Watson {
     ++stats_.refused;
     const std::size_t refusals = ++refusals_[pi];
     RecoverAction action = RecoverAction::give_up;
+    const std::size_t count_before = coords_.size();
     if constexpr (requires(S& s, RefusalView v, std::vector<double>& c) { s.recover(v, c); }) {
-      const std::size_t count_before = coords_.size();
       action = strategy_.recover(RefusalView{pi, refusals, inconsistent, std::size_t(pi) >= initial_ids_},
                                  coords_);
       if (coords_.size() % 3 != 0 || (coords_.size() != count_before && action != RecoverAction::steiner)) {
@@ -367,7 +383,10 @@ class Watson {
         action = RecoverAction::give_up;
       }
     }
-    if (refusals >= max_refusals) action = RecoverAction::give_up;
+    if (refusals >= max_refusals) {
+      coords_.resize(count_before);
+      action = RecoverAction::give_up;
+    }
     switch (action) {
       case RecoverAction::defer:
         ++stats_.deferred;
