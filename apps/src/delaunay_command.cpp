@@ -71,6 +71,7 @@ nlohmann::json stats_json(const DelaunayStats& s) {
           {"conflict_tests", s.conflict_tests},
           {"cavity_tets", s.cavity_tets},
           {"max_cavity", s.max_cavity},
+          {"huge_cavities", s.huge_cavities},
           {"inconsistent_cavities", s.inconsistent_cavities},
           {"refused", s.refused},
           {"deferred", s.deferred},

@@ -227,8 +227,11 @@ TEST(Reject, RejectsAndRecoversOnANearDegenerateSphere) {
   EXPECT_GT(counter(s, "refused_points"), counter(s, "unresolved"));  // some refused points recovered
   EXPECT_EQ(counter(s, "rejections") + counter(s, "inconsistent"), long(r.stats.refused));
   EXPECT_EQ(counter(s, "unresolved"), long(r.stats.unresolved));
-  const auto before = verdict(points, plain).counts, after = verdict(points, r).counts;
-  EXPECT_GT(before.inverted + before.flat, 0u);
+  const auto before = verdict(points, plain), after_report = verdict(points, r);
+  const auto& after = after_report.counts;
+  // Without the cure the run breaks detectably: bad tetrahedra committed, or (depending on the walk)
+  // a walk that no longer terminates in a tangled mesh.
+  EXPECT_TRUE(plain.outcome == Outcome::failed || before.counts.inverted + before.counts.flat > 0);
   EXPECT_EQ(after.inverted + after.flat, 0u);  // measured: the rejection removes every bad tetrahedron
   EXPECT_EQ(after.missing_points, r.stats.unresolved);
 }

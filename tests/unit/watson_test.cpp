@@ -162,3 +162,26 @@ TEST(Watson, DegenerateInputsAreRejected) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Watson, HugeCavitiesAreLinkedToo) {
+  // The centre of a lattice sphere, inserted last, conflicts with every tetrahedron: the cavity
+  // boundary is the whole hull, with far more vertices than the edge table's 63, so the core falls
+  // back to linking by rotation around edges. The result must still be CGAL's.
+  molar::triangulation::PointSet points = molar::experiments::lattice_sphere(225);
+  ASSERT_GT(points.size(), 100u);
+  points.push_back(0.5, 0.25, 0.125);
+  for (const char* backend : {"adaptive", "cgal"}) {
+    molar::triangulation::DelaunayOptions o;
+    o.predicates = backend;
+    o.order = molar::triangulation::InsertionOrder::input;
+    const auto r = molar::degeneracy::triangulate(points, o);
+    ASSERT_EQ(r.outcome, molar::triangulation::Outcome::valid_delaunay) << r.failure;
+    EXPECT_GT(r.stats.max_cavity, 100u);
+    EXPECT_GT(r.stats.huge_cavities, 0u);
+    EXPECT_EQ(molar::triangulation::canonical_tets(r.tets), molar::test_support::cgal_delaunay(points)) << backend;
+  }
+}
+
+}  // namespace

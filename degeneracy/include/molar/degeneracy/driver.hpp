@@ -187,6 +187,7 @@ triangulation::DelaunayResult run_core(const triangulation::PointSet& input,
   r.stats.conflict_tests = cs.conflict_tests;
   r.stats.cavity_tets = cs.cavity_tets;
   r.stats.max_cavity = cs.max_cavity;
+  r.stats.huge_cavities = cs.huge_cavities;
   r.stats.inconsistent_cavities = cs.inconsistent_cavities;
   r.stats.refused = cs.refused;
   r.stats.deferred = cs.deferred;

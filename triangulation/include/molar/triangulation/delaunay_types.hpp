@@ -64,6 +64,7 @@ struct DelaunayStats {
   std::size_t conflict_tests = 0;
   std::size_t cavity_tets = 0;  ///< total over insertions
   std::size_t max_cavity = 0;
+  std::size_t huge_cavities = 0;  ///< cavities with more than 63 boundary vertices (linked by rotation)
   std::size_t inconsistent_cavities = 0;
   std::size_t refused = 0;   ///< refusals (by `accept` or an inconsistent cavity), retries included
   std::size_t deferred = 0;  ///< points put on the deferred queue

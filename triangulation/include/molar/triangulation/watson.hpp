@@ -15,8 +15,9 @@
 ///   mark says "tested, not in conflict" or holds its position in the cavity list.
 /// - re-triangulation: each boundary face (c, f) becomes c with vertex f replaced *in place* by p
 ///   (positively oriented because p sees the face from c's side); the new tetrahedra are linked
-///   to each other through the cavity-boundary edges they share, found by turning around each
-///   edge inside the old cavity. Everything is computed into reused buffers first and committed only if consistent and
+///   to each other through the cavity-boundary edges they share, found in a table indexed by
+///   local numbers of the boundary vertices (or, for huge cavities, by turning around each edge
+///   inside the old cavity). Everything is computed into reused buffers first and committed only if consistent and
 ///   accepted by the strategy, so an inexact backend can make the core refuse a point but never
 ///   corrupt the mesh.
 /// - refusal path (DESIGN.md's `recover` hook; taken only when `accept` or the consistency check
@@ -126,8 +127,9 @@ class Watson {
   DelaunayStats& stats() noexcept { return stats_; }
   std::size_t buffer_bytes() const noexcept {
     return (cavity_.capacity() + boundary_.capacity() + new_v_.capacity() + new_outer_.capacity() +
-            links_.capacity() + slot_.capacity() + face_new_.capacity()) *
-           sizeof(Index);
+            links_.capacity() + slot_.capacity() + face_new_.capacity() + edge_table_.capacity()) *
+               sizeof(Index) +
+           vertex_local_.capacity() * sizeof(std::uint64_t) + used_edges_.capacity() * sizeof(std::size_t);
   }
 
  private:
@@ -441,6 +443,7 @@ class Watson {
 
   void reset_marks() {
     for (Index t = 0; t < mesh_.slots(); ++t) mesh_.mark(t) = 0;
+    std::fill(vertex_local_.begin(), vertex_local_.end(), 0);  // its tags derive from the marks
     stamp_ = 1;
   }
 
@@ -455,16 +458,11 @@ class Watson {
   /// boundary face. Returns false when the cavity boundary is not a closed 2-manifold (only
   /// possible with inexact predicates).
   bool build_new_tets(Index pi) {
-    const std::size_t nb = boundary_.size(), nc = cavity_.size();
+    const std::size_t nb = boundary_.size();
     if (nb == 0) return false;
     new_v_.resize(4 * nb);
     new_outer_.resize(nb);
     links_.assign(4 * nb, no_index);
-    face_new_.assign(4 * nc, no_index);
-    for (std::size_t k = 0; k < nb; ++k) {
-      const Index c = boundary_[k] >> 2;
-      face_new_[4 * cavity_position(c) + (boundary_[k] & 3u)] = static_cast<Index>(k);
-    }
     for (std::size_t k = 0; k < nb; ++k) {
       const Index c = boundary_[k] >> 2;
       const int f = static_cast<int>(boundary_[k] & 3u);
@@ -474,6 +472,96 @@ class Watson {
       nv[f] = pi;
       new_outer_[k] = mesh_.neighbour(c, f);
       links_[4 * k + f] = outer_link;
+    }
+    const LinkResult r = link_by_edge_table(pi);
+    if (r == LinkResult::too_many_vertices) {
+      ++stats_.huge_cavities;
+      return link_by_rotation();
+    }
+    return r == LinkResult::linked;
+  }
+
+  enum class LinkResult { linked, inconsistent, too_many_vertices };
+  static constexpr int edge_table_side = 64;
+
+  /// The usual case: the cavity boundary has at most 63 vertices. Each gets a small local number
+  /// (the ghost is 0), and a (side × side) table indexed by the local numbers of an edge holds the
+  /// first new face seen on that edge until its partner arrives — a perfect hash, no probing.
+  LinkResult link_by_edge_table(Index pi) {
+    if (edge_table_.empty()) edge_table_.assign(edge_table_side * edge_table_side, no_index);
+    if (vertex_local_.size() < coords_.size() / 3) vertex_local_.resize(coords_.size() / 3, 0);
+    const std::uint64_t tag = std::uint64_t(base_) << 8;
+    int count = 1;
+    std::size_t open = 0;
+    used_edges_.clear();
+    auto local = [&](Index v) -> int {
+      if (v == infinite_vertex) return 0;
+      std::uint64_t& e = vertex_local_[v];
+      if ((e & ~std::uint64_t(0xFF)) == tag) return static_cast<int>(e & 0xFF);
+      if (count == edge_table_side) return -1;
+      e = tag | static_cast<std::uint64_t>(count);
+      return count++;
+    };
+    const std::size_t nb = boundary_.size();
+    for (std::size_t k = 0; k < nb; ++k) {
+      const int f = static_cast<int>(boundary_[k] & 3u);
+      const Index* nv = new_v_.data() + 4 * k;
+      int l[4];
+      for (int i = 0; i < 4; ++i) {
+        if (i == f) continue;
+        l[i] = local(nv[i]);
+        if (l[i] < 0) {
+          for (std::size_t e : used_edges_) edge_table_[e] = no_index;
+          return LinkResult::too_many_vertices;
+        }
+      }
+      for (int j = 0; j < 4; ++j) {
+        if (j == f) continue;
+        const int x = other_slots[f][j][0], y = other_slots[f][j][1];
+        const int lo = std::min(l[x], l[y]), hi = std::max(l[x], l[y]);
+        const std::size_t e = std::size_t(lo) * edge_table_side + std::size_t(hi);
+        const Index code = static_cast<Index>(4 * k + j);
+        const Index first = edge_table_[e];
+        if (first == no_index) {
+          edge_table_[e] = code;
+          used_edges_.push_back(e);
+          ++open;
+        } else {
+          links_[code] = first;
+          links_[first] = code;
+          edge_table_[e] = no_index;
+          --open;
+        }
+      }
+    }
+    (void)pi;
+    if (open == 0) return LinkResult::linked;
+    // An edge on one or three faces: not a closed 2-manifold (inexact predicates).
+    for (std::size_t e : used_edges_) edge_table_[e] = no_index;
+    return LinkResult::inconsistent;
+  }
+
+  /// The two slots other than f and j, for every f != j.
+  static constexpr int other_slots[4][4][2] = {
+      {{0, 0}, {2, 3}, {1, 3}, {1, 2}},
+      {{2, 3}, {0, 0}, {0, 3}, {0, 2}},
+      {{1, 3}, {0, 3}, {0, 0}, {0, 1}},
+      {{1, 2}, {0, 2}, {0, 1}, {0, 0}},
+  };
+
+  /// Any cavity size: turn around each edge through the old cavity tetrahedra (still intact) until
+  /// the rotation leaves the cavity; the face it leaves by is the partner's boundary face.
+  bool link_by_rotation() {
+    const std::size_t nb = boundary_.size(), nc = cavity_.size();
+    face_new_.assign(4 * nc, no_index);
+    for (std::size_t k = 0; k < nb; ++k) {
+      const Index c = boundary_[k] >> 2;
+      face_new_[4 * cavity_position(c) + (boundary_[k] & 3u)] = static_cast<Index>(k);
+    }
+    for (std::size_t k = 0; k < nb; ++k) {
+      const Index c = boundary_[k] >> 2;
+      const int f = static_cast<int>(boundary_[k] & 3u);
+      const Index* cv = mesh_.vertices(c);
       for (int j = 0; j < 4; ++j) {
         if (j == f || links_[4 * k + j] != no_index) continue;
         // Turn around the edge opposite faces f and j of c: cross face q of t, whose vertices
@@ -546,6 +634,9 @@ class Watson {
   std::uint32_t stamp_ = 1;
   std::uint32_t base_ = 0;
   std::vector<Index> cavity_, boundary_, new_v_, new_outer_, links_, slot_, face_new_;
+  std::vector<Index> edge_table_;            ///< edge_table_side² first faces, no_index = empty
+  std::vector<std::size_t> used_edges_;
+  std::vector<std::uint64_t> vertex_local_;  ///< per vertex: (insertion tag << 8) | local number
 
  public:
   bool degenerate_input() const noexcept { return degenerate_input_; }
