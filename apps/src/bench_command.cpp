@@ -23,7 +23,8 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       "delaunay",
       "Build time (ordering + insertion) and peak memory of molar and of CGAL's Delaunay_triangulation_3 "
       "(Epick, range insertion) on the same points; every run in its own child process");
-  d->add_option("--families", a->families, "uniform | grid | sphere | contours | lattice-sphere | rings")
+  d->add_option("--families", a->families, "comma-separated: uniform, grid, sphere, contours, lattice-sphere, rings")
+      ->delimiter(',')
       ->capture_default_str();
   d->add_option("--points", a->points, "points per family (grid: the nearest cube k^3)")->capture_default_str();
   d->add_option("--repeat", a->repeat, "repetitions per side (median reported)")
