@@ -17,6 +17,7 @@
 
 #include <gmpxx.h>
 #include <signal.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -198,6 +199,9 @@ Isolated isolated(F&& check, double timeout_seconds) {
       (void)w;
     }
     close(fd[1]);
+    // exit_group directly: the child must not run LeakSanitizer's exit-time check (it would report
+    // the parent's heap, copied by fork, and turn every isolated run into a failure under ASan).
+    syscall(SYS_exit_group, code);
     _exit(code);
   }
   close(fd[1]);

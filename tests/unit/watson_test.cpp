@@ -129,7 +129,9 @@ TEST(Watson, BoxModeEqualsDefaultWhenTheBoxDoesNotTouchTheHull) {
   std::vector<triangulation::Tet> extra;
   std::set_difference(boxed.begin(), boxed.end(), truth.begin(), truth.end(), std::back_inserter(extra));
   EXPECT_TRUE(extra.empty());
-  if (lost.empty()) EXPECT_EQ(boxed, truth);
+  if (lost.empty()) {
+    EXPECT_EQ(boxed, truth);
+  }
   // The interior 200 points' tetrahedra are all kept.
   EXPECT_GE(boxed.size() + lost.size(), truth.size());
 }

@@ -12,8 +12,11 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <boost/multiprecision/gmp.hpp>
+
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -317,20 +320,25 @@ class Checker {
   /// Local checks cannot see a mesh that wraps twice around its boundary; this can. Valid meshes
   /// always pass, in box mode too, so it runs for both modes.
   void check_winding() {
-    // Candidate samples: weighted averages of a positively oriented tetrahedron's vertices, rounded
-    // to doubles. A candidate is used only if it is exactly strictly inside its own tetrahedron and
-    // on no face of any tetrahedron, so rounding cannot fake an error on a valid mesh.
-    static constexpr std::array<std::array<double, 4>, 4> weights{
-        {{0.25, 0.25, 0.25, 0.25}, {0.1, 0.2, 0.3, 0.4}, {0.4, 0.3, 0.2, 0.1}, {0.3, 0.1, 0.4, 0.2}}};
+    // Candidate samples: weighted averages of a positively oriented tetrahedron's vertices, kept as
+    // exact rationals — a rounded sample may fall outside a sliver (found by property fuzzing), an
+    // exact one with positive weights is strictly inside its tetrahedron. A candidate is used only
+    // if it lies on no face of any tetrahedron.
+    static constexpr std::array<std::array<int, 4>, 4> weights{{{1, 1, 1, 1}, {1, 2, 3, 4}, {4, 3, 2, 1}, {3, 1, 4, 2}}};
     constexpr int max_attempts = 32;
     int attempts = 0;
     for (std::size_t t = 0; t < tets_.size() && attempts < max_attempts; ++t) {
       if (orient_[t] != 1) continue;
       for (const auto& w : weights) {
         if (attempts++ >= max_attempts) break;
-        double q[3] = {0, 0, 0};
-        for (int i = 0; i < 4; ++i)
-          for (int k = 0; k < 3; ++k) q[k] += w[i] * points_[tets_[t][i]][k];
+        ExactPoint q;
+        const int total = w[0] + w[1] + w[2] + w[3];
+        for (int k = 0; k < 3; ++k) {
+          Rational sum = 0;
+          for (int i = 0; i < 4; ++i) sum += Rational(points_[tets_[t][i]][k]) * w[i];
+          q.x[k] = sum / total;
+          q.approx[k] = q.x[k].convert_to<double>();
+        }
         if (contains(t, q) != 1) continue;
         long winding = 0;
         bool degenerate = false;
@@ -349,27 +357,47 @@ class Checker {
     c_.winding_errors = 1;
   }
 
+  using Rational = boost::multiprecision::mpq_rational;
+  struct ExactPoint {
+    Rational x[3];
+    double approx[3];  ///< nearest doubles, for a conservative bounding-box rejection
+  };
+
+  /// Exact sign of det[b−a, c−a, d−a] for rational points.
+  static int orientation(const Rational* const p[4]) {
+    Rational m[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) m[r][k] = p[r + 1][k] - p[0][k];
+    const Rational d = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                       m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                       m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    return d.sign();
+  }
+
   /// +1 (-1) if q is strictly inside the positively (negatively) oriented tetrahedron t, 0 if
   /// strictly outside it or t is flat or bad, 2 if q is on its boundary.
-  int contains(std::size_t t, const double* q) const {
+  int contains(std::size_t t, const ExactPoint& q) const {
     const int o = orient_[t];
     if (o == 0 || o == bad) return 0;
     const Tet& v = tets_[t];
-    // Exact bounding-box rejection first: a closed box test on doubles needs no predicate.
+    // Bounding-box rejection on doubles, widened by the sample's rounding error.
     for (int k = 0; k < 3; ++k) {
       double lo = points_[v[0]][k], hi = lo;
       for (int i = 1; i < 4; ++i) {
         lo = std::min(lo, points_[v[i]][k]);
         hi = std::max(hi, points_[v[i]][k]);
       }
-      if (q[k] < lo || q[k] > hi) return 0;
+      const double margin = std::abs(q.approx[k]) * 0x1p-50 + 0x1p-1060;
+      if (q.approx[k] + margin < lo || q.approx[k] - margin > hi) return 0;
     }
-    const P3 pq(q[0], q[1], q[2]);
+    Rational vx[4][3];
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 3; ++k) vx[i][k] = points_[v[i]][k];
     bool on_boundary = false;
     for (int i = 0; i < 4; ++i) {
-      P3 p[4] = {point(v[0]), point(v[1]), point(v[2]), point(v[3])};
-      p[i] = pq;
-      const int s = sign_of(CGAL::orientation(p[0], p[1], p[2], p[3]));
+      const Rational* p[4] = {vx[0], vx[1], vx[2], vx[3]};
+      p[i] = q.x;
+      const int s = orientation(p);
       if (s == -o) return 0;
       if (s == 0) on_boundary = true;
     }

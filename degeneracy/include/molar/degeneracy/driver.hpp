@@ -125,15 +125,23 @@ triangulation::DelaunayResult run_core(const triangulation::PointSet& input,
   std::vector<double>().swap(local);
   // Back to input ids: local id k is input point order[k].
   std::vector<Index> dup(ids, no_index);
-  for (std::size_t k = 0; k < ids; ++k)
-    if (core.duplicate_of()[k] != no_index) dup[order[k]] = order[core.duplicate_of()[k]];
+  // A point can duplicate a Steiner point (local id ≥ ids, named n + its rank among them).
+  std::vector<char> onto_steiner(ids, 0);
+  for (std::size_t k = 0; k < ids; ++k) {
+    const Index d = core.duplicate_of()[k];
+    if (d == no_index) continue;
+    onto_steiner[order[k]] = d >= ids;
+    dup[order[k]] = d < ids ? order[d] : static_cast<Index>(n + (d - ids));
+  }
   // Duplicates merge into the first occurrence: the group's smallest input index names the vertex.
   std::vector<Index> rep(ids);
   for (std::size_t i = 0; i < ids; ++i) rep[i] = static_cast<Index>(i);
   for (std::size_t i = 0; i < n; ++i)
-    if (dup[i] != no_index && dup[i] != i) rep[dup[i]] = std::min<Index>(rep[dup[i]], static_cast<Index>(i));
+    if (dup[i] != no_index && dup[i] != i && !onto_steiner[i])
+      rep[dup[i]] = std::min<Index>(rep[dup[i]], static_cast<Index>(i));
   r.duplicate_of.resize(n);
-  for (std::size_t i = 0; i < n; ++i) r.duplicate_of[i] = dup[i] == no_index ? no_index : rep[dup[i]];
+  for (std::size_t i = 0; i < n; ++i)
+    r.duplicate_of[i] = dup[i] == no_index ? no_index : onto_steiner[i] ? dup[i] : rep[dup[i]];
   for (Index k : core.unresolved())
     if (k < ids) r.unresolved.push_back(order[k]);  // unresolved Steiner points are the strategy's count
   r.stats.unresolved = r.unresolved.size();
