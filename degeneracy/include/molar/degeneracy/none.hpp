@@ -7,25 +7,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "molar/degeneracy/cure_support.hpp"
 #include "molar/triangulation/watson.hpp"
 
 namespace molar::degeneracy {
 
-struct NoneStrategy {
+struct NoneStrategy : cure::PlainTies {
   static constexpr const char* name = "none";
-  std::uint64_t sphere_ties = 0;
-  std::uint64_t circle_ties = 0;
 
-  template <class B>
-  bool sphere_tie(const double*, const double*, const double*, const double*, const double*) noexcept {
-    ++sphere_ties;
-    return false;
-  }
-  template <class B>
-  bool circle_tie(const double*, const double*, const double*, const double*) noexcept {
-    ++circle_ties;
-    return false;
-  }
   bool accept(const triangulation::CavityView&) const noexcept { return true; }
 
   nlohmann::json stats() const {
