@@ -14,3 +14,18 @@ if(MOLAR_BUILD_BENCHMARKS)
     target_link_libraries(${name} PRIVATE molar::all benchmark::benchmark)
   endforeach()
 endif()
+
+# Provenance of every run record: the commit and dirty flag of the tree at build time (refreshed at
+# every build), compiler and flags.
+set(build_info_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+add_custom_target(molar_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUT=${build_info_dir}/molar/experiments/provenance_info.hpp
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          "-DFLAGS=${CMAKE_BUILD_TYPE}: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} -ffp-contract=off$<$<BOOL:${MOLAR_SANITIZE}>: -fsanitize=address,undefined>"
+          -P ${PROJECT_SOURCE_DIR}/cmake/WriteBuildInfo.cmake
+  BYPRODUCTS ${build_info_dir}/molar/experiments/provenance_info.hpp
+  VERBATIM)
+add_dependencies(molar_experiments molar_build_info)
+target_include_directories(molar_experiments PRIVATE ${build_info_dir})

@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "molar/experiments/delaunay_bench.hpp"
+#include "molar/experiments/families.hpp"
 #include "molar/triangulation/io.hpp"
 
 namespace molar::apps {
@@ -23,8 +24,9 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       "delaunay",
       "Build time (ordering + insertion) and peak memory of molar and of CGAL's Delaunay_triangulation_3 "
       "(Epick, range insertion) on the same points; every run in its own child process");
-  d->add_option("--families", a->families, "comma-separated: uniform, grid, sphere, contours, lattice-sphere, rings")
+  d->add_option("--families", a->families, "comma-separated point families (molar delaunay --help lists them)")
       ->delimiter(',')
+      ->check(CLI::IsMember(experiments::family_names()))
       ->capture_default_str();
   d->add_option("--points", a->points, "points per family (grid: the nearest cube k^3)")->capture_default_str();
   d->add_option("--repeat", a->repeat, "repetitions per side (median reported)")

@@ -1,22 +1,20 @@
 #include "molar/experiments/delaunay_bench.hpp"
 
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/families.hpp"
+#include "molar/experiments/isolation.hpp"
+#include "molar/triangulation/clock.hpp"
 
 namespace molar::experiments {
 namespace {
@@ -28,78 +26,57 @@ std::size_t current_rss_bytes() {
   return resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
 }
 
-double cpu_now() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
+/// One measurement in its own child process (isolation.hpp): the child generates the points,
+/// builds, and sends what it measured as JSON; its peak RSS comes from wait4.
 struct ChildResult {
-  double seconds;
-  double cpu_seconds;
-  std::size_t base_bytes;
-  std::size_t tetrahedra;
-  std::size_t points;
+  double seconds = 0;
+  double cpu_seconds = 0;
+  std::size_t base_bytes = 0;
+  std::size_t tetrahedra = 0;
+  std::size_t points = 0;
 };
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ChildResult, seconds, cpu_seconds, base_bytes, tetrahedra, points)
 
-/// Forks; the child generates the points, builds, and writes a ChildResult to a pipe. The
-/// child's own peak RSS comes from wait4.
 ChildResult run_child(const BenchCase& c, bool cgal, const std::string& backend, const std::string& strategy,
                       std::uint64_t seed, std::size_t& peak_bytes) {
-  int fd[2];
-  if (pipe(fd) != 0) throw std::runtime_error("pipe failed");
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    close(fd[0]);
-    ChildResult r{};
-    try {
-      triangulation::PointSet pts = family(c.family, c.points, seed);
-      r.points = pts.size();
-      if (cgal) {
-        using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-        std::vector<K::Point_3> p;
-        p.reserve(pts.size());
-        for (std::size_t i = 0; i < pts.size(); ++i) p.emplace_back(pts[i][0], pts[i][1], pts[i][2]);
-        triangulation::PointSet().xyz.swap(pts.xyz);
-        r.base_bytes = current_rss_bytes();
-        const auto t0 = std::chrono::steady_clock::now();
-        const double c0 = cpu_now();
-        CGAL::Delaunay_triangulation_3<K> dt(p.begin(), p.end());
-        r.cpu_seconds = cpu_now() - c0;
-        r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        r.tetrahedra = dt.number_of_finite_cells();
-      } else {
-        triangulation::DelaunayOptions o;
-        o.predicates = backend;
-        o.strategy = strategy;
-        o.seed = seed;
-        r.base_bytes = current_rss_bytes();
-        const auto res = degeneracy::triangulate(pts, o);
-        // CPU time of ordering + insertion, as CGAL's is of its constructor (which sorts and
-        // inserts): the robust figure on a busy machine.
-        r.cpu_seconds = res.stats.cpu_seconds_build;
-        r.seconds = res.stats.seconds_order + res.stats.seconds_insert;
-        r.tetrahedra = res.stats.tetrahedra;
-      }
-    } catch (...) {
-      r.seconds = -1;
-    }
-    [[maybe_unused]] auto w = write(fd[1], &r, sizeof r);
-    close(fd[1]);
-    _exit(0);
-  }
-  close(fd[1]);
-  ChildResult r{};
-  const auto got = read(fd[0], &r, sizeof r);
-  close(fd[0]);
-  int status = 0;
-  rusage u{};
-  wait4(pid, &status, 0, &u);
-  if (got != sizeof r || !WIFEXITED(status) || r.seconds < 0)
-    throw std::runtime_error("benchmark child failed for " + c.family);
-  peak_bytes = static_cast<std::size_t>(u.ru_maxrss) * 1024;
-  return r;
+  const IsolatedRun run = run_isolated(
+      [&](std::string& payload) {
+        ChildResult r{};
+        triangulation::PointSet pts = family(c.family, c.points, seed);
+        r.points = pts.size();
+        if (cgal) {
+          using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+          std::vector<K::Point_3> p;
+          p.reserve(pts.size());
+          for (std::size_t i = 0; i < pts.size(); ++i) p.emplace_back(pts[i][0], pts[i][1], pts[i][2]);
+          triangulation::PointSet().xyz.swap(pts.xyz);
+          r.base_bytes = current_rss_bytes();
+          const triangulation::Stopwatch clock;
+          CGAL::Delaunay_triangulation_3<K> dt(p.begin(), p.end());
+          r.cpu_seconds = clock.cpu_seconds();
+          r.seconds = clock.seconds();
+          r.tetrahedra = dt.number_of_finite_cells();
+        } else {
+          triangulation::DelaunayOptions o;
+          o.predicates = backend;
+          o.strategy = strategy;
+          o.seed = seed;
+          r.base_bytes = current_rss_bytes();
+          const auto res = degeneracy::triangulate(pts, o);
+          // CPU time of ordering + insertion, as CGAL's is of its constructor (which sorts and
+          // inserts): the robust figure on a busy machine.
+          r.cpu_seconds = res.stats.cpu_seconds_build;
+          r.seconds = res.stats.seconds_order + res.stats.seconds_insert;
+          r.tetrahedra = res.stats.tetrahedra;
+        }
+        payload = nlohmann::json(r).dump();
+        return 0;
+      },
+      {});
+  if (run.end != IsolatedRun::End::returned || run.exit_code != 0)
+    throw std::runtime_error("benchmark child failed for " + c.family + ": " + run.payload.substr(0, 300));
+  peak_bytes = run.peak_rss_bytes;
+  return nlohmann::json::parse(run.payload).get<ChildResult>();
 }
 
 }  // namespace

@@ -7,20 +7,6 @@
 
 namespace molar::experiments {
 
-std::uint64_t Random::next() noexcept {
-  std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-double Random::normal() noexcept {
-  double u = uniform();
-  while (u <= 0) u = uniform();
-  const double v = uniform();
-  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * std::numbers::pi * v);
-}
-
 PointSet uniform_cube(std::size_t n, std::uint64_t seed) {
   Random r(seed);
   PointSet p;
@@ -145,8 +131,15 @@ PointSet family(const std::string& name, std::size_t n, std::uint64_t seed) {
     const std::size_t per = std::max<std::size_t>(static_cast<std::size_t>(std::sqrt(double(n) * 20.0)), 8);
     return stacked_contours(std::max<std::size_t>(n / per, 2), per);
   }
-  throw std::invalid_argument("unknown point family '" + name +
-                              "' (expected uniform|grid|sphere|lattice-sphere|rings|contours)");
+  std::string expected;
+  for (const auto& n : family_names()) expected += (expected.empty() ? "" : "|") + n;
+  throw std::invalid_argument("unknown point family '" + name + "' (expected " + expected + ")");
+}
+
+std::vector<std::string> family_names() {
+  std::vector<std::string> v;
+  for (const auto& f : family_table) v.push_back(f.name);
+  return v;
 }
 
 }  // namespace molar::experiments

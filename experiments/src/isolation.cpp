@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -76,6 +77,10 @@ IsolatedRun run_isolated(const std::function<int(std::string&)>& job, const Isol
     }
     write_all(fds[1], payload);
     ::close(fds[1]);
+    // exit_group directly, not exit or _exit: the child must run no atexit handler and no
+    // LeakSanitizer exit-time check (it would report the parent's heap, copied by fork, and turn
+    // every isolated run into a failure under ASan).
+    ::syscall(SYS_exit_group, code);
     ::_exit(code);
   }
   ::close(fds[1]);
@@ -106,8 +111,10 @@ IsolatedRun run_isolated(const std::function<int(std::string&)>& job, const Isol
   ::close(fds[0]);
   if (timed_out) ::kill(pid, SIGKILL);
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  rusage usage{};
+  while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
   }
+  run.peak_rss_bytes = static_cast<std::size_t>(usage.ru_maxrss) * 1024;  // Linux reports kilobytes
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (timed_out) {
     run.end = IsolatedRun::End::timeout;

@@ -1,6 +1,6 @@
 #pragma once
 /// \file reader_fuzz.hpp
-/// The body shared by the libFuzzer targets, one per point reader (issue 5): readers must reject
+/// The body shared by the libFuzzer targets, one per point reader: readers must reject
 /// malformed input with an InputError and never crash; a set they accept has finite coordinates
 /// (io.hpp: non-finite coordinates are an InputError). Any other exception, or a non-finite
 /// coordinate, aborts, which libFuzzer reports as a crash with the input saved.

@@ -1,4 +1,4 @@
-// Properties of the exact backends with `symbolic` (issue 5): on every adversarial family the
+// Properties of the exact backends with `symbolic`: on every adversarial family the
 // result is valid-delaunay by the exact checker, its canonical .tets is CGAL's, and it does not
 // depend on the insertion order, an exact translation or a power-of-two scaling — all because
 // symbolic perturbation (Devillers & Teillaud 2011) makes the triangulation unique and defines it
@@ -48,8 +48,8 @@ MOLAR_PROP(DelaunayExact, SymbolicIsIndependentOfInsertionOrder, 40, 100, ()) {
     // A shuffled copy, triangulated in its own (input) order; its indices mapped back.
     std::vector<triangulation::Index> perm(c.size());
     std::iota(perm.begin(), perm.end(), 0);
-    std::mt19937_64 rng(c.seed);
-    std::shuffle(perm.begin(), perm.end(), rng);
+    triangulation::SplitMix64 rng(c.seed);
+    triangulation::shuffle(std::span(perm), rng);
     PointSet shuffled;
     for (auto i : perm) shuffled.push_back(c.points[i][0], c.points[i][1], c.points[i][2]);
     for (const auto& b : exact_backends()) {

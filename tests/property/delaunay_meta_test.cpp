@@ -1,4 +1,4 @@
-// Meta-properties (issue 5): the property suite has teeth.
+// Meta-properties: the property suite has teeth.
 // (1) RapidCheck, run on "floating + none is always valid-delaunay" over the near-degenerate
 //     generators, finds a counterexample within the CI budget and shrinks it (by removing points)
 //     to at most a few dozen points.
@@ -7,7 +7,7 @@
 //     the real Watson core with `symbolic` is caught by the exact properties (checker or CGAL),
 //     while the unbroken backend passes the very same cases.
 #include "delaunay_support.hpp"
-#include "molar/degeneracy/symbolic.hpp"
+#include "molar/degeneracy/registry_entry.hpp"
 #include "molar/predicates/adaptive.hpp"
 #include "molar/predicates/determinants.hpp"
 
@@ -120,7 +120,14 @@ struct FlipWhenSmall : predicates::Adaptive {
   }
 };
 
-/// The exact-backend properties (valid-delaunay, CGAL's .tets) for backend B through run_core.
+// The test doubles join the registry the way any new backend would: one file, one registry line.
+const bool zero_registered = degeneracy::register_backend(
+    degeneracy::backend_entry<ZeroWhenSmall>("test double: adaptive with insphere zero near degeneracy"));
+const bool flip_registered = degeneracy::register_backend(
+    degeneracy::backend_entry<FlipWhenSmall>("test double: adaptive with insphere flipped near degeneracy"));
+
+/// The exact-backend properties (valid-delaunay, CGAL's .tets) for backend B, chosen by name
+/// through the registry as the command line does.
 template <class B>
 rc::detail::TestResult exact_properties_with(const std::string& id) {
   return search(
@@ -129,9 +136,11 @@ rc::detail::TestResult exact_properties_with(const std::string& id) {
         const Cloud c = *xp::gen_any_cloud(1000);
         recorded(c, [&] {
           triangulation::DelaunayOptions o;
+          o.predicates = std::string(B::name);
+          o.strategy = "symbolic";
           triangulation::DelaunayResult r;
           try {
-            r = degeneracy::run_core<B>(c.points, o, degeneracy::SymbolicStrategy{});
+            r = degeneracy::triangulate(c.points, o);
           } catch (const degeneracy::DegenerateInput& e) {
             RC_FAIL(std::string("DegenerateInput on a 3D set: ") + e.what());
           }
@@ -142,6 +151,14 @@ rc::detail::TestResult exact_properties_with(const std::string& id) {
         });
       },
       150, 100);
+}
+
+TEST(DelaunayMeta, TestDoublesAreInTheRegistry) {
+  ASSERT_TRUE(zero_registered && flip_registered);
+  const auto* e = degeneracy::find_backend("broken-zero");
+  ASSERT_NE(e, nullptr);
+  EXPECT_TRUE(e->is_exact);  // inherited from Adaptive::is_exact, not a string test on the name
+  EXPECT_THROW(degeneracy::register_backend(degeneracy::backend_entry<ZeroWhenSmall>("again")), std::invalid_argument);
 }
 
 TEST(DelaunayMeta, BrokenZeroInsphereIsCaught) {

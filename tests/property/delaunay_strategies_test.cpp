@@ -1,4 +1,4 @@
-// Every backend × strategy (issue 5): no crash, terminates, and the outcome the pipeline reports
+// Every backend × strategy: no crash, terminates, and the outcome the pipeline reports
 // (the core's `failed`, or the exact checker's verdict on its mesh, as `molar delaunay` reports
 // it) agrees with an independent exact verdict that shares no code with the checker: global
 // empty circumspheres and exact volumes (brute force, delaunay_support.hpp). Strategy names are

@@ -16,16 +16,11 @@
 #include <rapidcheck.h>
 
 #include <gmpxx.h>
-#include <signal.h>
-#include <sys/syscall.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
 #include <chrono>
-#include <thread>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -43,6 +38,7 @@
 #include "cgal_oracle.hpp"
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/generators.hpp"
+#include "molar/experiments/isolation.hpp"
 #include "molar/triangulation/checker.hpp"
 #include "molar/triangulation/io.hpp"
 
@@ -167,71 +163,40 @@ struct Isolated {
   std::string message;  ///< the failure's description, or the signal
 };
 
-/// Runs `check()` in a forked child (process isolation, as the experiment runner does), so a crash
-/// or a hang of the code under test becomes an ordinary, shrinkable property failure instead of
-/// killing the test binary. The child reports an RC_ASSERT failure or exception through a pipe.
+/// Runs `check()` in a child process (experiments::run_isolated, the experiment runner's own
+/// isolation), so a crash or a hang of the code under test becomes an ordinary, shrinkable property
+/// failure instead of killing the test binary. The child reports an RC_ASSERT failure or exception
+/// as its payload.
 template <class F>
 Isolated isolated(F&& check, double timeout_seconds) {
-  int fd[2];
-  if (pipe(fd) != 0) return {Isolated::Kind::failed, "pipe() failed"};
   std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(fd[0]);
-    close(fd[1]);
-    return {Isolated::Kind::failed, "fork() failed"};
-  }
-  if (pid == 0) {
-    close(fd[0]);
-    std::string msg;
-    int code = 0;
-    try {
-      check();
-    } catch (const rc::detail::CaseResult& r) {
-      msg = r.description;
-      code = 1;
-    } catch (const std::exception& e) {
-      msg = std::string("exception: ") + e.what();
-      code = 1;
-    }
-    if (!msg.empty()) {
-      const ssize_t w = write(fd[1], msg.data(), msg.size());
-      (void)w;
-    }
-    close(fd[1]);
-    // exit_group directly: the child must not run LeakSanitizer's exit-time check (it would report
-    // the parent's heap, copied by fork, and turn every isolated run into a failure under ASan).
-    syscall(SYS_exit_group, code);
-    _exit(code);
-  }
-  close(fd[1]);
-  const auto t0 = std::chrono::steady_clock::now();
-  int status = 0;
-  Isolated r;
-  for (;;) {
-    const pid_t w = waitpid(pid, &status, WNOHANG);
-    if (w == pid) break;
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_seconds) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      r.kind = Isolated::Kind::timeout;
-      r.message = "did not terminate within " + std::to_string(timeout_seconds) + " s";
+  const experiments::IsolatedRun run = experiments::run_isolated(
+      [&](std::string& payload) {
+        try {
+          check();
+          return 0;
+        } catch (const rc::detail::CaseResult& r) {
+          payload = r.description;
+        } catch (const std::exception& e) {
+          payload = std::string("exception: ") + e.what();
+        }
+        return 1;
+      },
+      {timeout_seconds, 0});
+  using End = experiments::IsolatedRun::End;
+  switch (run.end) {
+    case End::timeout:
+      return {Isolated::Kind::timeout, "did not terminate within " + std::to_string(timeout_seconds) + " s"};
+    case End::crashed:
+      return {Isolated::Kind::crashed, "crashed with signal " + std::to_string(run.signal) + " (" +
+                                           strsignal(run.signal) + ")"};
+    case End::fork_failed:
+      return {Isolated::Kind::failed, "fork() failed"};
+    case End::returned:
       break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  char buf[4096];
-  for (ssize_t k; (k = read(fd[0], buf, sizeof buf)) > 0;) r.message.append(buf, static_cast<std::size_t>(k));
-  close(fd[0]);
-  if (r.kind == Isolated::Kind::timeout) return r;
-  if (WIFSIGNALED(status)) {
-    r.kind = Isolated::Kind::crashed;
-    r.message = std::string("crashed with signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
-  } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
-    r.kind = Isolated::Kind::failed;
-    if (r.message.empty()) r.message = "exit code " + std::to_string(WEXITSTATUS(status));
-  }
-  return r;
+  if (run.exit_code == 0) return {Isolated::Kind::passed, run.payload};
+  return {Isolated::Kind::failed, run.payload.empty() ? "exit code " + std::to_string(run.exit_code) : run.payload};
 }
 
 /// One run through the registry, judged by the exact checker as the CLI does.

@@ -1,4 +1,4 @@
-// Replays every shrunk counterexample kept in tests/regression/*.xyz (issue 5). Each file's header
+// Replays every shrunk counterexample kept in tests/regression/*.xyz. Each file's header
 // says where it came from (seed, replay command) and what must hold, one line per expectation:
 //
 //   # expect: BACKEND/STRATEGY OUTCOME

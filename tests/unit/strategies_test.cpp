@@ -1,4 +1,4 @@
-// The degeneracy cures (issue 4) side by side: one generic test body for every backend × strategy
+// The degeneracy cures of the paper side by side: one generic test body for every backend × strategy
 // pair over the degenerate families, plus one test per cure showing that it acts.
 //
 // Which input triggers what (measured, and asserted below):

@@ -1,4 +1,4 @@
-// The lower first molar phantom against the literature targets of issue 6 (tooth/README.md):
+// The lower first molar phantom against the literature targets for a lower first molar (tooth/README.md):
 // measured from the implicit fields and from traced cuts, never from the parameter values.
 #include <gtest/gtest.h>
 

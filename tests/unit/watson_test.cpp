@@ -57,9 +57,17 @@ TEST_P(WatsonOracle, SymbolicMatchesCgalAndChecks) {
   EXPECT_EQ(report.outcome, triangulation::Outcome::valid_delaunay) << fam.name;
 }
 
+/// Every exact backend of the registry (its one list), so a new backend is tested without an edit here.
+std::vector<std::string> exact_backends() {
+  std::vector<std::string> v;
+  for (const auto& e : degeneracy::backends())
+    if (e.is_exact) v.push_back(e.name);
+  return v;
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Families, WatsonOracle,
-    ::testing::Combine(::testing::Values("adaptive", "exact", "cgal"),
+    ::testing::Combine(::testing::ValuesIn(exact_backends()),
                        ::testing::Range(0, int(sizeof(families) / sizeof(families[0])))),
     [](const auto& info) {
       return std::get<0>(info.param) + "_" + families[std::get<1>(info.param)].name;
@@ -174,7 +182,8 @@ TEST(Watson, HugeCavitiesAreLinkedToo) {
   molar::triangulation::PointSet points = molar::experiments::lattice_sphere(225);
   ASSERT_GT(points.size(), 100u);
   points.push_back(0.5, 0.25, 0.125);
-  for (const char* backend : {"adaptive", "cgal"}) {
+  for (const std::string& backend : exact_backends()) {
+    if (backend == "exact") continue;  // GMP on a 500-point cospherical set: minutes, no new information
     molar::triangulation::DelaunayOptions o;
     o.predicates = backend;
     o.order = molar::triangulation::InsertionOrder::input;

@@ -514,26 +514,7 @@ std::size_t orient_positively(const PointSet& points, std::span<Tet> tets) {
   return swapped;
 }
 
-nlohmann::json to_json(const CheckCounts& c) {
-  return {{"vertices", c.vertices},
-          {"tetrahedra", c.tetrahedra},
-          {"missing_points", c.missing_points},
-          {"duplicates", c.duplicates},
-          {"bad_tets", c.bad_tets},
-          {"flat", c.flat},
-          {"inverted", c.inverted},
-          {"overshared_faces", c.overshared_faces},
-          {"overlapping", c.overlapping},
-          {"asymmetric_neighbours", c.asymmetric_neighbours},
-          {"open_boundary_edges", c.open_boundary_edges},
-          {"nonconvex_boundary_edges", c.nonconvex_boundary_edges},
-          {"nonconvex_boundary_vertices", c.nonconvex_boundary_vertices},
-          {"winding_errors", c.winding_errors},
-          {"boundary_faces", c.boundary_faces},
-          {"interior_faces", c.interior_faces},
-          {"extra_boundary_components", c.extra_boundary_components},
-          {"non_delaunay_faces", c.non_delaunay_faces}};
-}
+nlohmann::json to_json(const CheckCounts& c) { return nlohmann::json(c); }
 
 nlohmann::json to_json(const CheckReport& r) {
   nlohmann::json j = to_json(r.counts);

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <random>
+
+#include "molar/triangulation/bounding_box.hpp"
+#include "molar/triangulation/random.hpp"
 
 namespace molar::triangulation {
 
@@ -46,15 +48,10 @@ namespace {
 class HilbertKeys {
  public:
   HilbertKeys(const PointSet& points, std::span<const Index> indices) : points_(points) {
-    for (int k = 0; k < 3; ++k) {
-      lo_[k] = std::numeric_limits<double>::infinity();
-      double hi = -lo_[k];
-      for (Index i : indices) {
-        lo_[k] = std::min(lo_[k], points[i][k]);
-        hi = std::max(hi, points[i][k]);
-      }
-      extent_ = std::max(extent_, hi - lo_[k]);
-    }
+    BoundingBox box;
+    for (Index i : indices) box.add(points[i]);
+    for (int k = 0; k < 3; ++k) lo_[k] = box.lo[k];
+    extent_ = box.largest_side();
     index_bits_ = 1;
     while (index_bits_ < 40 && (std::uint64_t(1) << index_bits_) < points.size()) ++index_bits_;
     bits_ = std::clamp((64 - index_bits_) / 3, 1, 21);
@@ -99,13 +96,20 @@ void hilbert_sort(const PointSet& points, std::span<Index> indices) {
 std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order, std::uint64_t seed) {
   std::vector<Index> idx(points.size());
   std::iota(idx.begin(), idx.end(), Index{0});
-  if (order == InsertionOrder::input) return idx;
+  order_indices(points, idx, order, seed);
+  return idx;
+}
+
+void order_indices(const PointSet& points, std::span<Index> idx, InsertionOrder order, std::uint64_t seed) {
+  if (order == InsertionOrder::input) return;
   if (order == InsertionOrder::hilbert) {
     hilbert_sort(points, idx);
-    return idx;
+    return;
   }
-  std::mt19937_64 rng(seed);
-  std::shuffle(idx.begin(), idx.end(), rng);
+  // splitmix64 + Fisher–Yates rather than std::shuffle, whose permutation differs between standard
+  // libraries: the same seed gives the same order, hence the same mesh, with any toolchain.
+  SplitMix64 rng(seed);
+  shuffle(idx, rng);
   // Rounds from the end: the last round is the larger half of what remains, as in CGAL's
   // multiscale sort with ratio 1/2; the first round (below the threshold) is sorted too. All rounds
   // share one grid over the whole bounding box.
@@ -115,10 +119,9 @@ std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order,
   std::size_t end = idx.size();
   while (end > 0) {
     const std::size_t begin = end > threshold ? end / 2 : 0;
-    sort_range(keys, std::span<Index>(idx.data() + begin, end - begin), words);
+    sort_range(keys, idx.subspan(begin, end - begin), words);
     end = begin;
   }
-  return idx;
 }
 
 }  // namespace molar::triangulation

@@ -1,7 +1,7 @@
 #pragma once
 /// \file cure_support.hpp
-/// Pieces shared by the three cures of the paper (`reject`, `perturb`, `steiner`): a seeded
-/// generator, the bounding-box extent that perturbation sizes are relative to, the orientation test
+/// Pieces shared by the three cures of the paper (`reject`, `perturb`, `steiner`): the
+/// bounding-box extent that perturbation sizes are relative to, the orientation test
 /// of a cavity's new tetrahedra, the tie rule of the plain Watson algorithm, and the statistics
 /// columns every strategy reports.
 #include <algorithm>
@@ -13,44 +13,24 @@
 #include <nlohmann/json.hpp>
 
 #include "molar/predicates/sign.hpp"
-#include "molar/triangulation/watson.hpp"
+#include "molar/triangulation/bounding_box.hpp"
+#include "molar/triangulation/random.hpp"
+#include "molar/triangulation/strategy.hpp"
 
 namespace molar::degeneracy::cure {
 
-/// splitmix64 (Steele, Lea, Flood, "Fast splittable pseudorandom number generators", 2014): a
-/// portable seeded stream, identical on every platform, so perturbed runs are reproducible.
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() noexcept {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [-1, 1).
-  double symmetric() noexcept { return double(next() >> 11) * 0x1.0p-52 - 1.0; }
+using triangulation::SplitMix64;
 
- private:
-  std::uint64_t state_;
+/// The perturbation sizes' measure: the bounding box of every point a strategy has been given so far
+/// (the initial points, then each batch inserted later), its largest side, 1 when it has none.
+struct Extent {
+  triangulation::BoundingBox box;
+  double add(const std::vector<double>& coords, std::size_t first, std::size_t last) noexcept {
+    box.add(coords, first, last);
+    const double e = box.largest_side();
+    return e > 0 && std::isfinite(e) ? e : 1.0;
+  }
 };
-
-/// Largest side of the bounding box of points [first, last) of `coords` (1 if they have none).
-inline double extent(const std::vector<double>& coords, std::size_t first, std::size_t last) {
-  double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) {
-    lo[k] = std::numeric_limits<double>::infinity();
-    hi[k] = -lo[k];
-  }
-  for (std::size_t i = first; i < last; ++i)
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], coords[3 * i + k]);
-      hi[k] = std::max(hi[k], coords[3 * i + k]);
-    }
-  double e = 0;
-  for (int k = 0; k < 3; ++k) e = std::max(e, hi[k] - lo[k]);
-  return e > 0 && std::isfinite(e) ? e : 1.0;
-}
 
 /// Moves point `v` of `coords` by at most `amount` per coordinate (uniform). Returns how many of its
 /// coordinates actually changed: a move below half an ulp of a coordinate rounds away.
@@ -86,7 +66,7 @@ long first_bad_tet(const triangulation::CavityView& view, bool& flat) {
 
 /// Watson's own tie rule, as in `none`: a point on a circumsphere (or a hull face's circumcircle) is
 /// not in conflict. The cures act after the cavity is built, not on its ties.
-struct PlainTies {
+struct PlainTies : triangulation::StrategyBase {
   std::uint64_t sphere_ties = 0;
   std::uint64_t circle_ties = 0;
   template <class B>
@@ -102,7 +82,7 @@ struct PlainTies {
 };
 
 /// The counters every strategy's stats JSON carries, zero where a strategy has no such event, so
-/// the backend × strategy table (issue 4) has the same columns for all; each strategy adds its own
+/// the backend × strategy comparison table has the same columns for all; each strategy adds its own
 /// keys to the object this returns.
 struct TableColumns {
   std::uint64_t sphere_ties = 0, circle_ties = 0, rejections = 0, retries = 0, perturbations = 0,

@@ -8,12 +8,13 @@
 #include <nlohmann/json.hpp>
 
 #include "molar/degeneracy/cure_support.hpp"
-#include "molar/triangulation/watson.hpp"
+#include "molar/triangulation/strategy.hpp"
 
 namespace molar::degeneracy {
 
 struct NoneStrategy : cure::PlainTies {
   static constexpr const char* name = "none";
+  static constexpr const char* description = "no cure: a zero in-sphere sign means no conflict (textbook Bowyer-Watson)";
 
   bool accept(const triangulation::CavityView&) const noexcept { return true; }
 

@@ -26,17 +26,20 @@ namespace molar::degeneracy {
 
 struct PerturbStrategy : cure::PlainTies {
   static constexpr const char* name = "perturb";
+  static constexpr const char* description = "the paper's random perturbation of every coordinate before triangulating";
+  static constexpr triangulation::StrategyHooks overrides{.prepare = true};
 
-  explicit PerturbStrategy(const triangulation::StrategyOptions& o) : options(o) {}
+  explicit PerturbStrategy(const triangulation::StrategyOptions& o) : options(o), rng(o.seed) {}
 
   triangulation::StrategyOptions options;
+  cure::SplitMix64 rng;  ///< one stream for the run: later batches continue it
+  cure::Extent measure;
   double extent = 1.0;
   std::uint64_t perturbations = 0;       ///< points moved
   std::uint64_t perturbations_lost = 0;  ///< coordinates the move did not change (rounded away)
 
   void prepare(std::vector<double>& coords, std::size_t first, std::size_t last) {
-    extent = cure::extent(coords, first, last);
-    cure::SplitMix64 rng(options.seed);
+    extent = measure.add(coords, first, last);
     for (std::size_t i = first; i < last; ++i) {
       ++perturbations;
       perturbations_lost += 3 - cure::perturb_point(coords, i, options.perturbation * extent, rng);

@@ -32,11 +32,14 @@ namespace molar::degeneracy {
 template <class B>
 struct RejectStrategy : cure::PlainTies {
   static constexpr const char* name = "reject";
+  static constexpr const char* description = "the paper's determinant rejection: refuse flat or inverted new tetrahedra, defer, then perturb";
+  static constexpr triangulation::StrategyHooks overrides{.prepare = true, .recover = true};
 
   explicit RejectStrategy(const triangulation::StrategyOptions& o) : options(o), rng(o.seed) {}
 
   triangulation::StrategyOptions options;
   cure::SplitMix64 rng;
+  cure::Extent measure;
   double extent = 1.0;
   std::uint64_t rejections = 0;       ///< insertions refused by the orientation test
   std::uint64_t rejected_flat = 0;    ///< … because a new tetrahedron was flat
@@ -50,7 +53,7 @@ struct RejectStrategy : cure::PlainTies {
 
   /// Called by the driver once, on the core's coordinates: points [first, last) are the input's.
   void prepare(std::vector<double>& coords, std::size_t first, std::size_t last) {
-    extent = cure::extent(coords, first, last);
+    extent = measure.add(coords, first, last);
   }
 
   bool accept(const triangulation::CavityView& view) {

@@ -36,11 +36,14 @@ namespace molar::degeneracy {
 template <class B>
 struct SteinerStrategy : cure::PlainTies {
   static constexpr const char* name = "steiner";
+  static constexpr const char* description = "rejection, then a Steiner point near the offending face (the paper's midpoint insertion)";
+  static constexpr triangulation::StrategyHooks overrides{.prepare = true, .recover = true};
 
   explicit SteinerStrategy(const triangulation::StrategyOptions& o) : options(o), rng(o.seed) {}
 
   triangulation::StrategyOptions options;
   cure::SplitMix64 rng;
+  cure::Extent measure;
   double extent = 1.0;
   std::size_t max_steiner = 0;
   std::uint64_t rejections = 0;
@@ -62,7 +65,7 @@ struct SteinerStrategy : cure::PlainTies {
   double tet_[4][3] = {};
 
   void prepare(std::vector<double>& coords, std::size_t first, std::size_t last) {
-    extent = cure::extent(coords, first, last);
+    extent = measure.add(coords, first, last);
     max_steiner = last - first;
   }
 

@@ -1,10 +1,9 @@
 #pragma once
 /// \file strategies.hpp
-/// The strategy table: maps a strategy name to its type for a backend B. One line per strategy.
-#include <stdexcept>
-#include <string>
+/// The strategy table: every degeneracy strategy, as types for a backend B, in the order tables
+/// list them. Adding a strategy is its header plus one entry here.
+#include <tuple>
 
-#include "molar/degeneracy/driver.hpp"
 #include "molar/degeneracy/none.hpp"
 #include "molar/degeneracy/perturb.hpp"
 #include "molar/degeneracy/reject.hpp"
@@ -14,14 +13,6 @@
 namespace molar::degeneracy {
 
 template <class B>
-triangulation::DelaunayResult triangulate_with(const triangulation::PointSet& points,
-                                               const triangulation::DelaunayOptions& options) {
-  if (options.strategy == "none") return run_core<B>(points, options, NoneStrategy{});
-  if (options.strategy == "symbolic") return run_core<B>(points, options, SymbolicStrategy{});
-  if (options.strategy == "reject") return run_core<B>(points, options, RejectStrategy<B>{options.strategy_options});
-  if (options.strategy == "perturb") return run_core<B>(points, options, PerturbStrategy{options.strategy_options});
-  if (options.strategy == "steiner") return run_core<B>(points, options, SteinerStrategy<B>{options.strategy_options});
-  throw std::invalid_argument("unknown strategy '" + options.strategy + "'");
-}
+using Strategies = std::tuple<NoneStrategy, SymbolicStrategy, RejectStrategy<B>, PerturbStrategy, SteinerStrategy<B>>;
 
 }  // namespace molar::degeneracy

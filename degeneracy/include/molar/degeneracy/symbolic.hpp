@@ -27,7 +27,7 @@
 
 #include "molar/degeneracy/cure_support.hpp"
 #include "molar/predicates/coplanar.hpp"
-#include "molar/triangulation/watson.hpp"
+#include "molar/triangulation/strategy.hpp"
 
 namespace molar::degeneracy {
 
@@ -38,8 +38,9 @@ inline bool lexicographically_less(const double* a, const double* b) noexcept {
   return a[2] < b[2];
 }
 
-struct SymbolicStrategy {
+struct SymbolicStrategy : triangulation::StrategyBase {
   static constexpr const char* name = "symbolic";
+  static constexpr const char* description = "symbolic perturbation (Devillers-Teillaud 2011, CGAL's rule): the unique Delaunay triangulation";
   std::uint64_t sphere_ties = 0;
   std::uint64_t circle_ties = 0;
   std::uint64_t unresolved_ties = 0;  ///< ties no coefficient decided (impossible with exact input)

@@ -1,6 +1,6 @@
 #pragma once
 /// \file delaunay_bench.hpp
-/// molar against CGAL on the same points in the same run (issue 3, "Speed and memory"). Every
+/// molar against CGAL on the same points in the same run (the speed and memory comparison the README reports). Every
 /// measurement runs in a fresh child process that generates the points itself, so peak memory is
 /// that run's alone; molar and CGAL alternate, and the median of the repetitions is reported.
 #include <cstdint>

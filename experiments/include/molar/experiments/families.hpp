@@ -9,20 +9,17 @@
 #include <vector>
 
 #include "molar/triangulation/mesh_data.hpp"
+#include "molar/triangulation/random.hpp"
 
 namespace molar::experiments {
 
 using triangulation::PointSet;
 
-/// A portable uniform double in [0, 1) from a 64-bit generator (same on every platform).
-class Random {
+/// The families' generator: molar's one splitmix64 (random.hpp), its seed spread so that small seeds
+/// 1, 2, 3 start far apart in the stream.
+class Random : public triangulation::SplitMix64 {
  public:
-  explicit Random(std::uint64_t seed) : state_(seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull) {}
-  std::uint64_t next() noexcept;  ///< splitmix64
-  double uniform() noexcept { return double(next() >> 11) * 0x1.0p-53; }
-  double normal() noexcept;       ///< Box–Muller
- private:
-  std::uint64_t state_;
+  explicit Random(std::uint64_t seed) : SplitMix64(seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull) {}
 };
 
 /// n points uniform in the unit cube.
@@ -49,8 +46,25 @@ PointSet with_duplicates(const PointSet& base, std::size_t every);
 /// `base` translated by the exactly representable offset (dx, dy, dz).
 PointSet translated(const PointSet& base, double dx, double dy, double dz);
 
-/// A family by name with a size parameter, for benches and the CLI:
-/// uniform | grid | sphere | lattice-sphere | rings | contours. `n` is the point count (grid: k = cbrt).
+/// The one vocabulary of point families: the command line (`--family`), the bench (`--families`), the
+/// property generators (generators.hpp names its kinds the same where they coincide) and experiment
+/// configs use these names.
+struct FamilyInfo {
+  const char* name;
+  const char* description;
+};
+inline constexpr FamilyInfo family_table[] = {
+    {"uniform", "n points uniform in the unit cube"},
+    {"grid", "k×k×k integer grid, k = round(cbrt n): every unit cell cospherical"},
+    {"sphere", "n random directions normalised onto the unit sphere (near-cospherical)"},
+    {"lattice-sphere", "all integer points with x²+y²+z² = n (exactly cospherical)"},
+    {"rings", "n/12 stacked planes of exactly cocircular integer points"},
+    {"contours", "stacked cos/sin ellipses, the shape of a tooth's slice contours"},
+};
+std::vector<std::string> family_names();
+
+/// A family by name with a size parameter (family_table). `n` is the point count (grid: k = cbrt).
+/// Throws std::invalid_argument for an unknown name.
 PointSet family(const std::string& name, std::size_t n, std::uint64_t seed);
 
 }  // namespace molar::experiments

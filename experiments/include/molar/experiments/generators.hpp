@@ -1,6 +1,6 @@
 #pragma once
 /// \file generators.hpp
-/// RapidCheck generators of adversarial point sets for Delaunay properties (issue 5). Header-only;
+/// RapidCheck generators of adversarial point sets for Delaunay properties. Header-only;
 /// included only by tests and fuzz tools, so it may depend on RapidCheck.
 ///
 /// Every generated `Cloud` is built by plain C++ (`make_cloud`) from one 64-bit seed drawn from
@@ -38,7 +38,7 @@
 #include <memory>
 #include <numeric>
 #include <ostream>
-#include <random>
+#include <span>
 #include <set>
 #include <sstream>
 #include <string>
@@ -73,8 +73,9 @@ inline constexpr Kind all_kinds[] = {Kind::lattice_sphere, Kind::pythagorean, Ki
                                      Kind::kettner};
 
 inline std::string to_string(Kind k) {
-  constexpr const char* names[] = {"lattice_sphere", "pythagorean", "grid",          "rings",    "polyhedra",
-                                   "flats",          "duplicates",  "random_sphere", "contours", "kettner"};
+  // The family vocabulary of families.hpp where a kind is one of its families.
+  constexpr const char* names[] = {"lattice-sphere", "pythagorean", "grid",   "rings",    "polyhedra",
+                                   "flats",          "duplicates",  "sphere", "contours", "kettner"};
   return names[static_cast<int>(k)];
 }
 
@@ -88,7 +89,7 @@ struct Transforms {
 
 /// A generated point set with the recipe that made it (for messages and regression headers).
 struct Cloud {
-  std::string recipe;  ///< e.g. "lattice_sphere N=225 subset=0.5 translate=(…)"; "shrunk" appended
+  std::string recipe;  ///< e.g. "lattice-sphere N=225 subset=0.5 translate=(…)"; "shrunk" appended
   std::uint64_t seed = 0;
   triangulation::PointSet points;
   std::size_t size() const noexcept { return points.size(); }
@@ -179,11 +180,11 @@ inline std::vector<std::array<long, 2>> circle_points(long n) {
 }
 
 /// Keeps each point with probability `keep` (at least `at_least` of them if possible, in order).
-inline Points random_subset(const Points& p, double keep, std::size_t at_least, std::mt19937_64& rng) {
+inline Points random_subset(const Points& p, double keep, std::size_t at_least, triangulation::SplitMix64& rng) {
   if (keep >= 1 || p.size() <= at_least) return p;
   std::vector<std::size_t> idx(p.size());
   std::iota(idx.begin(), idx.end(), 0);
-  std::shuffle(idx.begin(), idx.end(), rng);
+  triangulation::shuffle(std::span(idx), rng);
   const std::size_t k = std::max(at_least, static_cast<std::size_t>(keep * double(p.size())));
   idx.resize(std::min(k, p.size()));
   std::sort(idx.begin(), idx.end());
@@ -201,26 +202,26 @@ inline double extent(const Points& p) {
 
 /// The largest integer 10^a·m offsets, drawn between 1e5 and 1e15, whose sum with every coordinate
 /// of magnitude ≤ `ext` (integers) stays below 2^53, so integer + offset is exact.
-inline double exact_integer_offset(double ext, std::mt19937_64& rng) {
+inline double exact_integer_offset(double ext, triangulation::SplitMix64& rng) {
   const double limit = 0x1p53 - ext - 1;
-  const double e10 = std::uniform_real_distribution<double>(5, 15)(rng);
+  const double e10 = 5 + 10 * rng.uniform();
   double o = std::floor(std::pow(10.0, e10));
   o = std::min(o, limit);
   return (rng() & 1) ? o : -o;
 }
 
 /// The exactly degenerate families: integer coordinates. `target` is the wished size.
-inline Points make_exact_family(Kind kind, std::size_t target, std::mt19937_64& rng, std::string& recipe) {
+inline Points make_exact_family(Kind kind, std::size_t target, triangulation::SplitMix64& rng, std::string& recipe) {
   std::ostringstream r;
   Points p;
-  auto pick = [&](std::initializer_list<long> v) { return *(v.begin() + std::uniform_int_distribution<std::size_t>(0, v.size() - 1)(rng)); };
+  auto pick = [&](std::initializer_list<long> v) { return *(v.begin() + rng.below(v.size())); };
   switch (kind) {
     case Kind::lattice_sphere: {
       // Sums of three squares with many representations: 3·3^k, 81, 225, 1089 = 33², 325 = 5²·13,
       // 1105 = 5·13·17 and its multiples (primes ≡ 1 mod 4 multiply the count).
       const long n = target < 60 ? pick({3, 9, 11, 27, 81}) : target < 300 ? pick({81, 225, 325, 1089}) : pick({1105, 5525, 9945});
       p = sphere_points(n);
-      r << "lattice_sphere N=" << n;
+      r << "lattice-sphere N=" << n;
       break;
     }
     case Kind::pythagorean: {
@@ -281,8 +282,8 @@ inline Points make_exact_family(Kind kind, std::size_t target, std::mt19937_64& 
     case Kind::flats: {
       // Random integer points plus a collinear run and a coplanar lattice patch inside them.
       const std::size_t m = std::max<std::size_t>(5, target / 3);
-      std::uniform_int_distribution<int> u(-50, 50);
-      for (std::size_t i = 0; i < m; ++i) p.push_back({double(u(rng)), double(u(rng)), double(u(rng))});
+      auto u = [&] { return double(std::int64_t(rng.below(101)) - 50); };
+      for (std::size_t i = 0; i < m; ++i) p.push_back({u(), u(), u()});
       const int d[3] = {1 + int(rng() % 3), int(rng() % 3), int(rng() % 2)};
       for (std::size_t i = 0; i < m; ++i) p.push_back({-20.0 + d[0] * double(i % 40), -20.0 + d[1] * double(i % 40), double(d[2]) * double(i % 40)});
       const int a[3] = {1, 2, 2}, b[3] = {2, 1, -2};  // orthogonal, |a| = |b| = 3: cocircular points too
@@ -299,7 +300,7 @@ inline Points make_exact_family(Kind kind, std::size_t target, std::mt19937_64& 
       p = make_exact_family(inner[rng() % 3], target * 2 / 3 + 5, rng, sub);
       const std::size_t k = std::max<std::size_t>(1, p.size() / 3);
       for (std::size_t i = 0; i < k; ++i) p.push_back(p[rng() % p.size()]);
-      std::shuffle(p.begin(), p.end(), rng);
+      triangulation::shuffle(std::span(p), rng);
       r << "duplicates of (" << sub << ") +" << k;
       break;
     }
@@ -309,14 +310,14 @@ inline Points make_exact_family(Kind kind, std::size_t target, std::mt19937_64& 
   return p;
 }
 
-inline Points make_near_family(Kind kind, std::size_t target, std::mt19937_64& rng, std::string& recipe) {
+inline Points make_near_family(Kind kind, std::size_t target, triangulation::SplitMix64& rng, std::string& recipe) {
   std::ostringstream r;
   Points p;
   switch (kind) {
     case Kind::random_sphere: {
       const std::size_t n = std::max<std::size_t>(8, target);
       p = from_point_set(random_sphere(n, rng()));
-      r << "random_sphere n=" << n;
+      r << "sphere n=" << n;
       break;
     }
     case Kind::contours: {
@@ -410,7 +411,7 @@ inline rc::Seq<Cloud> removal_shrinks(const Cloud& c) {
 /// 3D triangulation (cannot happen for these families) a uniform point is added until it has one.
 inline Cloud make_cloud(Kind kind, std::uint64_t seed, std::size_t target, const Transforms& allowed = {}) {
   using namespace generators_detail;
-  std::mt19937_64 rng(seed);
+  triangulation::SplitMix64 rng(seed);
   target = std::max<std::size_t>(target, 5);
   std::string recipe;
   const bool exact = std::find(std::begin(exact_kinds), std::end(exact_kinds), kind) != std::end(exact_kinds);
@@ -423,7 +424,7 @@ inline Cloud make_cloud(Kind kind, std::uint64_t seed, std::size_t target, const
     p = random_subset(p, double(target) / double(p.size()), 5, rng);
     r << " subset=" << p.size();
   }
-  std::uniform_real_distribution<double> unit(0, 1);
+  auto unit = [](triangulation::SplitMix64& r) { return r.uniform(); };
   if (allowed.mix_uniform && unit(rng) < 0.25) {
     // Uniform points in the bounding box, on a 2^-20 lattice of its extent so that a later exact
     // translation of the integer families stays exact.
@@ -435,7 +436,7 @@ inline Cloud make_cloud(Kind kind, std::uint64_t seed, std::size_t target, const
       for (double& c : x) c = std::round((2 * unit(rng) - 1) * e / q) * q;
       p.push_back(x);
     }
-    std::shuffle(p.begin(), p.end(), rng);
+    triangulation::shuffle(std::span(p), rng);
     r << " +uniform=" << m;
   }
   if (allowed.perturb && unit(rng) < 0.2) {
@@ -483,7 +484,7 @@ inline Cloud make_cloud(Kind kind, std::uint64_t seed, std::size_t target, const
     c.points = to_point_set(full);
     c.recipe = recipe + " (transform undone: it left no 3D triangulation)";
   }
-  std::mt19937_64 fix(seed ^ 0x5bd1e995u);
+  triangulation::SplitMix64 fix(seed ^ 0x5bd1e995u);
   while (!acceptable(c.points)) {
     c.points.push_back(unit(fix), unit(fix), unit(fix));
     c.recipe += " +fix";

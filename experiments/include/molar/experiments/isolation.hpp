@@ -7,8 +7,11 @@
 /// pipe. The parent classifies the end: the job returned, the child died of a signal (`crashed`,
 /// with the signal's name), or it ran out of time (`timeout`).
 ///
-/// Limits, stated plainly: the job must not depend on threads started before the fork (molar is
-/// single-threaded); a memory limit under AddressSanitizer makes the sanitizer itself fail (it
+/// This is molar's one process-isolation implementation: the command line's --isolate, the
+/// benchmark's per-measurement children and the property tests' crash containment all use it.
+///
+/// Limits, stated plainly: the job must not depend on threads started before the fork (a
+/// multi-threaded parent should spawn the molar executable instead); a memory limit under AddressSanitizer makes the sanitizer itself fail (it
 /// reserves terabytes of shadow address space), so callers should not combine the two; files the
 /// child was writing when killed may be left behind under their temporary names.
 #include <functional>
@@ -29,6 +32,7 @@ struct IsolatedRun {
   std::string signal_name;  ///< "SIGSEGV", …
   std::string payload;      ///< what the child wrote (possibly partial when it crashed)
   double seconds = 0;       ///< wall-clock time of the child
+  std::size_t peak_rss_bytes = 0;  ///< the child's peak resident memory (wait4)
 };
 
 /// Runs `job` in a child process. The job writes its payload into the string it is given and

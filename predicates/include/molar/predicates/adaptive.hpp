@@ -97,6 +97,7 @@ Sign lifted_incircle_exact(const double* a, const double* b, const double* c, co
 
 struct Adaptive {
   static constexpr std::string_view name = "adaptive";
+  static constexpr std::string_view description = "Shewchuk's adaptive-precision stages A-D (1997) plus a double-word stage: exact, fast";
   static constexpr bool is_exact = true;
   static constexpr StageNames stage_names{{"A", "B", "C", "D", "W"}, 5};
 

@@ -10,6 +10,7 @@ namespace molar::predicates {
 
 struct Exact {
   static constexpr std::string_view name = "exact";
+  static constexpr std::string_view description = "exact GMP rational evaluation of every determinant: slow, the oracle";
   static constexpr bool is_exact = true;
   static constexpr StageNames stage_names{{"gmp"}, 1};
 

@@ -26,7 +26,7 @@
 #include <cstddef>
 #include <span>
 
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 
 #include "molar/triangulation/mesh_data.hpp"
 #include "molar/triangulation/outcome.hpp"
@@ -64,6 +64,12 @@ struct CheckCounts {
   /// `require_convex_hull` only: the convex hull's boundary is one sphere.
   std::size_t extra_boundary_components = 0;
 };
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CheckCounts, vertices, tetrahedra, missing_points, duplicates, bad_tets,
+                                                flat, inverted, overshared_faces, overlapping, asymmetric_neighbours,
+                                                open_boundary_edges, nonconvex_boundary_edges,
+                                                nonconvex_boundary_vertices, winding_errors, boundary_faces,
+                                                non_delaunay_faces, interior_faces, extra_boundary_components)
 
 struct CheckReport {
   Outcome outcome = Outcome::failed;

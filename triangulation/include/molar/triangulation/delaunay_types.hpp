@@ -93,4 +93,17 @@ struct DelaunayResult {
   nlohmann::json strategy_stats;
 };
 
+// JSON forms, for run records (experiments/records.md).
+NLOHMANN_JSON_SERIALIZE_ENUM(HullMode, {{HullMode::infinite, "infinite"}, {HullMode::box, "box"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(LocateMode, {{LocateMode::walk, "walk"}, {LocateMode::scan, "scan"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(InsertionOrder, {{InsertionOrder::brio, "brio"},
+                                              {InsertionOrder::hilbert, "hilbert"},
+                                              {InsertionOrder::input, "input"}})
+
+// The core's counts at the top level of a record (the times are the record's `seconds`).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(DelaunayStats, points, vertices, duplicates, tetrahedra, unresolved,
+                                                walk_steps, conflict_tests, cavity_tets, max_cavity, huge_cavities,
+                                                inconsistent_cavities, refused, deferred, steiner_points,
+                                                box_lost_points, mesh_bytes)
+
 }  // namespace molar::triangulation

@@ -6,16 +6,17 @@
 
 namespace molar::triangulation {
 
-enum class Outcome { valid_delaunay, valid_not_delaunay, invalid, failed, crashed, timeout };
+/// `unchecked`: the checker was not run (--no-check).
+enum class Outcome { valid_delaunay, valid_not_delaunay, invalid, failed, crashed, timeout, unchecked };
 
 constexpr std::string_view to_string(Outcome o) noexcept {
   constexpr std::string_view names[] = {"valid-delaunay", "valid-not-delaunay", "invalid",
-                                        "failed",         "crashed",            "timeout"};
+                                        "failed",         "crashed",            "timeout",  "unchecked"};
   return names[static_cast<int>(o)];
 }
 
 inline std::optional<Outcome> outcome_from_string(std::string_view s) noexcept {
-  for (int i = 0; i <= static_cast<int>(Outcome::timeout); ++i)
+  for (int i = 0; i <= static_cast<int>(Outcome::unchecked); ++i)
     if (to_string(static_cast<Outcome>(i)) == s) return static_cast<Outcome>(i);
   return std::nullopt;
 }

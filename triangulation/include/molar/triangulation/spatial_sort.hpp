@@ -27,4 +27,8 @@ void hilbert_sort(const PointSet& points, std::span<Index> indices);
 /// The insertion order of all points for `order`; `seed` drives the shuffle of `brio`.
 std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order, std::uint64_t seed);
 
+/// Reorders `indices` (into `points`) in place for `order`: the insertion order of a batch of points
+/// added to an existing triangulation.
+void order_indices(const PointSet& points, std::span<Index> indices, InsertionOrder order, std::uint64_t seed);
+
 }  // namespace molar::triangulation

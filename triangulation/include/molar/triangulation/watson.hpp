@@ -24,13 +24,15 @@
 ///   refuses): a strategy with `recover` answers defer (the point joins a deferred queue processed in
 ///   rounds after the main loop), retry (it has moved the point), steiner (it has appended points to
 ///   the coordinates; they are inserted first, then the point is deferred) or give up; without
-///   `recover` (none, symbolic) the point is reported as unresolved. At most `max_refusals` refusals
+///   `recover` (none, symbolic: the default hook of strategy.hpp) the point is reported as unresolved. At most `max_refusals` refusals
 ///   per point, so every run terminates whatever the strategy does. The success path is unchanged:
 ///   for `none`/`symbolic` `accept` is an inline `return true`.
 /// - the problem is bounded by a ghost vertex (`infinite_vertex`): a ghost tetrahedron is a hull
 ///   face plus the ghost; it conflicts with p when p is strictly beyond the face, or in the face's
 ///   plane and inside its circumcircle (CGAL's Delaunay_triangulation_3::side_of_sphere). Box mode
-///   (the paper's) is run by the driver as 8 box corners inserted first.
+///   (the paper's) is run by the triangulation object as 8 box corners inserted first.
+/// - incremental: `start` builds the mesh from a first batch, `insert_batch` adds more points later
+///   (the tooth pipeline inserts Steiner points into a finished mesh); both go through `insert`.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -42,39 +44,17 @@
 #include "molar/predicates/coplanar.hpp"
 #include "molar/predicates/sign.hpp"
 #include "molar/triangulation/delaunay_types.hpp"
+#include "molar/triangulation/strategy.hpp"
 #include "molar/triangulation/tet_mesh.hpp"
 
 namespace molar::triangulation {
-
-/// What a strategy's `accept` hook sees: the point and the tetrahedra about to be created.
-struct CavityView {
-  Index point;
-  std::span<const Index> new_vertices;  ///< 4 per new tetrahedron (infinite_vertex for ghosts)
-  const double* coords;                 ///< 3 per vertex id
-  const double* at(Index v) const noexcept { return coords + 3 * std::size_t(v); }
-};
-
-/// What the core does with a refused point (DESIGN.md, the `recover` hook).
-enum class RecoverAction {
-  defer,    ///< retry after the other points (the deferred queue, processed after the main loop)
-  retry,    ///< retry now: the strategy has moved the point's coordinates (a perturbation)
-  steiner,  ///< insert the point(s) the strategy appended to the coordinates first, then defer
-  give_up   ///< report the point as unresolved (never dropped silently)
-};
-
-/// What a strategy's `recover` hook sees when a point is refused.
-struct RefusalView {
-  Index point;
-  std::size_t refusals;  ///< how many times this point has been refused, this one included
-  bool inconsistent;     ///< the cavity was not a closed 2-manifold (no new tetrahedra to look at)
-  bool appended;         ///< the point was appended during the run (a Steiner point)
-};
 
 /// Refusals of one point after which the core gives up whatever the strategy says: termination does
 /// not depend on the strategy being well written.
 inline constexpr std::size_t max_refusals = 64;
 
 template <class B, class S>
+  requires DegeneracyStrategy<S, B>
 class Watson {
  public:
   using Sign = predicates::Sign;
@@ -85,25 +65,47 @@ class Watson {
   Watson(std::vector<double>& coords, S& strategy, const DelaunayOptions& options)
       : coords_(coords), strategy_(strategy), options_(options) {}
 
-  /// Inserts the points of `order` (vertex ids into coords). Fills the mesh; returns false with
-  /// `failure_` set when the run cannot go on (walk bound exceeded, all points coplanar).
+  /// Inserts the points of `order` (vertex ids into coords): `start` then `insert_batch`. Returns
+  /// false with `failure()` set when the run cannot go on (walk bound exceeded, all points coplanar).
   bool run(std::span<const Index> order, std::size_t id_count) {
+    std::vector<Index> rest;
+    if (!start(order, id_count, rest)) return false;
+    return insert_batch(rest, order.size());
+  }
+
+  /// Builds the first tetrahedron (and its four ghosts) from `order`; the other points of `order`
+  /// are returned in `rest`, in order, for `insert_batch`.
+  bool start(std::span<const Index> order, std::size_t id_count, std::vector<Index>& rest) {
     duplicate_of_.assign(id_count, no_index);
-    initial_ids_ = id_count;
+    appended_.assign(id_count, 0);
     unresolved_.clear();
     deferred_.clear();
     refusals_.clear();
     mesh_.clear();
     mesh_.reserve(7 * order.size() + 64);
-    std::vector<Index> rest;
     Index first[4];
     if (!initial_tetrahedron(order, first, rest)) return false;
     build_initial(first);
-    const std::size_t total = order.size();
-    std::size_t done = 4;
-    Index hint = 0;
-    for (Index pi : rest) {
-      if (!insert(pi, hint)) return false;
+    started_ = true;
+    return true;
+  }
+
+  /// Inserts vertex ids `order` (all < coords.size() / 3) into the started mesh, then the points the
+  /// refusal path deferred. `progress_total` is what the progress callback reports as the total.
+  bool insert_batch(std::span<const Index> order, std::size_t progress_total = 0) {
+    if (!started_) {
+      failure_ = "insert_batch before start";
+      return false;
+    }
+    const std::size_t ids = coords_.size() / 3;
+    if (duplicate_of_.size() < ids) {
+      duplicate_of_.resize(ids, no_index);
+      appended_.resize(ids, 0);
+    }
+    const std::size_t total = progress_total ? progress_total : order.size();
+    std::size_t done = total - order.size();
+    for (Index pi : order) {
+      if (!insert(pi, hint_)) return false;
       ++done;
       if (options_.progress && done % options_.progress_every == 0) options_.progress(done, total);
     }
@@ -113,11 +115,18 @@ class Watson {
       std::vector<Index> round;
       round.swap(deferred_);
       for (Index pi : round)
-        if (!insert(pi, hint)) return false;
+        if (!insert(pi, hint_)) return false;
     }
     if (options_.progress) options_.progress(total, total);
     return true;
   }
+
+  /// The visibility walk from the last created tetrahedron: the tetrahedron containing p, or a
+  /// ghost whose hull face p sees; no_index when the step bound is exceeded (inexact backends).
+  Index locate(const double* p) { return walk(p, hint_); }
+
+  /// Whether vertex id v was appended by the strategy (a Steiner point).
+  bool appended(Index v) const noexcept { return v < appended_.size() && appended_[v]; }
 
   const TetMesh& mesh() const noexcept { return mesh_; }
   TetMesh& mesh() noexcept { return mesh_; }
@@ -125,6 +134,7 @@ class Watson {
   const std::vector<Index>& unresolved() const noexcept { return unresolved_; }
   const std::string& failure() const noexcept { return failure_; }
   DelaunayStats& stats() noexcept { return stats_; }
+  const DelaunayStats& stats() const noexcept { return stats_; }
   std::size_t buffer_bytes() const noexcept {
     return (cavity_.capacity() + boundary_.capacity() + new_v_.capacity() + new_outer_.capacity() +
             links_.capacity() + slot_.capacity() + face_new_.capacity() + edge_table_.capacity()) *
@@ -377,9 +387,8 @@ class Watson {
     const std::size_t refusals = ++refusals_[pi];
     RecoverAction action = RecoverAction::give_up;
     const std::size_t count_before = coords_.size();
-    if constexpr (requires(S& s, RefusalView v, std::vector<double>& c) { s.recover(v, c); }) {
-      action = strategy_.recover(RefusalView{pi, refusals, inconsistent, std::size_t(pi) >= initial_ids_},
-                                 coords_);
+    {
+      action = strategy_.recover(RefusalView{pi, refusals, inconsistent, appended(pi)}, coords_);
       if (coords_.size() % 3 != 0 || (coords_.size() != count_before && action != RecoverAction::steiner)) {
         coords_.resize(count_before);  // a strategy bug: undo and give up rather than read garbage
         action = RecoverAction::give_up;
@@ -403,6 +412,7 @@ class Watson {
           return true;
         }
         duplicate_of_.resize(ids, no_index);
+        appended_.resize(ids, 1);
         for (std::size_t s = first; s < ids; ++s) {
           ++stats_.steiner_points;
           if (!insert(static_cast<Index>(s), hint)) return false;
@@ -624,7 +634,9 @@ class Watson {
   // Refusal path only: points waiting for the next deferred round, and refusals per point.
   std::vector<Index> deferred_;
   std::unordered_map<Index, std::size_t> refusals_;
-  std::size_t initial_ids_ = 0;
+  std::vector<std::uint8_t> appended_;  ///< per vertex id: 1 for a Steiner point of the strategy
+  bool started_ = false;
+  Index hint_ = 0;
   std::string failure_;
   bool degenerate_input_ = false;
   DelaunayStats stats_;

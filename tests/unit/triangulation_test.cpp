@@ -1,0 +1,220 @@
+// The triangulation object: built through the registry, extended with more points, queried.
+// Each test names the wrong behaviour it would catch.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "cgal_oracle.hpp"
+#include "molar/degeneracy/registry.hpp"
+#include "molar/experiments/families.hpp"
+#include "molar/predicates/exact.hpp"
+#include "molar/triangulation/checker.hpp"
+#include "molar/triangulation/io.hpp"
+#include "molar/triangulation/strategy.hpp"
+
+namespace {
+
+using namespace molar;
+using triangulation::DelaunayOptions;
+using triangulation::Index;
+using triangulation::Location;
+using triangulation::PointSet;
+
+PointSet slice(const PointSet& p, std::size_t first, std::size_t last) {
+  PointSet s;
+  s.xyz.assign(p.xyz.begin() + 3 * std::ptrdiff_t(first), p.xyz.begin() + 3 * std::ptrdiff_t(last));
+  return s;
+}
+
+std::vector<std::string> exact_backends() {
+  std::vector<std::string> v;
+  for (const auto& e : degeneracy::backends())
+    if (e.is_exact) v.push_back(e.name);
+  return v;
+}
+
+DelaunayOptions symbolic(const std::string& backend) {
+  DelaunayOptions o;
+  o.predicates = backend;
+  o.strategy = "symbolic";
+  return o;
+}
+
+// Catches: a later batch numbered or linked wrongly (names shifted, stale walk hint, prepare hook
+// skipped), which would make the extended mesh differ from the one built at once — under symbolic
+// perturbation with an exact backend the Delaunay triangulation is unique, so they must be equal.
+TEST(TriangulationObject, ExtendingEqualsBuildingAtOnce) {
+  const std::vector<PointSet> inputs = {experiments::grid(6), experiments::lattice_sphere(81),
+                                        experiments::stacked_contours(6, 24), experiments::uniform_cube(700, 4)};
+  for (const std::string& backend : exact_backends()) {
+    for (const PointSet& all : inputs) {
+      const std::size_t n = all.size(), a = n / 3, b = 2 * n / 3;
+      auto t = degeneracy::make_triangulation(symbolic(backend));
+      ASSERT_TRUE(t->build(slice(all, 0, a)));
+      ASSERT_TRUE(t->insert(slice(all, a, b)));
+      ASSERT_TRUE(t->insert(slice(all, b, n)));
+      EXPECT_EQ(t->input_count(), n);
+      const auto extended = t->extract();
+      const auto at_once = degeneracy::triangulate(all, symbolic(backend));
+      EXPECT_EQ(extended.stats.points, n);
+      EXPECT_EQ(extended.stats.vertices, at_once.stats.vertices);
+      EXPECT_EQ(triangulation::canonical_tets(extended.tets), triangulation::canonical_tets(at_once.tets)) << backend;
+      EXPECT_EQ(triangulation::canonical_tets(extended.tets), test_support::cgal_delaunay(all)) << backend;
+      const auto report = triangulation::check_mesh(all, extended.tets, {}, extended.neighbours);
+      EXPECT_EQ(report.outcome, triangulation::Outcome::valid_delaunay) << backend;
+    }
+  }
+}
+
+// Catches: extract() consuming the mesh (a second extract or a later insert would see an empty one).
+TEST(TriangulationObject, ExtractLeavesTheTriangulationUsable) {
+  const PointSet all = experiments::uniform_cube(300, 2);
+  auto t = degeneracy::make_triangulation(symbolic("adaptive"));
+  ASSERT_TRUE(t->build(slice(all, 0, 200)));
+  const auto first = t->extract();
+  const auto again = t->extract();
+  EXPECT_EQ(first.tets, again.tets);
+  EXPECT_EQ(first.neighbours, again.neighbours);
+  ASSERT_TRUE(t->insert(slice(all, 200, 300)));
+  EXPECT_EQ(triangulation::canonical_tets(t->take().tets), test_support::cgal_delaunay(all));
+}
+
+// Catches: duplicates of a later batch named by their own index instead of the first occurrence.
+TEST(TriangulationObject, DuplicatesInALaterBatchMergeIntoTheFirstOccurrence) {
+  const PointSet base = experiments::grid(3);
+  PointSet more;
+  more.push_back(base[5][0], base[5][1], base[5][2]);
+  more.push_back(0.5, 0.5, 0.25);
+  auto t = degeneracy::make_triangulation(symbolic("exact"));
+  ASSERT_TRUE(t->build(base));
+  ASSERT_TRUE(t->insert(more));
+  const auto r = t->extract();
+  const Index n = static_cast<Index>(base.size());
+  ASSERT_EQ(r.duplicate_of.size(), base.size() + 2);
+  EXPECT_EQ(r.duplicate_of[n], 5u);
+  EXPECT_EQ(r.duplicate_of[n + 1], n + 1);
+  EXPECT_EQ(r.stats.duplicates, 1u);
+}
+
+// The DegeneracyStrategy concept (strategy.hpp) turns hook mistakes into compile errors. These
+// static_asserts catch a concept that would let them through (e.g. one that only asks for `accept`).
+struct Valid : triangulation::StrategyBase {
+  static constexpr const char* name = "valid";
+  static constexpr const char* description = "test";
+  static constexpr triangulation::StrategyHooks overrides{.recover = true};
+  template <class B>
+  bool sphere_tie(const double*, const double*, const double*, const double*, const double*) { return false; }
+  template <class B>
+  bool circle_tie(const double*, const double*, const double*, const double*) { return false; }
+  bool accept(const triangulation::CavityView&) { return true; }
+  triangulation::RecoverAction recover(const triangulation::RefusalView&, std::vector<double>&) {
+    return triangulation::RecoverAction::defer;
+  }
+  nlohmann::json stats() const { return {}; }
+};
+struct MisspeltRecover : Valid {  // declares recover, defines `recovr`: the base's recover would run
+  static constexpr triangulation::StrategyHooks overrides{.recover = true};
+  triangulation::RecoverAction recovr(const triangulation::RefusalView&, std::vector<double>&) {
+    return triangulation::RecoverAction::defer;
+  }
+};
+struct UndeclaredPrepare : Valid {  // defines prepare without saying so
+  void prepare(std::vector<double>&, std::size_t, std::size_t) {}
+};
+struct WrongPrepareSignature : Valid {  // takes the coordinates by value: its moves would be lost
+  static constexpr triangulation::StrategyHooks overrides{.prepare = true, .recover = true};
+  void prepare(std::vector<double>, std::size_t, std::size_t) {}
+};
+using predicates::Exact;
+static_assert(triangulation::DegeneracyStrategy<Valid, Exact>);
+static_assert(!triangulation::DegeneracyStrategy<MisspeltRecover, Exact>);
+static_assert(!triangulation::DegeneracyStrategy<UndeclaredPrepare, Exact>);
+static_assert(!triangulation::DegeneracyStrategy<WrongPrepareSignature, Exact>);
+
+class Queries : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    points_ = experiments::integer_rings(4, 65, true);
+    t_ = degeneracy::make_triangulation(symbolic("exact"));
+    ASSERT_TRUE(t_->build(points_));
+  }
+  bool has(triangulation::CellId c, Index v) const {
+    const auto cv = t_->cell_vertices(c);
+    return std::find(cv.begin(), cv.end(), v) != cv.end();
+  }
+  PointSet points_;
+  std::unique_ptr<triangulation::Triangulation> t_;
+};
+
+// Catches: locate answering a cell that does not contain the point, or misclassifying a vertex.
+TEST_F(Queries, LocateFindsVerticesInteriorsAndTheOutside) {
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const Location l = t_->locate(points_[i]);
+    ASSERT_EQ(l.kind, Location::Kind::on_vertex) << i;
+    EXPECT_EQ(l.vertex, i);
+    EXPECT_TRUE(has(l.cell, static_cast<Index>(i)));
+  }
+  int inside = 0;
+  for (const auto c : t_->cells()) {
+    if (t_->is_ghost(c)) continue;
+    const auto v = t_->cell_vertices(c);
+    double centroid[3] = {0, 0, 0};
+    for (Index x : v)
+      for (int k = 0; k < 3; ++k) centroid[k] += 0.25 * points_[x][k];
+    const Location l = t_->locate(centroid);
+    ASSERT_EQ(l.kind, Location::Kind::inside);
+    EXPECT_EQ(t_->cell_vertices(l.cell), v);
+    if (++inside == 50) break;
+  }
+  const double far[3] = {1e3, -2e3, 5e2};
+  EXPECT_EQ(t_->locate(far).kind, Location::Kind::outside_hull);
+}
+
+// Catches: a star or an edge ring that misses cells or includes foreign ones (compared with a scan).
+TEST_F(Queries, StarsAndEdgeRingsMatchAScan) {
+  const auto all = t_->cells();
+  for (Index v = 0; v < 20; ++v) {
+    std::vector<triangulation::CellId> expected;
+    for (const auto c : all)
+      if (has(c, v)) expected.push_back(c);
+    EXPECT_EQ(t_->cells_around_vertex(v), expected) << v;
+    // Every edge from v: the ring is the scan's set, and consecutive cells share a face.
+    std::set<Index> others;
+    for (const auto c : expected)
+      for (Index x : t_->cell_vertices(c))
+        if (x != v && x != triangulation::infinite_vertex) others.insert(x);
+    for (Index w : others) {
+      auto ring = t_->cells_around_edge(v, w);
+      std::set<triangulation::CellId> got(ring.begin(), ring.end()), want;
+      for (const auto c : expected)
+        if (has(c, w)) want.insert(c);
+      EXPECT_EQ(got, want) << v << "-" << w;
+      EXPECT_EQ(got.size(), ring.size()) << "a cell repeated in the ring";
+      for (std::size_t k = 0; k < ring.size(); ++k) {
+        const auto next = ring[(k + 1) % ring.size()];
+        bool adjacent = false;
+        for (int f = 0; f < 4; ++f) adjacent |= t_->neighbour(ring[k], f).first == next;
+        EXPECT_TRUE(adjacent) << "ring order broken around " << v << "-" << w;
+      }
+    }
+  }
+  EXPECT_TRUE(t_->cells_around_vertex(static_cast<Index>(points_.size() + 5)).empty());
+}
+
+// Catches: hull faces missing, repeated, or oriented inwards.
+TEST_F(Queries, HullFacesAreTheBoundaryOrientedOutwards) {
+  const auto faces = t_->hull_faces();
+  const auto mesh = t_->extract();
+  const auto report = triangulation::check_mesh(points_, mesh.tets, {}, mesh.neighbours);
+  EXPECT_EQ(faces.size(), report.counts.boundary_faces);
+  // Counter-clockwise seen from outside: orient3d(f0, f1, f2, p) > 0 for p outside, so every input
+  // point is on the other side (or on the plane).
+  for (const auto& f : faces)
+    for (std::size_t i = 0; i < points_.size(); i += 7)
+      EXPECT_NE(predicates::Exact::orient3d(points_[f[0]], points_[f[1]], points_[f[2]], points_[i]),
+                predicates::Sign::positive);
+}
+
+}  // namespace

@@ -1,0 +1,61 @@
+#pragma once
+/// \file random.hpp
+/// The one random generator of molar: splitmix64 (Steele, Lea, Flood, "Fast splittable
+/// pseudorandom number generators", OOPSLA 2014). Every shuffle (BRIO included), every perturbation
+/// and every generated point family draws from it, with integer-only mappings to ranges, so the same
+/// seed gives the same stream, the same permutation and the same points with any compiler and
+/// standard library (std::shuffle and std::uniform_*_distribution are implementation-defined).
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <span>
+#include <utility>
+
+namespace molar::triangulation {
+
+class SplitMix64 {
+ public:
+  explicit SplitMix64(std::uint64_t seed) noexcept : state_(seed) {}
+
+  std::uint64_t next() noexcept {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  std::uint64_t operator()() noexcept { return next(); }
+
+  /// Uniform in [0, 1): the top 53 bits.
+  double uniform() noexcept { return double(next() >> 11) * 0x1.0p-53; }
+  /// Uniform in [-1, 1).
+  double symmetric() noexcept { return double(next() >> 11) * 0x1.0p-52 - 1.0; }
+  /// Uniform integer in [0, bound), bound > 0, without modulo bias (rejection of the short tail).
+  std::uint64_t below(std::uint64_t bound) noexcept {
+    const std::uint64_t limit = -bound % bound;  // 2^64 mod bound
+    for (;;) {
+      const std::uint64_t x = next();
+      if (x >= limit) return x % bound;
+    }
+  }
+  /// Standard normal (Box–Muller on two uniforms).
+  double normal() noexcept {
+    double u = uniform();
+    while (u <= 0) u = uniform();
+    const double v = uniform();
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * std::numbers::pi * v);
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+/// Fisher–Yates shuffle with SplitMix64::below: the same permutation on every platform.
+template <class T>
+void shuffle(std::span<T> items, SplitMix64& rng) noexcept {
+  for (std::size_t i = items.size(); i > 1; --i) {
+    const std::size_t j = static_cast<std::size_t>(rng.below(i));
+    std::swap(items[i - 1], items[j]);
+  }
+}
+
+}  // namespace molar::triangulation
