@@ -10,7 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "box_oracle.hpp"
 #include "cli.hpp"
+#include "molar/experiments/families.hpp"
+#include "molar/triangulation/io.hpp"
 
 namespace fs = std::filesystem;
 
@@ -31,7 +34,8 @@ TEST_F(DelaunayCli, DefaultInputIsValidDelaunayWithStats) {
   EXPECT_EQ(j["points"], 3000);
   EXPECT_EQ(j["vertices"], 3000);
   EXPECT_EQ(j["outcome"], "valid-delaunay");
-  for (const char* k : {"duplicates", "tetrahedra", "check", "seconds", "peak_rss_bytes", "predicates", "strategy"})
+  for (const char* k :
+       {"duplicates", "tetrahedra", "check", "seconds", "peak_rss_bytes", "predicates", "strategy"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_TRUE(j["seconds"].contains("build"));
   EXPECT_GT(j["predicates"]["insphere"]["calls"].get<long>(), 0);
@@ -69,13 +73,62 @@ TEST_F(DelaunayCli, RandomPointsBoxAndScanModes) {
   const fs::path stats = dir_ / "b.json";
   CliRun r = run("delaunay --random-points 300 --seed 4 --hull box --quiet --stats " + stats.string());
   // Box mode may lose hull points (then invalid, exit 1) but always reports what it lost.
-  EXPECT_TRUE(r.code == 0 || r.code == 1) << r.text();
   const auto j = nlohmann::json::parse(std::ifstream(stats));
   ASSERT_TRUE(j.contains("box"));
-  EXPECT_GE(j["box"]["lost_tetrahedra"].get<long>(), 0);
+  EXPECT_EQ(r.code, j["box"]["lost_points"].get<long>() == 0 ? 0 : 1) << r.text();
+  EXPECT_EQ(j["check"]["missing_points"], j["box"]["lost_points"]);
+  EXPECT_EQ(j["box"]["lost_tetrahedra"].get<long>(),
+            j["box"]["true_tetrahedra"].get<long>() - j["tetrahedra"].get<long>());
   EXPECT_EQ(j["box"]["extra_tetrahedra"], 0);
   r = run("delaunay --random-points 200 --locate scan --order input --quiet");
   EXPECT_EQ(r.code, 0) << r.text();
+}
+
+/// `molar delaunay --hull box` on a fixed input file, every box count against box_oracle.hpp
+/// (CGAL's triangulation of the points and the 8 corners, without the corner tetrahedra).
+void expect_box_counts(const CliRun& r, const fs::path& stats, const molar::triangulation::PointSet& points,
+                       double scale) {
+  const molar::test_support::BoxOracle o = molar::test_support::box_oracle(points, scale);
+  EXPECT_EQ(r.code, o.lost_points == 0 ? 0 : 1) << r.text();
+  ASSERT_TRUE(fs::exists(stats)) << r.text();
+  const auto j = nlohmann::json::parse(std::ifstream(stats));
+  EXPECT_EQ(j["outcome"], o.lost_points == 0 ? "valid-delaunay" : "invalid");
+  EXPECT_EQ(j["tetrahedra"].get<std::size_t>(), o.kept.size());
+  EXPECT_EQ(j["box"]["true_tetrahedra"].get<std::size_t>(), o.truth.size());
+  EXPECT_EQ(j["box"]["lost_tetrahedra"].get<std::size_t>(), o.lost.size());
+  EXPECT_EQ(j["box"]["extra_tetrahedra"].get<std::size_t>(), 0u);
+  EXPECT_EQ(j["box"]["lost_points"].get<std::size_t>(), o.lost_points);
+  EXPECT_EQ(j["box"]["box_scale"].get<double>(), scale);
+  for (const char* k :
+       {"flat", "inverted", "overlapping", "overshared_faces", "winding_errors", "non_delaunay_faces"})
+    EXPECT_EQ(j["check"][k].get<std::size_t>(), 0u) << k;
+  EXPECT_EQ(j["check"]["missing_points"].get<std::size_t>(), o.lost_points);
+}
+
+TEST_F(DelaunayCli, BoxModeCountsOnFixedInputs) {
+  // 300 uniform points: the box (scale 10) loses tetrahedra at the hull but no point: exit 0.
+  const molar::triangulation::PointSet cube = molar::experiments::uniform_cube(300, 3);
+  molar::triangulation::write_points(dir_ / "cube.xyz", cube);
+  const fs::path stats = dir_ / "cube.json";
+  ASSERT_EQ(molar::test_support::box_oracle(cube, 10).lost_points, 0u);  // the input is chosen so
+  ASSERT_GT(molar::test_support::box_oracle(cube, 10).lost.size(), 0u);
+  for (const char* backend : {"adaptive", "exact"}) {
+    const CliRun r =
+        run("delaunay " + (dir_ / "cube.xyz").string() + " --hull box --box-scale 10 --predicates " +
+            backend + " --quiet --stats " + stats.string());
+    expect_box_counts(r, stats, cube, 10);
+  }
+  // A thin slab (z in [0, 1e-3]): slivers with huge spheres, so a near box (1.5) loses whole points,
+  // and the run says invalid with exit 1, counting them.
+  molar::triangulation::PointSet slab;
+  for (std::size_t i = 0; i < cube.size() && i < 120; ++i)
+    slab.push_back(cube[i][0], cube[i][1], 1e-3 * cube[i][2]);
+  molar::triangulation::write_points(dir_ / "slab.xyz", slab);
+  ASSERT_GT(molar::test_support::box_oracle(slab, 1.5).lost_points, 0u);
+  const fs::path slab_stats = dir_ / "slab.json";
+  const CliRun r = run("delaunay " + (dir_ / "slab.xyz").string() +
+                       " --hull box --box-scale 1.5 --quiet --stats " + slab_stats.string());
+  expect_box_counts(r, slab_stats, slab, 1.5);
 }
 
 TEST_F(DelaunayCli, EveryWriterFormat) {

@@ -329,29 +329,62 @@ TEST(Steiner, ZeroRetriesMeansNoSteinerPoint) {
 }
 
 TEST(CureModes, BoxModeAndScanModeStayHonest) {
-  // The refusal path with the paper's box and with the scan locate.
+  // The refusal path with the paper's box and with the scan locate. `floating` may fail or break
+  // the mesh (then only honesty is asserted); `adaptive` must not fail, and with the cures that keep
+  // the input coordinates (reject, steiner) its mesh is clean in every mode. (perturb triangulates
+  // moved points and is judged on the original ones, where its tetrahedra may be flat.)
   const PointSet points = experiments::stacked_contours(5, 32);
-  for (const char* strategy : {"reject", "steiner", "perturb"})
-    for (auto hull : {triangulation::HullMode::box, triangulation::HullMode::infinite})
-      for (auto locate : {triangulation::LocateMode::walk, triangulation::LocateMode::scan}) {
-        DelaunayOptions o = options_for("floating", strategy);
-        o.hull = hull;
-        o.locate = locate;
-        const DelaunayResult r = degeneracy::triangulate(points, o);
-        if (r.outcome == Outcome::failed) {
-          EXPECT_FALSE(r.failure.empty());
-          continue;
+  for (const char* backend : {"floating", "adaptive"})
+    for (const char* strategy : {"reject", "steiner", "perturb"})
+      for (auto hull : {triangulation::HullMode::box, triangulation::HullMode::infinite})
+        for (auto locate : {triangulation::LocateMode::walk, triangulation::LocateMode::scan}) {
+          const std::string what = std::string(backend) + "/" + strategy +
+                                   (hull == triangulation::HullMode::box ? " box" : " infinite") +
+                                   (locate == triangulation::LocateMode::scan ? " scan" : " walk");
+          DelaunayOptions o = options_for(backend, strategy);
+          o.hull = hull;
+          o.locate = locate;
+          const DelaunayResult r = degeneracy::triangulate(points, o);
+          const bool exact = std::string(backend) != "floating";
+          if (exact) {
+            EXPECT_NE(r.outcome, Outcome::failed) << what << ": " << r.failure;
+          }
+          if (r.outcome == Outcome::failed) {
+            EXPECT_FALSE(r.failure.empty());
+            continue;
+          }
+          triangulation::CheckOptions co;
+          co.input_points = points.size();
+          co.require_convex_hull = hull == triangulation::HullMode::infinite;
+          const auto report = triangulation::check_mesh(all_points(points, r), r.tets, co, r.neighbours);
+          for (const auto& t : r.tets)
+            for (auto v : t) EXPECT_LT(v, points.size() + r.steiner_points.size() / 3);
+          if (hull == triangulation::HullMode::infinite) {
+            EXPECT_LE(report.counts.missing_points, r.stats.unresolved);
+          } else {
+            // The box run reports every point it lost (box_lost_points: inserted, then left in no
+            // tetrahedron when the box went) or could not insert (unresolved): the checker's missing.
+            EXPECT_EQ(report.counts.missing_points, r.stats.box_lost_points + r.stats.unresolved) << what;
+          }
+          if (exact && std::string(strategy) != "perturb") {
+            EXPECT_EQ(report.counts.flat, 0u) << what;
+            EXPECT_EQ(report.counts.inverted, 0u) << what;
+            EXPECT_EQ(report.counts.overlapping, 0u) << what;
+            EXPECT_EQ(report.counts.overshared_faces, 0u) << what;
+            EXPECT_EQ(report.counts.winding_errors, 0u) << what;
+            EXPECT_EQ(report.counts.non_delaunay_faces, 0u) << what;
+            EXPECT_EQ(r.stats.unresolved, 0u) << what;
+            EXPECT_EQ(r.stats.steiner_points, 0u) << what;  // no cure acts with an exact backend
+            if (hull == triangulation::HullMode::infinite) {
+              EXPECT_EQ(report.counts.missing_points, 0u) << what;
+              EXPECT_EQ(report.outcome, Outcome::valid_delaunay) << what;
+            } else {
+              EXPECT_EQ(report.outcome,
+                        r.stats.box_lost_points == 0 ? Outcome::valid_delaunay : Outcome::invalid)
+                  << what;
+            }
+          }
         }
-        triangulation::CheckOptions co;
-        co.input_points = points.size();
-        co.require_convex_hull = hull == triangulation::HullMode::infinite;
-        const auto report = triangulation::check_mesh(all_points(points, r), r.tets, co, r.neighbours);
-        for (const auto& t : r.tets)
-          for (auto v : t) EXPECT_LT(v, points.size() + r.steiner_points.size() / 3);
-        if (hull == triangulation::HullMode::infinite) {
-          EXPECT_LE(report.counts.missing_points, r.stats.unresolved);
-        }
-      }
 }
 
 TEST(Floating, NoneFailsDetectablyOnNearDegenerateInputsButNotOnIntegerOnes) {

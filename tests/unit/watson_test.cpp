@@ -5,6 +5,7 @@
 #include <string>
 #include <tuple>
 
+#include "box_oracle.hpp"
 #include "cgal_oracle.hpp"
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/families.hpp"
@@ -25,7 +26,8 @@ struct Family {
 const Family families[] = {
     {"uniform", [](bool s) { return experiments::uniform_cube(s ? 150 : 2000, 7); }},
     {"grid", [](bool s) { return experiments::grid(s ? 4 : 6); }},
-    {"grid_translated", [](bool s) { return experiments::translated(experiments::grid(s ? 3 : 5), 0x1p30, -0x1p31, 0x1p29); }},
+    {"grid_translated",
+     [](bool s) { return experiments::translated(experiments::grid(s ? 3 : 5), 0x1p30, -0x1p31, 0x1p29); }},
     {"lattice_sphere_81", [](bool) { return experiments::lattice_sphere(81); }},
     {"lattice_sphere_225", [](bool s) { return experiments::lattice_sphere(s ? 81 : 225); }},
     {"rings_equal", [](bool s) { return experiments::integer_rings(s ? 3 : 6, 325, false); }},
@@ -36,6 +38,62 @@ const Family families[] = {
     {"random_sphere", [](bool s) { return experiments::random_sphere(s ? 100 : 800, 3); }},
     {"contours", [](bool s) { return experiments::stacked_contours(s ? 4 : 10, s ? 16 : 40); }},
 };
+
+/// Random points in [0, 1]² × [0, thickness]: a thin slab, whose hull is nearly flat.
+PointSet slab(std::size_t n, double thickness, unsigned seed) {
+  const PointSet u = experiments::uniform_cube(n, seed);
+  PointSet p;
+  for (std::size_t i = 0; i < u.size(); ++i) p.push_back(u[i][0], u[i][1], thickness * u[i][2]);
+  return p;
+}
+
+/// Box mode (the paper's 8 far corners, deleted at the end) judged against box_oracle.hpp: the run
+/// does not fail; its tetrahedra are exactly CGAL's Delaunay triangulation of the points and the
+/// corners without the corner tetrahedra; what it loses against the true triangulation is exactly
+/// the tetrahedra whose circumsphere holds a corner (checked by GMP where no corner is on a
+/// sphere), in groups that each reach the hull; the checker finds no flat, inverted or overlapping
+/// tetrahedron and no non-Delaunay face, and its missing points are the points the box lost.
+/// Returns the number of points the box lost (0 if the run failed).
+std::size_t expect_box_mode_exact(const PointSet& points, const std::string& backend, double scale,
+                                  const std::string& what) {
+  DelaunayOptions o;
+  o.predicates = backend;
+  o.hull = triangulation::HullMode::box;
+  o.box_scale = scale;
+  const auto r = degeneracy::triangulate(points, o);
+  EXPECT_NE(r.outcome, triangulation::Outcome::failed) << what << ": " << r.failure;
+  if (r.outcome == triangulation::Outcome::failed) return 0;
+  const test_support::BoxOracle oracle = test_support::box_oracle(points, scale);
+  EXPECT_TRUE(oracle.extra.empty()) << what;  // the oracle itself: DT(P u B) minus corners is in DT(P)
+  const auto boxed = triangulation::canonical_tets(r.tets);
+  EXPECT_EQ(boxed.size(), oracle.kept.size()) << what;
+  EXPECT_TRUE(boxed == oracle.kept) << what << ": box mode is not DT(points + corners) minus the corners";
+  std::vector<triangulation::Tet> lost;
+  std::set_difference(oracle.truth.begin(), oracle.truth.end(), boxed.begin(), boxed.end(),
+                      std::back_inserter(lost));
+  const auto by_sphere =
+      test_support::lost_by_sphere(points, oracle.truth, test_support::box_corners(points, scale));
+  if (!by_sphere.tie) {
+    EXPECT_TRUE(lost == by_sphere.lost)
+        << what << ": lost " << lost.size() << ", corner inside the sphere of " << by_sphere.lost.size();
+  }
+  EXPECT_EQ(test_support::lost_groups_off_the_hull(oracle.truth, lost), 0u) << what;
+  EXPECT_EQ(r.stats.box_lost_points, oracle.lost_points) << what;
+  triangulation::CheckOptions co;
+  co.require_convex_hull = false;
+  const auto report = triangulation::check_mesh(points, r.tets, co, r.neighbours);
+  EXPECT_EQ(report.counts.flat, 0u) << what;
+  EXPECT_EQ(report.counts.inverted, 0u) << what;
+  EXPECT_EQ(report.counts.overlapping, 0u) << what;
+  EXPECT_EQ(report.counts.overshared_faces, 0u) << what;
+  EXPECT_EQ(report.counts.winding_errors, 0u) << what;
+  EXPECT_EQ(report.counts.non_delaunay_faces, 0u) << what;
+  EXPECT_EQ(report.counts.missing_points, oracle.lost_points) << what;
+  EXPECT_EQ(report.outcome, oracle.lost_points == 0 ? triangulation::Outcome::valid_delaunay
+                                                    : triangulation::Outcome::invalid)
+      << what;
+  return oracle.lost_points;
+}
 
 class WatsonOracle : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
 
@@ -57,13 +115,12 @@ TEST_P(WatsonOracle, SymbolicMatchesCgalAndChecks) {
   EXPECT_EQ(report.outcome, triangulation::Outcome::valid_delaunay) << fam.name;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Families, WatsonOracle,
-    ::testing::Combine(::testing::Values("adaptive", "exact", "cgal"),
-                       ::testing::Range(0, int(sizeof(families) / sizeof(families[0])))),
-    [](const auto& info) {
-      return std::get<0>(info.param) + "_" + families[std::get<1>(info.param)].name;
-    });
+INSTANTIATE_TEST_SUITE_P(Families, WatsonOracle,
+                         ::testing::Combine(::testing::Values("adaptive", "exact", "cgal"),
+                                            ::testing::Range(0, int(sizeof(families) / sizeof(families[0])))),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_" + families[std::get<1>(info.param)].name;
+                         });
 
 TEST(Watson, OrdersAndLocateModesAgree) {
   // The perturbed triangulation is unique: every insertion order and both locate modes give it.
@@ -108,6 +165,7 @@ TEST(Watson, BoxModeKeepsTheInteriorAndLosesOnlyHullTetrahedra) {
   const auto report = triangulation::check_mesh(points, r.tets, co, r.neighbours);
   EXPECT_EQ(report.counts.flat + report.counts.inverted + report.counts.overlapping, 0u);
   EXPECT_EQ(report.counts.non_delaunay_faces, 0u);
+  expect_box_mode_exact(points, "adaptive", 1e4, "uniform 400, box 1e4");
 }
 
 TEST(Watson, BoxModeEqualsDefaultWhenTheBoxDoesNotTouchTheHull) {
@@ -123,6 +181,7 @@ TEST(Watson, BoxModeEqualsDefaultWhenTheBoxDoesNotTouchTheHull) {
   o.hull = triangulation::HullMode::box;
   o.box_scale = 1e6;
   const auto r = degeneracy::triangulate(points, o);
+  ASSERT_NE(r.outcome, triangulation::Outcome::failed) << r.failure;
   const auto boxed = triangulation::canonical_tets(r.tets);
   std::vector<triangulation::Tet> lost;
   std::set_difference(truth.begin(), truth.end(), boxed.begin(), boxed.end(), std::back_inserter(lost));
@@ -132,8 +191,34 @@ TEST(Watson, BoxModeEqualsDefaultWhenTheBoxDoesNotTouchTheHull) {
   if (lost.empty()) {
     EXPECT_EQ(boxed, truth);
   }
-  // The interior 200 points' tetrahedra are all kept.
-  EXPECT_GE(boxed.size() + lost.size(), truth.size());
+  // (Was: boxed.size() + lost.size() >= truth.size(), true by construction since lost = truth minus
+  // boxed.) What the box loses is exactly what box_oracle.hpp says, and the mesh checks clean.
+  expect_box_mode_exact(points, "exact", 1e6, "cube corners + inner cloud, box 1e6");
+}
+
+TEST(Watson, BoxModeIsTheRestrictedTriangulationOfPointsAndCorners) {
+  // Every exact backend, near and far boxes, random and exactly degenerate inputs (grids: the
+  // corners' ties with the grid's spheres are decided by symbolic perturbation, as CGAL does).
+  struct Input {
+    const char* name;
+    PointSet points;
+  };
+  const Input inputs[] = {{"uniform", experiments::uniform_cube(300, 3)},
+                          {"grid", experiments::grid(4)},
+                          {"contours", experiments::stacked_contours(4, 16)},
+                          {"slab", slab(120, 1e-3, 8)}};
+  std::size_t slab_lost = 0;
+  for (const auto& in : inputs)
+    for (const char* backend : {"adaptive", "exact", "cgal"})
+      for (double scale : {1.5, 10.0, 1e4}) {
+        const std::size_t lost =
+            expect_box_mode_exact(in.points, backend, scale,
+                                  std::string(in.name) + " " + backend + " box " + std::to_string(scale));
+        if (std::string(in.name) == "slab") slab_lost += lost;
+      }
+  // The thin slab's tetrahedra are slivers with huge spheres: the box loses whole points there,
+  // so the lost-point count (and the checker's missing points) is exercised, not only zero.
+  EXPECT_GT(slab_lost, 0u);
 }
 
 TEST(Watson, DuplicatesMergeIntoTheFirstOccurrence) {
@@ -141,7 +226,8 @@ TEST(Watson, DuplicatesMergeIntoTheFirstOccurrence) {
   PointSet with_dups;
   // Put a copy of point 10 *before* the others: index 0 is the first occurrence.
   with_dups.push_back(points[10][0], points[10][1], points[10][2]);
-  for (std::size_t i = 0; i < points.size(); ++i) with_dups.push_back(points[i][0], points[i][1], points[i][2]);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    with_dups.push_back(points[i][0], points[i][1], points[i][2]);
   DelaunayOptions o;
   const auto r = degeneracy::triangulate(with_dups, o);
   EXPECT_EQ(r.stats.duplicates, 1u);
@@ -182,7 +268,8 @@ TEST(Watson, HugeCavitiesAreLinkedToo) {
     ASSERT_EQ(r.outcome, molar::triangulation::Outcome::valid_delaunay) << r.failure;
     EXPECT_GT(r.stats.max_cavity, 100u);
     EXPECT_GT(r.stats.huge_cavities, 0u);
-    EXPECT_EQ(molar::triangulation::canonical_tets(r.tets), molar::test_support::cgal_delaunay(points)) << backend;
+    EXPECT_EQ(molar::triangulation::canonical_tets(r.tets), molar::test_support::cgal_delaunay(points))
+        << backend;
   }
 }
 
