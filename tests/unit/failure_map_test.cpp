@@ -1,6 +1,9 @@
 // The suite can tell backends apart: on the classroom failure-map grid of Kettner et al. (2008),
 // `floating` gets some signs wrong and the exact backends none. The exact signs are recomputed here
 // independently of the map (from the closed form of the construction, checked against GMP).
+#include "molar/experiments/failure_map.hpp"
+
+#include <gmpxx.h>
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -8,7 +11,6 @@
 #include <fstream>
 #include <string>
 
-#include "molar/experiments/failure_map.hpp"
 #include "molar/predicates/backends.hpp"
 
 namespace {
@@ -51,8 +53,60 @@ TEST(FailureMap, FloatingFailsAdaptiveAndCgalDoNot) {
     EXPECT_EQ(cgal.disagreements, 0) << to_string(p);
     // The counts are what the cells say.
     std::int64_t wrong = 0;
-    for (std::size_t k = 0; k < floating.sign.size(); ++k) wrong += floating.sign[k] != floating.exact_sign[k];
+    for (std::size_t k = 0; k < floating.sign.size(); ++k)
+      wrong += floating.sign[k] != floating.exact_sign[k];
     EXPECT_EQ(wrong, floating.disagreements);
+  }
+}
+
+/// The sign of the map's determinant at cell (i, j), evaluated here in GMP rationals from the
+/// construction documented in failure_map.hpp — not by any molar backend, and not by the map.
+/// orient2d(p, q, r) = sign det[q − p, r − p] with q = (12, 12), r = (24, 24); orient3d(p, q, r, s) =
+/// sign det[q − p, r − p, s − p] with q = (12, 12, 12), r = (24, 24, 24), s = (3, 5, 7) (sign.hpp).
+int independent_sign(Predicate pred, int i, int j) {
+  double pd[3] = {0, 0, 0};
+  xp::failure_map_point(pred, i, j, pd);
+  const mpq_class p[3] = {pd[0], pd[1], pd[2]};
+  mpq_class d;
+  if (pred == Predicate::orient2d) {
+    const mpq_class qx = 12 - p[0], qy = 12 - p[1], rx = 24 - p[0], ry = 24 - p[1];
+    d = qx * ry - qy * rx;
+  } else {
+    const double q[3] = {12, 12, 12}, r[3] = {24, 24, 24}, s[3] = {3, 5, 7};
+    mpq_class m[3][3];
+    for (int k = 0; k < 3; ++k) m[0][k] = q[k] - p[k], m[1][k] = r[k] - p[k], m[2][k] = s[k] - p[k];
+    d = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+        m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  }
+  return sgn(d);
+}
+
+TEST(FailureMap, EveryBackendAgainstAnIndependentGmpDeterminant) {
+  // The map's exact_sign and disagreements come from one evaluation with the `exact` backend; here
+  // every cell of every backend's map is compared with a determinant computed in the test, so a
+  // wrong exact reference (or a map of the wrong determinant) cannot agree with itself.
+  for (auto p : {Predicate::orient2d, Predicate::orient3d}) {
+    for (const char* backend : {"floating", "adaptive", "exact", "cgal"}) {
+      const auto m = xp::compute_failure_map(p, backend, size);
+      std::int64_t wrong = 0, exact_wrong = 0, zero = 0;
+      for (int j = 0; j < size; ++j)
+        for (int i = 0; i < size; ++i) {
+          const int truth = independent_sign(p, i, j);
+          const auto k = static_cast<std::size_t>(j) * size + i;
+          wrong += m.sign[k] != truth;
+          exact_wrong += m.exact_sign[k] != truth;
+          zero += truth == 0;
+        }
+      EXPECT_EQ(exact_wrong, 0) << to_string(p) << " " << backend;
+      EXPECT_EQ(m.disagreements, wrong) << to_string(p) << " " << backend;
+      if (std::string(backend) == "floating") {
+        EXPECT_GE(wrong, 1) << to_string(p);
+      } else {
+        EXPECT_EQ(wrong, 0) << to_string(p) << " " << backend;
+      }
+      // The degenerate line crosses the grid (i = j for orient2d, i = 2j for orient3d).
+      EXPECT_EQ(zero, p == Predicate::orient2d ? size : size / 2) << to_string(p);
+    }
   }
 }
 
@@ -60,7 +114,8 @@ TEST(FailureMap, WritesPgmPngAndCsv) {
   const auto dir = std::filesystem::temp_directory_path() / "molar_failure_map_test";
   std::filesystem::create_directories(dir);
   const auto m = xp::compute_failure_map(Predicate::orient2d, "floating", 16);
-  const auto pgm = (dir / "map.pgm").string(), png = (dir / "map.png").string(), csv = (dir / "map.csv").string();
+  const auto pgm = (dir / "map.pgm").string(), png = (dir / "map.png").string(),
+             csv = (dir / "map.csv").string();
   xp::write_failure_map_pgm(m, pgm);
   xp::write_failure_map_png(m, png);
   xp::write_failure_map_csv(m, csv);
