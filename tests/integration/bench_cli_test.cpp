@@ -1,0 +1,98 @@
+// `molar bench delaunay` end to end on a small run: the table has its documented columns and one
+// row per family with positive times and ratios that agree with the JSON rows, both sides built
+// the same triangulation (its size checked against CGAL run here on the same family), and bad
+// options exit 2.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cgal_oracle.hpp"
+#include "cli.hpp"
+#include "molar/experiments/families.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using molar::test_support::CliRun;
+using BenchCli = molar::test_support::CliTest;
+
+std::vector<std::string> words(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> w;
+  for (std::string s; in >> s;) w.push_back(s);
+  return w;
+}
+
+TEST_F(BenchCli, DelaunayTableAndJson) {
+  const fs::path json = dir_ / "bench.json";
+  const CliRun r =
+      run("bench delaunay --points 2000 --repeat 1 --families uniform --seed 1 --json " + json.string());
+  ASSERT_EQ(r.code, 0) << r.text();
+
+  // The table: a header with the nine columns, then one row for the one family.
+  std::istringstream out(r.out);
+  std::vector<std::vector<std::string>> lines;
+  for (std::string l; std::getline(out, l);)
+    if (!l.empty()) lines.push_back(words(l));
+  ASSERT_EQ(lines.size(), 2u) << r.out;
+  const std::vector<std::string> header = {"family", "points", "molar", "s",    "CGAL", "s",    "ratio",
+                                           "cpu",    "ratio",  "molar", "B/pt", "CGAL", "B/pt", "mem"};
+  EXPECT_EQ(lines[0], header) << r.out;
+  const auto& row = lines[1];
+  ASSERT_EQ(row.size(), 9u) << r.out;
+  EXPECT_EQ(row[0], "uniform");
+  EXPECT_EQ(row[1], "2000");
+  std::vector<double> v;
+  for (std::size_t k = 2; k < row.size(); ++k) v.push_back(std::stod(row[k]));
+  // molar s, CGAL s (printed to 3 decimals: at least 0), then ratio, cpu ratio, B/pt, B/pt, mem.
+  EXPECT_GE(v[0], 0.0);
+  EXPECT_GE(v[1], 0.0);
+  for (std::size_t k = 2; k < v.size(); ++k) EXPECT_GT(v[k], 0.0) << header[k] << "\n" << r.out;
+
+  // The JSON rows: the same numbers unrounded.
+  ASSERT_TRUE(fs::exists(json));
+  const auto j = nlohmann::json::parse(std::ifstream(json));
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), 1u);
+  const auto& x = j[0];
+  EXPECT_EQ(x["family"], "uniform");
+  EXPECT_EQ(x["points"], 2000);
+  const double molar_s = x["molar"]["median_seconds"], cgal_s = x["cgal"]["median_seconds"];
+  EXPECT_GT(molar_s, 0.0);
+  EXPECT_GT(cgal_s, 0.0);
+  EXPECT_EQ(x["molar"]["seconds"].size(), 1u);  // --repeat 1
+  EXPECT_EQ(x["cgal"]["seconds"].size(), 1u);
+  EXPECT_DOUBLE_EQ(x["time_ratio"].get<double>(), molar_s / cgal_s);
+  EXPECT_GT(x["cpu_ratio"].get<double>(), 0.0);
+  EXPECT_NEAR(v[2], molar_s / cgal_s, 0.0005 + 1e-9) << "table ratio vs JSON";
+  EXPECT_NEAR(v[0], molar_s, 0.0005 + 1e-9);
+  EXPECT_NEAR(v[1], cgal_s, 0.0005 + 1e-9);
+  for (const char* side : {"molar", "cgal"}) {
+    EXPECT_GT(x[side]["peak_rss_bytes"].get<double>(), 0.0) << side;
+    EXPECT_GE(x[side]["peak_rss_bytes"].get<double>(), x[side]["base_rss_bytes"].get<double>()) << side;
+  }
+  EXPECT_DOUBLE_EQ(x["memory_ratio"].get<double>(),
+                   x["molar"]["peak_rss_bytes"].get<double>() / x["cgal"]["peak_rss_bytes"].get<double>());
+  // Both sides triangulated the same points: uniform random points have one Delaunay
+  // triangulation, whose size CGAL gives here too.
+  const auto expected =
+      molar::test_support::cgal_delaunay(molar::experiments::family("uniform", 2000, 1)).size();
+  EXPECT_EQ(x["molar"]["tetrahedra"].get<std::size_t>(), expected);
+  EXPECT_EQ(x["cgal"]["tetrahedra"].get<std::size_t>(), expected);
+}
+
+TEST_F(BenchCli, BadOptionsExitTwo) {
+  EXPECT_EQ(run("bench delaunay --help").code, 0);
+  EXPECT_EQ(run("bench delaunay --points 100 --repeat 0").code, 2);
+  EXPECT_EQ(run("bench delaunay --points 100 --repeat 1 --families nosuch").code, 2);
+  EXPECT_EQ(run("bench delaunay --points 100 --repeat 1 --predicates quad").code, 2);
+}
+
+}  // namespace
