@@ -11,6 +11,7 @@
 /// reaches the hull, so every connected group of lost tetrahedra has a hull face.
 #include <algorithm>
 #include <cstddef>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <vector>
