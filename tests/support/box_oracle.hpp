@@ -18,17 +18,18 @@
 
 #include "cgal_oracle.hpp"
 #include "mesh_flips.hpp"
+#include "molar/triangulation/bounding_box.hpp"
 
 namespace molar::test_support {
 
 /// The 8 corners by the documented rule (delaunay_types.hpp `box_scale`): half-width `scale` times
 /// the points' largest half-extent (1 if they have none), around the bounding box's centre;
-/// corner c has coordinate k at centre + h if bit k of c is set, else centre − h.
+/// corner c has coordinate k at centre + h if bit k of c is set, else centre − h. The centre is
+/// lo/2 + hi/2 (no overflow at the top of the double range).
 inline PointSet box_corners(const PointSet& p, double scale) {
-  double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[i][k]), hi[k] = std::max(hi[k], p[i][k]);
+  const triangulation::BoundingBox box = triangulation::BoundingBox::of(p.xyz);
+  const double* lo = box.lo;
+  const double* hi = box.hi;
   double half = 0;
   for (int k = 0; k < 3; ++k) half = std::max(half, 0.5 * (hi[k] - lo[k]));
   if (!(half > 0)) half = 1;
@@ -36,7 +37,7 @@ inline PointSet box_corners(const PointSet& p, double scale) {
   PointSet corners;
   for (int c = 0; c < 8; ++c) {
     double x[3];
-    for (int k = 0; k < 3; ++k) x[k] = ((c >> k) & 1) ? 0.5 * (lo[k] + hi[k]) + h : 0.5 * (lo[k] + hi[k]) - h;
+    for (int k = 0; k < 3; ++k) x[k] = ((c >> k) & 1) ? 0.5 * lo[k] + 0.5 * hi[k] + h : 0.5 * lo[k] + 0.5 * hi[k] - h;
     corners.push_back(x[0], x[1], x[2]);
   }
   return corners;
