@@ -4,7 +4,11 @@
 /// buffer that tracks line numbers, number parsing with std::from_chars, and a chunked output buffer.
 /// Every reader is a function over a std::string_view, so it can be fuzzed without files; nothing
 /// here indexes past the end of the view.
+#include <cerrno>
 #include <charconv>
+#include <clocale>
+#include <cstdlib>
+#include <locale.h>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -30,9 +34,27 @@ inline bool parse_double(std::string_view s, double& out) noexcept {
     if (!s.empty() && s.front() == '-') return false;
   }
   if (s.empty()) return false;
+#if defined(_LIBCPP_VERSION) && _LIBCPP_VERSION < 170000
+  // libc++ before 17 has no floating-point from_chars: strtod in the C locale (also correctly
+  // rounded, so both standard libraries read the same doubles), with from_chars' refusals: no
+  // leading blanks, no hexadecimal, whole token.
+  if (is_blank(s.front()) || (s.size() > 1 && (s[1] == 'x' || s[1] == 'X')) ||
+      (s.size() > 2 && s.front() == '-' && (s[2] == 'x' || s[2] == 'X')))
+    return false;
+  static const locale_t c_locale = newlocale(LC_ALL_MASK, "C", locale_t(0));
+  const std::string copy(s);
+  char* stop = nullptr;
+  errno = 0;
+  out = strtod_l(copy.c_str(), &stop, c_locale);
+  // glibc reports ERANGE for subnormal results too; from_chars refuses only overflow and underflow
+  // to zero.
+  const bool out_of_range = errno == ERANGE && (out == 0 || std::isinf(out));
+  return !out_of_range && stop == copy.c_str() + copy.size();
+#else
   const char* end = s.data() + s.size();
   auto [p, ec] = std::from_chars(s.data(), end, out);
   return ec == std::errc() && p == end;
+#endif
 }
 
 /// Parses the whole of `s` as a signed 64-bit integer (a leading '+' allowed).

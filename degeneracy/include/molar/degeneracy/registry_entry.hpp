@@ -25,27 +25,30 @@ S make_strategy(const triangulation::StrategyOptions& o) {
     return S{};
 }
 
+/// The triangulation object for backend B and the strategy named o.strategy: strategy I of the
+/// table, or the next one. (A recursion rather than a fold over lambdas: clang 14 crashes on the
+/// nested generic lambda.)
+template <class B, std::size_t I = 0>
+std::unique_ptr<triangulation::Triangulation> make_for(const triangulation::DelaunayOptions& o) {
+  if constexpr (I == std::tuple_size_v<Strategies<B>>) {
+    throw std::invalid_argument("unknown strategy '" + o.strategy + "'");
+  } else {
+    using S = std::tuple_element_t<I, Strategies<B>>;
+    static_assert(triangulation::DegeneracyStrategy<S, B>,
+                  "a strategy of the table does not model DegeneracyStrategy (strategy.hpp)");
+    if (o.strategy == S::name)
+      return std::make_unique<triangulation::BasicTriangulation<B, S>>(o, make_strategy<S>(o.strategy_options));
+    return make_for<B, I + 1>(o);
+  }
+}
+
 template <predicates::PredicateBackend B>
 BackendInfo backend_entry(std::string description) {
   BackendInfo e;
   e.name = std::string(B::name);
   e.is_exact = B::is_exact;
   e.description = std::move(description);
-  e.make = [](const triangulation::DelaunayOptions& o) -> std::unique_ptr<triangulation::Triangulation> {
-    std::unique_ptr<triangulation::Triangulation> made;
-    [&]<std::size_t... I>(std::index_sequence<I...>) {
-      (([&] {
-         using S = std::tuple_element_t<I, Strategies<B>>;
-         static_assert(triangulation::DegeneracyStrategy<S, B>,
-                       "a strategy of the table does not model DegeneracyStrategy (strategy.hpp)");
-         if (!made && o.strategy == S::name)
-           made = std::make_unique<triangulation::BasicTriangulation<B, S>>(o, make_strategy<S>(o.strategy_options));
-       }()),
-       ...);
-    }(std::make_index_sequence<std::tuple_size_v<Strategies<B>>>{});
-    if (!made) throw std::invalid_argument("unknown strategy '" + o.strategy + "'");
-    return made;
-  };
+  e.make = &make_for<B>;
   return e;
 }
 

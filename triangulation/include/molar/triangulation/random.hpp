@@ -29,13 +29,20 @@ class SplitMix64 {
   double uniform() noexcept { return double(next() >> 11) * 0x1.0p-53; }
   /// Uniform in [-1, 1).
   double symmetric() noexcept { return double(next() >> 11) * 0x1.0p-52 - 1.0; }
-  /// Uniform integer in [0, bound), bound > 0, without modulo bias (rejection of the short tail).
+  /// Uniform integer in [0, bound), bound > 0, without modulo bias: Lemire's multiply-and-shift
+  /// with rejection ("Fast random integer generation in an interval", ACM TOMACS 2019), which needs a
+  /// division only in the rare rejection branch — BRIO shuffles a million points with it.
   std::uint64_t below(std::uint64_t bound) noexcept {
-    const std::uint64_t limit = -bound % bound;  // 2^64 mod bound
-    for (;;) {
-      const std::uint64_t x = next();
-      if (x >= limit) return x % bound;
+    unsigned __int128 m = static_cast<unsigned __int128>(next()) * bound;
+    auto low = static_cast<std::uint64_t>(m);
+    if (low < bound) {
+      const std::uint64_t threshold = -bound % bound;  // 2^64 mod bound
+      while (low < threshold) {
+        m = static_cast<unsigned __int128>(next()) * bound;
+        low = static_cast<std::uint64_t>(m);
+      }
     }
+    return static_cast<std::uint64_t>(m >> 64);
   }
   /// Standard normal (Box–Muller on two uniforms).
   double normal() noexcept {
