@@ -195,8 +195,6 @@ int lift_times(int mlen, const double* m, double x, double y, double z, double* 
 
 }  // namespace
 
-bool double_word_stage_enabled = true;
-
 // ---- orient2d ----------------------------------------------------------------------------------
 
 Sign orient2d_exact(const double* a, const double* b, const double* c) noexcept {
@@ -206,7 +204,7 @@ Sign orient2d_exact(const double* a, const double* b, const double* c) noexcept 
 }
 
 MOLAR_COLD Verdict orient2d_adapt(const double* a, const double* b, const double* c,
-                               double permanent) noexcept {
+                                  double permanent) noexcept {
   const Tail acx = diff(a[0], c[0]), bcx = diff(b[0], c[0]);
   const Tail acy = diff(a[1], c[1]), bcy = diff(b[1], c[1]);
   // Stage B: the rounded differences' determinant, exactly.
@@ -214,17 +212,17 @@ MOLAR_COLD Verdict orient2d_adapt(const double* a, const double* b, const double
   minor2(acx.v, acy.v, bcx.v, bcy.v, B);
   double det = ex::estimate(4, B);
   if (std::abs(det) >= ccwerrboundB * permanent) {
-    return verdict(sign_of(det), 1);
+    return verdict(sign_of(det), stage_b);
   }
   if (acx.t == 0.0 && acy.t == 0.0 && bcx.t == 0.0 && bcy.t == 0.0) {
-    return verdict(sign_of(det), 1);  // B was exact
+    return verdict(sign_of(det), stage_b);  // B was exact
   }
   // Stage C: add the first-order tail terms.
   det += (acx * bcy - acy * bcx).t;
   if (std::abs(det) >= ccwerrboundC * permanent + resulterrbound * std::abs(det)) {
-    return verdict(sign_of(det), 2);
+    return verdict(sign_of(det), stage_c);
   }
-  return verdict(orient2d_exact(a, b, c), 3);
+  return verdict(orient2d_exact(a, b, c), stage_d);
 }
 
 // ---- incircle ----------------------------------------------------------------------------------
@@ -252,26 +250,26 @@ Sign incircle_exact(const double* a, const double* b, const double* c, const dou
 }
 
 MOLAR_COLD Verdict incircle_adapt(const double* a, const double* b, const double* c, const double* d,
-                               double permanent) noexcept {
+                                  double permanent, bool double_word) noexcept {
   const Tail adx = diff(a[0], d[0]), ady = diff(a[1], d[1]);
   const Tail bdx = diff(b[0], d[0]), bdy = diff(b[1], d[1]);
   const Tail cdx = diff(c[0], d[0]), cdy = diff(c[1], d[1]);
-  const bool exact_differences = adx.t == 0.0 && ady.t == 0.0 && bdx.t == 0.0 && bdy.t == 0.0 &&
-                                 cdx.t == 0.0 && cdy.t == 0.0;
+  const bool exact_differences =
+      adx.t == 0.0 && ady.t == 0.0 && bdx.t == 0.0 && bdy.t == 0.0 && cdx.t == 0.0 && cdy.t == 0.0;
   if (exact_differences && small_integers<12>(adx, ady, bdx, bdy, cdx, cdy)) {
-    return verdict(sign_of(det::incircle<double>(a, b, c, d)), 1);
+    return verdict(sign_of(det::incircle<double>(a, b, c, d)), stage_b_double);
   }
   if (exact_differences && small_integers<30>(adx, ady, bdx, bdy, cdx, cdy)) {
     const Translated<3> t{{{adx.v, ady.v, 0}, {bdx.v, bdy.v, 0}, {cdx.v, cdy.v, 0}}};
-    return verdict(sign_of_int128(det::incircle<Int128>(t.p[0], t.p[1], t.p[2], t.origin)), 1);
+    return verdict(sign_of_int128(det::incircle<Int128>(t.p[0], t.p[1], t.p[2], t.origin)), stage_b_int128);
   }
-  if (double_word_stage_enabled) {
+  if (double_word) {
     // Stage W (see above): stage A's tree in double-words; depth 5.
     const DW ax = to_dw(adx), ay = to_dw(ady), bx = to_dw(bdx), by = to_dw(bdy), cx = to_dw(cdx),
              cy = to_dw(cdy);
     const DW al = ax * ax + ay * ay, bl = bx * bx + by * by, cl = cx * cx + cy * cy;
     const DW w = (al * (bx * cy - cx * by) + bl * (cx * ay - ax * cy)) + cl * (ax * by - bx * ay);
-    if (std::abs(w.hi) >= dwerrbound * permanent) return verdict(sign_of(w.hi), 4);
+    if (std::abs(w.hi) >= dwerrbound * permanent) return verdict(sign_of(w.hi), stage_w);
   }
   // Stage B: Σ (x² + y²)·minor over the rounded differences, exactly.
   double bc[4], ca[4], ab[4], ta[96], tb[96], tc[96], tab[192], B[288];  // 12·4 per lift
@@ -288,21 +286,20 @@ MOLAR_COLD Verdict incircle_adapt(const double* a, const double* b, const double
   const int n = ex::expansion_sum_zeroelim(nab, tab, nc, tc, B);
   double det = ex::estimate(n, B);
   if (std::abs(det) >= iccerrboundB * permanent) {
-    return verdict(sign_of(det), 1);
+    return verdict(sign_of(det), stage_b);
   }
   if (exact_differences) {
-    return verdict(expansion_sign(n, B), 1);
+    return verdict(expansion_sign(n, B), stage_b);
   }
   // Stage C.
-  const Tail alift = adx * adx + ady * ady, blift = bdx * bdx + bdy * bdy,
-             clift = cdx * cdx + cdy * cdy;
-  const Tail first = alift * (bdx * cdy - cdx * bdy) + blift * (cdx * ady - adx * cdy) +
-                     clift * (adx * bdy - bdx * ady);
+  const Tail alift = adx * adx + ady * ady, blift = bdx * bdx + bdy * bdy, clift = cdx * cdx + cdy * cdy;
+  const Tail first =
+      alift * (bdx * cdy - cdx * bdy) + blift * (cdx * ady - adx * cdy) + clift * (adx * bdy - bdx * ady);
   det += first.t;
   if (std::abs(det) >= iccerrboundC * permanent + resulterrbound * std::abs(det)) {
-    return verdict(sign_of(det), 2);
+    return verdict(sign_of(det), stage_c);
   }
-  return verdict(incircle_exact(a, b, c, d), 3);
+  return verdict(incircle_exact(a, b, c, d), stage_d);
 }
 
 // ---- orient3d ----------------------------------------------------------------------------------
@@ -314,19 +311,18 @@ Sign orient3d_exact(const double* a, const double* b, const double* c, const dou
 }
 
 MOLAR_COLD Verdict orient3d_adapt(const double* a, const double* b, const double* c, const double* d,
-                               double permanent) noexcept {
+                                  double permanent) noexcept {
   const Tail adx = diff(a[0], d[0]), ady = diff(a[1], d[1]), adz = diff(a[2], d[2]);
   const Tail bdx = diff(b[0], d[0]), bdy = diff(b[1], d[1]), bdz = diff(b[2], d[2]);
   const Tail cdx = diff(c[0], d[0]), cdy = diff(c[1], d[1]), cdz = diff(c[2], d[2]);
   const bool exact_differences = adx.t == 0.0 && ady.t == 0.0 && adz.t == 0.0 && bdx.t == 0.0 &&
-                                 bdy.t == 0.0 && bdz.t == 0.0 && cdx.t == 0.0 && cdy.t == 0.0 &&
-                                 cdz.t == 0.0;
+                                 bdy.t == 0.0 && bdz.t == 0.0 && cdx.t == 0.0 && cdy.t == 0.0 && cdz.t == 0.0;
   if (exact_differences && small_integers<16>(adx, ady, adz, bdx, bdy, bdz, cdx, cdy, cdz)) {
-    return verdict(sign_of(det::orient3d<double>(a, b, c, d)), 1);
+    return verdict(sign_of(det::orient3d<double>(a, b, c, d)), stage_b_double);
   }
   if (exact_differences && small_integers<41>(adx, ady, adz, bdx, bdy, bdz, cdx, cdy, cdz)) {
     const Translated<3> t{{{adx.v, ady.v, adz.v}, {bdx.v, bdy.v, bdz.v}, {cdx.v, cdy.v, cdz.v}}};
-    return verdict(sign_of_int128(det::orient3d<Int128>(t.p[0], t.p[1], t.p[2], t.origin)), 1);
+    return verdict(sign_of_int128(det::orient3d<Int128>(t.p[0], t.p[1], t.p[2], t.origin)), stage_b_int128);
   }
   // Stage B: adz·bc + bdz·ca + cdz·ab over the rounded differences, exactly.
   double bc[4], ca[4], ab[4], ta[8], tb[8], tc[8], tab[16], B[24];
@@ -341,19 +337,19 @@ MOLAR_COLD Verdict orient3d_adapt(const double* a, const double* b, const double
   const int n = ex::expansion_sum_zeroelim(nab, tab, nc, tc, B);
   double det = ex::estimate(n, B);
   if (std::abs(det) >= o3derrboundB * permanent) {
-    return verdict(sign_of(det), 1);
+    return verdict(sign_of(det), stage_b);
   }
   if (exact_differences) {
-    return verdict(expansion_sign(n, B), 1);
+    return verdict(expansion_sign(n, B), stage_b);
   }
   // Stage C.
-  const Tail first = adz * (bdx * cdy - cdx * bdy) + bdz * (cdx * ady - adx * cdy) +
-                     cdz * (adx * bdy - bdx * ady);
+  const Tail first =
+      adz * (bdx * cdy - cdx * bdy) + bdz * (cdx * ady - adx * cdy) + cdz * (adx * bdy - bdx * ady);
   det += first.t;
   if (std::abs(det) >= o3derrboundC * permanent + resulterrbound * std::abs(det)) {
-    return verdict(sign_of(det), 2);
+    return verdict(sign_of(det), stage_c);
   }
-  return verdict(orient3d_exact(a, b, c, d), 3);
+  return verdict(orient3d_exact(a, b, c, d), stage_d);
 }
 
 // ---- insphere ----------------------------------------------------------------------------------
@@ -386,7 +382,7 @@ Sign insphere_exact(const double* a, const double* b, const double* c, const dou
 }
 
 MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double* c, const double* d,
-                               const double* e, double permanent) noexcept {
+                                  const double* e, double permanent, bool double_word) noexcept {
   const Tail aex = diff(a[0], e[0]), aey = diff(a[1], e[1]), aez = diff(a[2], e[2]);
   const Tail bex = diff(b[0], e[0]), bey = diff(b[1], e[1]), bez = diff(b[2], e[2]);
   const Tail cex = diff(c[0], e[0]), cey = diff(c[1], e[1]), cez = diff(c[2], e[2]);
@@ -394,17 +390,16 @@ MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double
   const bool exact_differences = aex.t == 0.0 && aey.t == 0.0 && aez.t == 0.0 && bex.t == 0.0 &&
                                  bey.t == 0.0 && bez.t == 0.0 && cex.t == 0.0 && cey.t == 0.0 &&
                                  cez.t == 0.0 && dex.t == 0.0 && dey.t == 0.0 && dez.t == 0.0;
-  if (exact_differences &&
-      small_integers<9>(aex, aey, aez, bex, bey, bez, cex, cey, cez, dex, dey, dez)) {
-    return verdict(sign_of(det::insphere<double>(a, b, c, d, e)), 1);
+  if (exact_differences && small_integers<9>(aex, aey, aez, bex, bey, bez, cex, cey, cez, dex, dey, dez)) {
+    return verdict(sign_of(det::insphere<double>(a, b, c, d, e)), stage_b_double);
   }
-  if (exact_differences &&
-      small_integers<24>(aex, aey, aez, bex, bey, bez, cex, cey, cez, dex, dey, dez)) {
+  if (exact_differences && small_integers<24>(aex, aey, aez, bex, bey, bez, cex, cey, cez, dex, dey, dez)) {
     const Translated<4> t{
         {{aex.v, aey.v, aez.v}, {bex.v, bey.v, bez.v}, {cex.v, cey.v, cez.v}, {dex.v, dey.v, dez.v}}};
-    return verdict(sign_of_int128(det::insphere<Int128>(t.p[0], t.p[1], t.p[2], t.p[3], t.origin)), 1);
+    return verdict(sign_of_int128(det::insphere<Int128>(t.p[0], t.p[1], t.p[2], t.p[3], t.origin)),
+                   stage_b_int128);
   }
-  if (double_word_stage_enabled) {
+  if (double_word) {
     // Stage W (see above): stage A's tree in double-words; depth 8.
     const DW ax = to_dw(aex), ay = to_dw(aey), az = to_dw(aez), bx = to_dw(bex), by = to_dw(bey),
              bz = to_dw(bez), cx = to_dw(cex), cy = to_dw(cey), cz = to_dw(cez), dx = to_dw(dex),
@@ -418,7 +413,7 @@ MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double
     const DW al = (ax * ax + ay * ay) + az * az, bl = (bx * bx + by * by) + bz * bz;
     const DW cl = (cx * cx + cy * cy) + cz * cz, dl = (dx * dx + dy * dy) + dz * dz;
     const DW w = (dl * abc - cl * dab) + (bl * cda - al * bcd);
-    if (std::abs(w.hi) >= dwerrbound * permanent) return verdict(sign_of(w.hi), 4);
+    if (std::abs(w.hi) >= dwerrbound * permanent) return verdict(sign_of(w.hi), stage_w);
   }
   // Stage B: (dlift·abc − clift·dab) + (blift·cda − alift·bcd) over the rounded differences,
   // exactly, with the 3×3 minors built from the six 2×2 minors as in stage A.
@@ -439,8 +434,8 @@ MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double
     return 4;
   };
   // minor3(z1, m1, z2, m2, z3, m3) = z1·m1 + z2·m2 + z3·m3, compressed; room for 24.
-  auto minor3 = [&](double z1, const double* m1, double z2, const double* m2, double z3,
-                    const double* m3, double* h) {
+  auto minor3 = [&](double z1, const double* m1, double z2, const double* m2, double z3, const double* m3,
+                    double* h) {
     double t1[8], t2[8], t3[8], t12[16];
     const int n1 = ex::scale_expansion_zeroelim(length(m1), m1, z1, t1);
     const int n2 = ex::scale_expansion_zeroelim(length(m2), m2, z2, t2);
@@ -466,10 +461,10 @@ MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double
   const int n = ex::expansion_sum_zeroelim(nu, u, nv, v, B);
   double det = ex::estimate(n, B);
   if (std::abs(det) >= isperrboundB * permanent) {
-    return verdict(sign_of(det), 1);
+    return verdict(sign_of(det), stage_b);
   }
   if (exact_differences) {
-    return verdict(expansion_sign(n, B), 1);
+    return verdict(expansion_sign(n, B), stage_b);
   }
   // Stage C.
   const Tail tab = aex * bey - bex * aey, tbc = bex * cey - cex * bey, tcd = cex * dey - dex * cey;
@@ -485,15 +480,14 @@ MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double
   const Tail first = (dlift * tabc - clift * tdab) + (blift * tcda - alift * tbcd);
   det += first.t;
   if (std::abs(det) >= isperrboundC * permanent + resulterrbound * std::abs(det)) {
-    return verdict(sign_of(det), 2);
+    return verdict(sign_of(det), stage_c);
   }
-  return verdict(insphere_exact(a, b, c, d, e), 3);
+  return verdict(insphere_exact(a, b, c, d, e), stage_d);
 }
 
-Sign lifted_incircle_exact(const double* a, const double* b, const double* c, const double* d,
-                           int i, int j) {
+Sign lifted_incircle_exact(const double* a, const double* b, const double* c, const double* d, int i, int j) {
   // Rare path (coplanar points on a hull face): the GMP evaluation of the same formula.
-  return Exact::lifted_incircle(a, b, c, d, i, j);
+  return exact_detail::lifted_incircle(a, b, c, d, i, j);
 }
 
 }  // namespace molar::predicates::adaptive_detail

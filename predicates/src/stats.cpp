@@ -5,7 +5,7 @@
 namespace molar::predicates {
 
 PredicateStats& PredicateStats::operator+=(const PredicateStats& o) noexcept {
-  for (int p = 0; p < predicate_count; ++p) {
+  for (int p = 0; p < counted_predicate_count; ++p) {
     calls[p] += o.calls[p];
     zeros[p] += o.zeros[p];
     for (int s = 0; s < max_stages; ++s) stage[p][s] += o.stage[p][s];
@@ -23,7 +23,7 @@ nlohmann::json to_json(const PredicateStats& s, std::string_view backend, const 
   nlohmann::json j;
   j["backend"] = std::string(backend);
   j["enabled"] = static_cast<bool>(MOLAR_STATS);
-  for (int p = 0; p < predicate_count; ++p) {
+  for (int p = 0; p < counted_predicate_count; ++p) {
     nlohmann::json e;
     e["calls"] = s.calls[p];
     e["zeros"] = s.zeros[p];

@@ -3,6 +3,7 @@
 // over magnitudes 2^-100..2^100 (1e-30..1e30) and under large exact translations, and the sign is
 // alternating under permutations of the arguments. Each RapidCheck case draws a seed and checks a
 // batch of calls; iteration counts are RapidCheck's fixed default (100 cases per property).
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
@@ -13,8 +14,6 @@
 #include <numeric>
 #include <random>
 #include <vector>
-
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include "molar/experiments/predicate_inputs.hpp"
 #include "molar/predicates/backends.hpp"
@@ -32,10 +31,14 @@ constexpr int batch = 16;  // calls per RapidCheck case and predicate
 template <class B>
 Sign call(Predicate p, const double* x) {
   switch (p) {
-    case Predicate::orient2d: return B::orient2d(x, x + 2, x + 4);
-    case Predicate::incircle: return B::incircle(x, x + 2, x + 4, x + 6);
-    case Predicate::orient3d: return B::orient3d(x, x + 3, x + 6, x + 9);
-    case Predicate::insphere: return B::insphere(x, x + 3, x + 6, x + 9, x + 12);
+    case Predicate::orient2d:
+      return B::orient2d(x, x + 2, x + 4);
+    case Predicate::incircle:
+      return B::incircle(x, x + 2, x + 4, x + 6);
+    case Predicate::orient3d:
+      return B::orient3d(x, x + 3, x + 6, x + 9);
+    case Predicate::insphere:
+      return B::insphere(x, x + 3, x + 6, x + 9, x + 12);
   }
   return Sign::zero;
 }
@@ -44,22 +47,20 @@ Sign call(Predicate p, const double* x) {
 Sign call_stage_d(Predicate p, const double* x) {
   namespace d = adaptive_detail;
   switch (p) {
-    case Predicate::orient2d: return d::orient2d_exact(x, x + 2, x + 4);
-    case Predicate::incircle: return d::incircle_exact(x, x + 2, x + 4, x + 6);
-    case Predicate::orient3d: return -d::orient3d_exact(x, x + 3, x + 6, x + 9);
-    case Predicate::insphere: return -d::insphere_exact(x, x + 3, x + 6, x + 9, x + 12);
+    case Predicate::orient2d:
+      return d::orient2d_exact(x, x + 2, x + 4);
+    case Predicate::incircle:
+      return d::incircle_exact(x, x + 2, x + 4, x + 6);
+    case Predicate::orient3d:
+      return -d::orient3d_exact(x, x + 3, x + 6, x + 9);
+    case Predicate::insphere:
+      return -d::insphere_exact(x, x + 3, x + 6, x + 9, x + 12);
   }
   return Sign::zero;
 }
 
-/// adaptive with its double-word stage W switched off: Shewchuk's stages A–D alone.
-Sign call_without_w(Predicate p, const double* x) {
-  struct Restore {
-    ~Restore() { adaptive_detail::double_word_stage_enabled = true; }
-  } restore;
-  adaptive_detail::double_word_stage_enabled = false;
-  return call<Adaptive>(p, x);
-}
+/// adaptive without its double-word stage W: Shewchuk's stages A–D alone.
+Sign call_without_w(Predicate p, const double* x) { return call<AdaptiveShewchuk>(p, x); }
 
 /// Checks that adaptive (with and without stage W), cgal and adaptive's stage D agree with exact
 /// on one call.
@@ -248,7 +249,8 @@ std::vector<double> near_limit(Predicate p, std::mt19937_64& rng, int tier) {
       const double u[3] = {1, 3, 2}, v[3] = {3, -1, 3};
       for (int k = 0; k < 4; ++k) {
         const long i = pick(range), j = pick(range);
-        for (int c = 0; c < 3; ++c) x[3 * k + c] = static_cast<double>(i) * u[c] + static_cast<double>(j) * v[c];
+        for (int c = 0; c < 3; ++c)
+          x[3 * k + c] = static_cast<double>(i) * u[c] + static_cast<double>(j) * v[c];
       }
       if (nudge) x[11] += 1;
       break;
@@ -301,8 +303,7 @@ std::vector<double> inexact_degenerate(Predicate p, std::mt19937_64& rng) {
       const double v[2] = {random_spread(rng), random_spread(rng)};
       std::vector<std::array<double, 2>> pts;
       for (int s = 0; s < 4; ++s)
-        for (int o = 0; o < 2; ++o)
-          pts.push_back({(s & 1 ? -1 : 1) * v[o], (s & 2 ? -1 : 1) * v[1 - o]});
+        for (int o = 0; o < 2; ++o) pts.push_back({(s & 1 ? -1 : 1) * v[o], (s & 2 ? -1 : 1) * v[1 - o]});
       std::shuffle(pts.begin(), pts.end(), rng);
       for (int i = 0; i < 4; ++i) std::copy_n(pts[i].begin(), 2, x.begin() + 2 * i);
       break;
@@ -313,7 +314,8 @@ std::vector<double> inexact_degenerate(Predicate p, std::mt19937_64& rng) {
       int perm[3] = {0, 1, 2};
       do {
         for (int s = 0; s < 8; ++s)
-          pts.push_back({(s & 1 ? -1 : 1) * v[perm[0]], (s & 2 ? -1 : 1) * v[perm[1]], (s & 4 ? -1 : 1) * v[perm[2]]});
+          pts.push_back(
+              {(s & 1 ? -1 : 1) * v[perm[0]], (s & 2 ? -1 : 1) * v[perm[1]], (s & 4 ? -1 : 1) * v[perm[2]]});
       } while (std::next_permutation(perm, perm + 3));
       std::shuffle(pts.begin(), pts.end(), rng);
       for (int i = 0; i < 5; ++i) std::copy_n(pts[i].begin(), 3, x.begin() + 3 * i);
@@ -353,16 +355,15 @@ TEST(PredicateStages, InexactDegenerateInputsReachStageD) {
   }
   // And the near-degenerate family reaches stages B and C; for incircle and insphere only with
   // stage W off, because W decides nearly all of those (and must, or it is not worth its place).
-  for (const bool w : {true, false}) {
-    adaptive_detail::double_word_stage_enabled = w;
-    Adaptive::stats().reset();
+  auto near_degenerate_stages = [&]<class B>(bool w) {
+    B::stats().reset();
     for (auto p : all_predicates) {
       const auto x = xp::make_calls(p, xp::InputFamily::near_degenerate, 2000, 11);
       for (int k = 0; k < 2000; ++k) {
         const double* c = x.data() + k * xp::doubles_per_call(p);
-        EXPECT_EQ(call<Adaptive>(p, c), call<Exact>(p, c)) << to_string(p) << " W " << w;
+        EXPECT_EQ(call<B>(p, c), call<Exact>(p, c)) << to_string(p) << " W " << w;
       }
-      const auto& s = Adaptive::stats();
+      const auto& s = B::stats();
       const int i = static_cast<int>(p);
       const bool lifted = p == Predicate::incircle || p == Predicate::insphere;
       if (w && lifted) {
@@ -373,8 +374,9 @@ TEST(PredicateStages, InexactDegenerateInputsReachStageD) {
         EXPECT_EQ(s.stage[i][4], 0u) << to_string(p) << " W " << w;
       }
     }
-  }
-  adaptive_detail::double_word_stage_enabled = true;
+  };
+  near_degenerate_stages.operator()<Adaptive>(true);
+  near_degenerate_stages.operator()<AdaptiveShewchuk>(false);
 }
 
 // ---- coplanar in-circle -----------------------------------------------------------------------

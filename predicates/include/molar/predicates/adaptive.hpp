@@ -21,10 +21,13 @@
 ///   answers almost every nondegenerate input that A cannot — a few ulps from cocircular or
 ///   cospherical, or close points on a sphere whose differences are exact — at a fraction of B's
 ///   cost; what it cannot decide (in practice, exact zeros) goes on to B, C, D unchanged.
-///   `adaptive_detail::double_word_stage_enabled = false` gives Shewchuk's four stages exactly.
+///   `AdaptiveT<false>` (alias `AdaptiveShewchuk`, for tests and stage tables) leaves W out and is
+///   Shewchuk's four stages exactly; `Adaptive = AdaptiveT<true>` is the backend.
 ///
-/// Statistics record which stage answered (0..4 = A, B, C, D, W). The sign conventions are molar's
-/// (sign.hpp): orient3d and insphere are the negatives of Shewchuk's.
+/// Statistics record which stage answered, each under its own name: 0..4 = A, B, C, D, W; 5 =
+/// "B-double" and 6 = "B-int128", stage B's shortcuts for small integer differences (adaptive.cpp),
+/// counted apart from the expansion stage B. The sign conventions are molar's (sign.hpp):
+/// orient3d and insphere are the negatives of Shewchuk's.
 ///
 /// Preconditions (§4): finite coordinates, no overflow or underflow in any intermediate.
 #include <cmath>
@@ -64,12 +67,20 @@ inline constexpr double liftederrboundA = 16.0 * e;
 /// Shewchuk's sign together with the stage that decided it. They are `pure` (the result depends
 /// only on the arguments; they write no memory the caller can see) and leave the statistics to the
 /// inline caller, so a loop of stage-A calls keeps its counters in registers across the rare call.
+/// `double_word` chooses whether stage W is tried (AdaptiveT's parameter; incircle and insphere).
 namespace adaptive_detail {
-/// Stage W on (the default) or off; off reproduces Shewchuk's stages A–D exactly (tests use it to
-/// reach B and C on inputs that W would decide). Not thread-safe to change while predicates run.
-extern bool double_word_stage_enabled;
+/// Stage indices in `stage_names` order.
+enum Stage : int {
+  stage_a = 0,
+  stage_b = 1,
+  stage_c = 2,
+  stage_d = 3,
+  stage_w = 4,
+  stage_b_double = 5,
+  stage_b_int128 = 6
+};
 
-/// A sign and the stage (1..4 = B, C, D, W) that decided it, packed as stage·4 + (sign + 1).
+/// A sign and the stage (1..6, see Stage) that decided it, packed as stage·4 + (sign + 1).
 using Verdict = int;
 constexpr Verdict verdict(Sign s, int stage) noexcept { return stage * 4 + (to_int(s) + 1); }
 constexpr Sign verdict_sign(Verdict v) noexcept { return static_cast<Sign>((v & 3) - 1); }
@@ -77,31 +88,33 @@ constexpr int verdict_stage(Verdict v) noexcept { return v >> 2; }
 
 [[gnu::pure]] Verdict orient2d_adapt(const double* a, const double* b, const double* c,
                                      double permanent) noexcept;
-[[gnu::pure]] Verdict incircle_adapt(const double* a, const double* b, const double* c,
-                                     const double* d, double permanent) noexcept;
-[[gnu::pure]] Verdict orient3d_adapt(const double* a, const double* b, const double* c,
-                                     const double* d, double permanent) noexcept;
-[[gnu::pure]] Verdict insphere_adapt(const double* a, const double* b, const double* c,
-                                     const double* d, const double* e, double permanent) noexcept;
+[[gnu::pure]] Verdict incircle_adapt(const double* a, const double* b, const double* c, const double* d,
+                                     double permanent, bool double_word) noexcept;
+[[gnu::pure]] Verdict orient3d_adapt(const double* a, const double* b, const double* c, const double* d,
+                                     double permanent) noexcept;
+[[gnu::pure]] Verdict insphere_adapt(const double* a, const double* b, const double* c, const double* d,
+                                     const double* e, double permanent, bool double_word) noexcept;
 /// Stage D alone: the exact Shewchuk-signed determinants of the original coordinates.
 [[gnu::pure]] Sign orient2d_exact(const double* a, const double* b, const double* c) noexcept;
 [[gnu::pure]] Sign incircle_exact(const double* a, const double* b, const double* c,
                                   const double* d) noexcept;
 [[gnu::pure]] Sign orient3d_exact(const double* a, const double* b, const double* c,
                                   const double* d) noexcept;
-[[gnu::pure]] Sign insphere_exact(const double* a, const double* b, const double* c,
-                                  const double* d, const double* e) noexcept;
-Sign lifted_incircle_exact(const double* a, const double* b, const double* c, const double* d,
-                           int i, int j);
+[[gnu::pure]] Sign insphere_exact(const double* a, const double* b, const double* c, const double* d,
+                                  const double* e) noexcept;
+Sign lifted_incircle_exact(const double* a, const double* b, const double* c, const double* d, int i, int j);
 }  // namespace adaptive_detail
 
-struct Adaptive {
-  static constexpr std::string_view name = "adaptive";
+/// The adaptive backend; `DoubleWord` chooses whether stage W is tried (see the file comment).
+template <bool DoubleWord>
+struct AdaptiveT {
+  static constexpr std::string_view name = DoubleWord ? "adaptive" : "adaptive-shewchuk";
   static constexpr bool is_exact = true;
-  static constexpr StageNames stage_names{{"A", "B", "C", "D", "W"}, 5};
+  static constexpr StageNames stage_names{{"A", "B", "C", "D", "W", "B-double", "B-int128"}, 7};
 
+  /// This thread's counts (stats.hpp); one sink per instantiation.
   static PredicateStats& stats() noexcept {
-    static PredicateStats s;
+    static thread_local PredicateStats s;
     return s;
   }
 
@@ -136,8 +149,7 @@ struct Adaptive {
     const double alift = adx * adx + ady * ady;
     const double blift = bdx * bdx + bdy * bdy;
     const double clift = cdx * cdx + cdy * cdy;
-    const double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) +
-                       clift * (adxbdy - bdxady);
+    const double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
     const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * alift +
                              (std::abs(cdxady) + std::abs(adxcdy)) * blift +
                              (std::abs(adxbdy) + std::abs(bdxady)) * clift;
@@ -146,7 +158,7 @@ struct Adaptive {
       record(stats(), Predicate::incircle, 0, s);
       return s;
     }
-    const auto v = adaptive_detail::incircle_adapt(a, b, c, d, permanent);
+    const auto v = adaptive_detail::incircle_adapt(a, b, c, d, permanent, DoubleWord);
     const Sign s = adaptive_detail::verdict_sign(v);
     record(stats(), Predicate::incircle, adaptive_detail::verdict_stage(v), s);
     return s;
@@ -201,31 +213,29 @@ struct Adaptive {
     const double clift = cex * cex + cey * cey + cez * cez;
     const double dlift = dex * dex + dey * dey + dez * dez;
     const double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-    const double aez_ = std::abs(aez), bez_ = std::abs(bez), cez_ = std::abs(cez),
-                 dez_ = std::abs(dez);
+    const double aez_ = std::abs(aez), bez_ = std::abs(bez), cez_ = std::abs(cez), dez_ = std::abs(dez);
     const double ab_ = std::abs(aexbey) + std::abs(bexaey), bc_ = std::abs(bexcey) + std::abs(cexbey);
     const double cd_ = std::abs(cexdey) + std::abs(dexcey), da_ = std::abs(dexaey) + std::abs(aexdey);
     const double ac_ = std::abs(aexcey) + std::abs(cexaey), bd_ = std::abs(bexdey) + std::abs(dexbey);
-    const double permanent = (aez_ * bc_ + bez_ * ac_ + cez_ * ab_) * dlift +
-                             (dez_ * ab_ + aez_ * bd_ + bez_ * da_) * clift +
-                             (cez_ * da_ + dez_ * ac_ + aez_ * cd_) * blift +
-                             (bez_ * cd_ + cez_ * bd_ + dez_ * bc_) * alift;
+    const double permanent =
+        (aez_ * bc_ + bez_ * ac_ + cez_ * ab_) * dlift + (dez_ * ab_ + aez_ * bd_ + bez_ * da_) * clift +
+        (cez_ * da_ + dez_ * ac_ + aez_ * cd_) * blift + (bez_ * cd_ + cez_ * bd_ + dez_ * bc_) * alift;
     if (std::abs(det) >= isperrboundA * permanent) [[likely]] {
       const Sign s = -sign_of(det);
       record(stats(), Predicate::insphere, 0, s);
       return s;
     }
-    const auto v = adaptive_detail::insphere_adapt(a, b, c, d, e, permanent);
+    const auto v = adaptive_detail::insphere_adapt(a, b, c, d, e, permanent, DoubleWord);
     const Sign s = -adaptive_detail::verdict_sign(v);
     record(stats(), Predicate::insphere, adaptive_detail::verdict_stage(v), s);
     return s;
   }
 
   /// See coplanar.hpp and det::lifted_incircle. A floating filter with the sound bound
-  /// `liftederrboundA` (adaptive_bounds), else an exact expansion evaluation. This is a rare path
-  /// (only for points in the plane of a hull face), so it records no statistics, like the others.
-  static Sign lifted_incircle(const double* a, const double* b, const double* c, const double* d,
-                              int i, int j) {
+  /// `liftederrboundA` (adaptive_bounds), else the GMP evaluation (a rare path: only for points in
+  /// the plane of a hull face). Counted as lifted_incircle_kind, stage A or D.
+  static Sign lifted_incircle(const double* a, const double* b, const double* c, const double* d, int i,
+                              int j) {
     const int k = 3 - i - j;
     const double adx = a[i] - d[i], ady = a[j] - d[j], adz = a[k] - d[k];
     const double bdx = b[i] - d[i], bdy = b[j] - d[j], bdz = b[k] - d[k];
@@ -236,14 +246,25 @@ struct Adaptive {
     const double alift = adx * adx + ady * ady + adz * adz;
     const double blift = bdx * bdx + bdy * bdy + bdz * bdz;
     const double clift = cdx * cdx + cdy * cdy + cdz * cdz;
-    const double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) +
-                       clift * (adxbdy - bdxady);
+    const double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
     const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * alift +
                              (std::abs(cdxady) + std::abs(adxcdy)) * blift +
                              (std::abs(adxbdy) + std::abs(bdxady)) * clift;
-    if (std::abs(det) >= adaptive_bounds::liftederrboundA * permanent) return sign_of(det);
-    return adaptive_detail::lifted_incircle_exact(a, b, c, d, i, j);
+    if (std::abs(det) >= adaptive_bounds::liftederrboundA * permanent) {
+      const Sign s = sign_of(det);
+      record(stats(), lifted_incircle_kind, adaptive_detail::stage_a, s);
+      return s;
+    }
+    const Sign s = adaptive_detail::lifted_incircle_exact(a, b, c, d, i, j);
+    record(stats(), lifted_incircle_kind, adaptive_detail::stage_d, s);
+    return s;
   }
 };
+
+/// The backend.
+using Adaptive = AdaptiveT<true>;
+/// Shewchuk's stages A–D alone, without stage W: for tests that must reach B and C on inputs W
+/// would decide, and for stage tables that compare the two.
+using AdaptiveShewchuk = AdaptiveT<false>;
 
 }  // namespace molar::predicates

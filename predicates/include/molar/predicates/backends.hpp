@@ -14,19 +14,25 @@
 #include <type_traits>
 
 #include "molar/predicates/adaptive.hpp"
+#include "molar/predicates/backend.hpp"
 #include "molar/predicates/cgal.hpp"
 #include "molar/predicates/exact.hpp"
 #include "molar/predicates/floating.hpp"
 
 namespace molar::predicates {
 
+static_assert(PredicateBackend<Floating>);
+static_assert(PredicateBackend<Adaptive>);
+static_assert(PredicateBackend<AdaptiveShewchuk>);
+static_assert(PredicateBackend<Exact>);
+static_assert(PredicateBackend<Cgal>);
+
 /// The backends, in the order tables list them.
 using Backends = std::tuple<Floating, Adaptive, Exact, Cgal>;
 inline constexpr std::size_t backend_count = std::tuple_size_v<Backends>;
 
 /// The names accepted by dispatch_backend, in `Backends` order.
-inline constexpr std::string_view backend_names[] = {Floating::name, Adaptive::name, Exact::name,
-                                                     Cgal::name};
+inline constexpr std::string_view backend_names[] = {Floating::name, Adaptive::name, Exact::name, Cgal::name};
 
 /// "floating|adaptive|exact|cgal", for --help texts and error messages.
 inline std::string backend_names_joined(std::string_view sep = "|") {
@@ -43,7 +49,8 @@ template <class F>
 void for_each_backend(F&& f) {
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     (f.template operator()<std::tuple_element_t<I, Backends>>(), ...);
-  }(std::make_index_sequence<backend_count>{});
+  }
+  (std::make_index_sequence<backend_count>{});
 }
 
 /// Calls `f.template operator()<B>()` for the backend B whose `name` equals `name` and returns what

@@ -24,8 +24,9 @@ struct Cgal {
   static constexpr bool is_exact = true;
   static constexpr StageNames stage_names{{"epick"}, 1};
 
+  /// This thread's counts (stats.hpp).
   static PredicateStats& stats() noexcept {
-    static PredicateStats s;
+    static thread_local PredicateStats s;
     return s;
   }
 
@@ -48,19 +49,20 @@ struct Cgal {
     record(stats(), Predicate::orient3d, 0, s);
     return s;
   }
-  static Sign insphere(const double* a, const double* b, const double* c, const double* d,
-                       const double* e) {
+  static Sign insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
     const Sign s = from(CGAL::side_of_oriented_sphere(p3(a), p3(b), p3(c), p3(d), p3(e)));
     record(stats(), Predicate::insphere, 0, s);
     return s;
   }
   /// Coplanar in-circle through CGAL's own predicate; (i, j) only fix the sign convention shared
   /// with the other backends: the result is multiplied by the projected orientation of a, b, c.
-  static Sign lifted_incircle(const double* a, const double* b, const double* c, const double* d,
-                              int i, int j) {
+  static Sign lifted_incircle(const double* a, const double* b, const double* c, const double* d, int i,
+                              int j) {
     const Sign inside = from(CGAL::coplanar_side_of_bounded_circle(p3(a), p3(b), p3(c), p3(d)));
     const double a2[2] = {a[i], a[j]}, b2[2] = {b[i], b[j]}, c2[2] = {c[i], c[j]};
-    return inside * from(CGAL::orientation(p2(a2), p2(b2), p2(c2)));
+    const Sign s = inside * from(CGAL::orientation(p2(a2), p2(b2), p2(c2)));
+    record(stats(), lifted_incircle_kind, 0, s);
+    return s;
   }
 };
 

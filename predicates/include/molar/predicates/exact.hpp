@@ -8,13 +8,25 @@
 
 namespace molar::predicates {
 
+/// The GMP evaluations behind `Exact`, in molar's signs, without statistics: for other backends'
+/// exact fallbacks (adaptive's coplanar in-circle and its out-of-range path), which count their
+/// calls in their own sinks.
+namespace exact_detail {
+Sign orient2d(const double* a, const double* b, const double* c);
+Sign incircle(const double* a, const double* b, const double* c, const double* d);
+Sign orient3d(const double* a, const double* b, const double* c, const double* d);
+Sign insphere(const double* a, const double* b, const double* c, const double* d, const double* e);
+Sign lifted_incircle(const double* a, const double* b, const double* c, const double* d, int i, int j);
+}  // namespace exact_detail
+
 struct Exact {
   static constexpr std::string_view name = "exact";
   static constexpr bool is_exact = true;
   static constexpr StageNames stage_names{{"gmp"}, 1};
 
+  /// This thread's counts (stats.hpp).
   static PredicateStats& stats() noexcept {
-    static PredicateStats s;
+    static thread_local PredicateStats s;
     return s;
   }
 
@@ -22,10 +34,9 @@ struct Exact {
   static Sign orient2d(const double* a, const double* b, const double* c);
   static Sign incircle(const double* a, const double* b, const double* c, const double* d);
   static Sign orient3d(const double* a, const double* b, const double* c, const double* d);
-  static Sign insphere(const double* a, const double* b, const double* c, const double* d,
-                       const double* e);
-  static Sign lifted_incircle(const double* a, const double* b, const double* c, const double* d,
-                              int i, int j);
+  static Sign insphere(const double* a, const double* b, const double* c, const double* d, const double* e);
+  static Sign lifted_incircle(const double* a, const double* b, const double* c, const double* d, int i,
+                              int j);
 };
 
 }  // namespace molar::predicates

@@ -13,8 +13,9 @@ struct Floating {
   static constexpr bool is_exact = false;
   static constexpr StageNames stage_names{{"double"}, 1};
 
+  /// This thread's counts (stats.hpp).
   static PredicateStats& stats() noexcept {
-    static PredicateStats s;
+    static thread_local PredicateStats s;
     return s;
   }
 
@@ -40,9 +41,11 @@ struct Floating {
     return s;
   }
   /// See coplanar.hpp: lifted in-circle of coplanar points on axes (i, j).
-  static Sign lifted_incircle(const double* a, const double* b, const double* c, const double* d,
-                              int i, int j) noexcept {
-    return sign_of(det::lifted_incircle<double>(a, b, c, d, i, j));
+  static Sign lifted_incircle(const double* a, const double* b, const double* c, const double* d, int i,
+                              int j) noexcept {
+    const Sign s = sign_of(det::lifted_incircle<double>(a, b, c, d, i, j));
+    record(stats(), lifted_incircle_kind, 0, s);
+    return s;
   }
 };
 

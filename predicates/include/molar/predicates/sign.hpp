@@ -45,11 +45,21 @@ constexpr std::string_view to_string(Sign s) noexcept {
   return s == Sign::positive ? "positive" : (s == Sign::negative ? "negative" : "zero");
 }
 
-/// The four predicates, for statistics and tables.
+/// The four predicates of the study, for statistics, tables, benches and input families.
 enum class Predicate : std::uint8_t { orient2d = 0, incircle = 1, orient3d = 2, insphere = 3 };
 inline constexpr int predicate_count = 4;
+
+/// Statistics count a fifth kind: `lifted_incircle`, the in-circle test of coplanar 3D points
+/// (coplanar.hpp), which a 3D run calls for points in the plane of a hull face. It has its own row,
+/// apart from the 2D incircle, because counting it there would mix two different tests in one row.
+/// It is a value of `Predicate` outside the enumerators, so that the exhaustive switches over the
+/// four predicates (input families, benches) stay exhaustive; only statistics index by it.
+inline constexpr Predicate lifted_incircle_kind = static_cast<Predicate>(4);
+/// The number of kinds statistics count (`predicate_count` + lifted_incircle).
+inline constexpr int counted_predicate_count = 5;
+
 constexpr std::string_view to_string(Predicate p) noexcept {
-  constexpr std::string_view names[] = {"orient2d", "incircle", "orient3d", "insphere"};
+  constexpr std::string_view names[] = {"orient2d", "incircle", "orient3d", "insphere", "lifted_incircle"};
   return names[static_cast<int>(p)];
 }
 
