@@ -3,8 +3,12 @@
 // from the paper's description of the staged evaluation.
 #include "molar/predicates/adaptive.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <initializer_list>
 
 #include "molar/predicates/determinants.hpp"
 #include "molar/predicates/exact.hpp"
@@ -203,8 +207,7 @@ Sign orient2d_exact(const double* a, const double* b, const double* c) noexcept 
   return expansion_sign(n, h);
 }
 
-MOLAR_COLD Verdict orient2d_adapt(const double* a, const double* b, const double* c,
-                                  double permanent) noexcept {
+static Verdict orient2d_stages(const double* a, const double* b, const double* c, double permanent) noexcept {
   const Tail acx = diff(a[0], c[0]), bcx = diff(b[0], c[0]);
   const Tail acy = diff(a[1], c[1]), bcy = diff(b[1], c[1]);
   // Stage B: the rounded differences' determinant, exactly.
@@ -249,8 +252,8 @@ Sign incircle_exact(const double* a, const double* b, const double* c, const dou
   return expansion_sign(n, h);
 }
 
-MOLAR_COLD Verdict incircle_adapt(const double* a, const double* b, const double* c, const double* d,
-                                  double permanent, bool double_word) noexcept {
+static Verdict incircle_stages(const double* a, const double* b, const double* c, const double* d,
+                               double permanent, bool double_word) noexcept {
   const Tail adx = diff(a[0], d[0]), ady = diff(a[1], d[1]);
   const Tail bdx = diff(b[0], d[0]), bdy = diff(b[1], d[1]);
   const Tail cdx = diff(c[0], d[0]), cdy = diff(c[1], d[1]);
@@ -310,8 +313,8 @@ Sign orient3d_exact(const double* a, const double* b, const double* c, const dou
   return expansion_sign(n, h);
 }
 
-MOLAR_COLD Verdict orient3d_adapt(const double* a, const double* b, const double* c, const double* d,
-                                  double permanent) noexcept {
+static Verdict orient3d_stages(const double* a, const double* b, const double* c, const double* d,
+                               double permanent) noexcept {
   const Tail adx = diff(a[0], d[0]), ady = diff(a[1], d[1]), adz = diff(a[2], d[2]);
   const Tail bdx = diff(b[0], d[0]), bdy = diff(b[1], d[1]), bdz = diff(b[2], d[2]);
   const Tail cdx = diff(c[0], d[0]), cdy = diff(c[1], d[1]), cdz = diff(c[2], d[2]);
@@ -381,8 +384,8 @@ Sign insphere_exact(const double* a, const double* b, const double* c, const dou
   return expansion_sign(n, h);
 }
 
-MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double* c, const double* d,
-                                  const double* e, double permanent, bool double_word) noexcept {
+static Verdict insphere_stages(const double* a, const double* b, const double* c, const double* d,
+                               const double* e, double permanent, bool double_word) noexcept {
   const Tail aex = diff(a[0], e[0]), aey = diff(a[1], e[1]), aez = diff(a[2], e[2]);
   const Tail bex = diff(b[0], e[0]), bey = diff(b[1], e[1]), bez = diff(b[2], e[2]);
   const Tail cex = diff(c[0], e[0]), cey = diff(c[1], e[1]), cez = diff(c[2], e[2]);
@@ -483,6 +486,149 @@ MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double
     return verdict(sign_of(det), stage_c);
   }
   return verdict(insphere_exact(a, b, c, d, e), stage_d);
+}
+
+// ---- every magnitude: the safe range, exact rescaling, GMP ---------------------------------------
+//
+// The stages above are exact, and their bounds sound, when no operation overflows and every
+// operation obeys the standard model fl(x∘y) = (x∘y)(1+δ), |δ| ≤ ε, or is exact. Both hold for the
+// coordinates of a call of degree d (orient2d 2, orient3d 3, incircle 4, insphere 5) when:
+//
+// - (no overflow) every |x| < 2^hi(d), hi(d) = ⌊980/d⌋ − 1: differences are below 2^(hi+1), a
+//   monomial of degree d below 2^980, a sum of the at most 2^9 monomials of any stage below 2^989,
+//   and Dekker's split multiplies a factor (of degree < d) by 2^27 + 1, all far below 2^1024;
+// - (no harmful underflow) every nonzero x has its lowest set bit at 2^g or above, g(d) =
+//   −⌊1074/d⌋ + 6. Then every quantity that the stages form exactly by additions from the
+//   coordinates (differences, tails, expansion components) is a multiple of 2^g, every product
+//   of degree k ≤ d of such quantities, rounded or exact, is a multiple of 2^(k·g) ≥ 2^-1074 + 6k,
+//   so a product that lands in the subnormal range is exactly representable (no rounding at all),
+//   the error term of two_product and the partial products of Dekker's algorithm are
+//   representable, and everything else rounds in the normal range, relatively.
+//
+// The range test on the hot side of the slow path uses magnitudes, not lowest bits: |x| ≥
+// 2^(g+52) implies a lowest bit ≥ 2^g. Outside the range, the call's coordinates are all scaled by
+// 2^k: exact when no bit is lost (lowest bit + k ≥ −1074) and nothing overflows, and the predicates
+// are homogeneous polynomials of degree d in the coordinates (translation-invariant
+// determinants), so the sign of p(2^k·x) = 2^(k·d)·p(x) is the sign of p(x). k puts the largest
+// coordinate just below 2^hi; if the lowest bit then sits below 2^g (from the top bit of the largest
+// coordinate to the lowest bit of the smallest the call spans more than hi − g − 1 binades: 1019,
+// 676, 505, 402 for d = 2, 3, 4, 5), no scaling fits and the call is evaluated in GMP rationals.
+namespace {
+
+constexpr double pow2(int k) {
+  double x = 1.0;
+  for (; k > 0; --k) x *= 2.0;
+  for (; k < 0; ++k) x *= 0.5;
+  return x;
+}
+constexpr int safe_high(int d) { return 980 / d - 1; }
+constexpr int safe_lowest_bit(int d) { return -(1074 / d) + 6; }
+
+/// Whether every coordinate is 0 or has a magnitude in [2^(g+52), 2^hi).
+template <int d>
+bool in_safe_range(const double* x, int n) noexcept {
+  constexpr double lo = pow2(safe_lowest_bit(d) + 52), hi = pow2(safe_high(d));
+  bool ok = true;
+  for (int i = 0; i < n; ++i) {
+    const double m = std::abs(x[i]);
+    ok &= (m >= lo && m < hi) || m == 0.0;
+  }
+  return ok;
+}
+
+/// Exponent of the lowest set bit of a nonzero finite double.
+int lowest_bit(double x) noexcept {
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+  std::uint64_t m = bits & ((std::uint64_t{1} << 52) - 1);
+  if (biased != 0) m |= std::uint64_t{1} << 52;
+  return (biased == 0 ? -1074 : biased - 1075) + std::countr_zero(m);
+}
+
+/// Scales the n coordinates of `x` by one power of two into `y` so that they lie in the safe range
+/// of degree d (see above); false if no power of two does (the magnitudes are too far apart).
+template <int d>
+bool rescale(const double* x, int n, double* y) noexcept {
+  int top = -2000, low = 2000;
+  for (int i = 0; i < n; ++i)
+    if (x[i] != 0.0) {
+      top = std::max(top, std::ilogb(x[i]));
+      low = std::min(low, lowest_bit(x[i]));
+    }
+  const int k = top == -2000 ? 0 : safe_high(d) - 1 - top;
+  if (top != -2000 && low + k < safe_lowest_bit(d)) return false;
+  for (int i = 0; i < n; ++i) y[i] = std::ldexp(x[i], k);
+  return true;
+}
+
+/// The call's coordinates, gathered in one array (points of `dim` coordinates each).
+template <int n, int dim>
+struct Gathered {
+  double x[n * dim];
+  explicit Gathered(std::initializer_list<const double*> pts) noexcept {
+    int i = 0;
+    for (const double* p : pts)
+      for (int c = 0; c < dim; ++c) x[i++] = p[c];
+  }
+  const double* point(int i) const noexcept { return x + i * dim; }
+};
+
+Verdict restaged(Verdict v) noexcept { return verdict(verdict_sign(v), stage_scaled); }
+
+}  // namespace
+
+MOLAR_COLD Verdict orient2d_adapt(const double* a, const double* b, const double* c,
+                                  double permanent) noexcept {
+  const Gathered<3, 2> in{a, b, c};
+  if (in_safe_range<2>(in.x, 6)) [[likely]]
+    return orient2d_stages(a, b, c, permanent);
+  Gathered<3, 2> s = in;
+  if (!rescale<2>(in.x, 6, s.x)) return verdict(exact_detail::orient2d(a, b, c), stage_gmp);
+  double det, p;
+  if (orient2d_a(s.point(0), s.point(1), s.point(2), det, p)) return verdict(sign_of(det), stage_scaled);
+  return restaged(orient2d_stages(s.point(0), s.point(1), s.point(2), p));
+}
+
+MOLAR_COLD Verdict incircle_adapt(const double* a, const double* b, const double* c, const double* d,
+                                  double permanent, bool double_word) noexcept {
+  const Gathered<4, 2> in{a, b, c, d};
+  if (in_safe_range<4>(in.x, 8)) [[likely]]
+    return incircle_stages(a, b, c, d, permanent, double_word);
+  Gathered<4, 2> s = in;
+  if (!rescale<4>(in.x, 8, s.x)) return verdict(exact_detail::incircle(a, b, c, d), stage_gmp);
+  double det, p;
+  if (incircle_a(s.point(0), s.point(1), s.point(2), s.point(3), det, p))
+    return verdict(sign_of(det), stage_scaled);
+  return restaged(incircle_stages(s.point(0), s.point(1), s.point(2), s.point(3), p, double_word));
+}
+
+MOLAR_COLD Verdict orient3d_adapt(const double* a, const double* b, const double* c, const double* d,
+                                  double permanent) noexcept {
+  const Gathered<4, 3> in{a, b, c, d};
+  if (in_safe_range<3>(in.x, 12)) [[likely]]
+    return orient3d_stages(a, b, c, d, permanent);
+  Gathered<4, 3> s = in;
+  // exact_detail answers in molar's sign; the verdicts here carry Shewchuk's (the negative).
+  if (!rescale<3>(in.x, 12, s.x)) return verdict(-exact_detail::orient3d(a, b, c, d), stage_gmp);
+  double det, p;
+  if (orient3d_a(s.point(0), s.point(1), s.point(2), s.point(3), det, p))
+    return verdict(sign_of(det), stage_scaled);
+  return restaged(orient3d_stages(s.point(0), s.point(1), s.point(2), s.point(3), p));
+}
+
+MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double* c, const double* d,
+                                  const double* e, double permanent, bool double_word) noexcept {
+  const Gathered<5, 3> in{a, b, c, d, e};
+  if (in_safe_range<5>(in.x, 15)) [[likely]]
+    return insphere_stages(a, b, c, d, e, permanent, double_word);
+  Gathered<5, 3> s = in;
+  if (!rescale<5>(in.x, 15, s.x)) return verdict(-exact_detail::insphere(a, b, c, d, e), stage_gmp);
+  double det, p;
+  if (insphere_a(s.point(0), s.point(1), s.point(2), s.point(3), s.point(4), det, p))
+    return verdict(sign_of(det), stage_scaled);
+  return restaged(
+      insphere_stages(s.point(0), s.point(1), s.point(2), s.point(3), s.point(4), p, double_word));
 }
 
 Sign lifted_incircle_exact(const double* a, const double* b, const double* c, const double* d, int i, int j) {

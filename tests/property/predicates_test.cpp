@@ -15,6 +15,7 @@
 #include <random>
 #include <vector>
 
+#include "delaunay_support.hpp"
 #include "molar/experiments/predicate_inputs.hpp"
 #include "molar/predicates/backends.hpp"
 #include "molar/predicates/coplanar.hpp"
@@ -137,6 +138,116 @@ RC_GTEST_PROP(PredicateAgreement, LargeExactTranslations, (std::uint64_t seed)) 
         check_agreement(p, x.data());
         if (f == xp::InputFamily::degenerate) RC_ASSERT(call<Exact>(p, x.data()) == Sign::zero);
       }
+}
+
+// ---- every magnitude ----------------------------------------------------------------------------
+//
+// Shewchuk's stages are exact only without overflow and underflow. The exact backends must give
+// the sign of `exact` (GMP rationals, exact for every double) for every finite input: whole calls
+// scaled by 2^k for k over the whole double range (subnormal sets included), and calls whose
+// coordinates have wildly different magnitudes. Scaling rounds (that is the point near the
+// subnormal end), so degenerate inputs need not stay degenerate: only agreement is asserted.
+
+/// Checks agreement with `exact` of every exact backend (stage D alone is exact only inside its
+/// safe range, so it is not among them here).
+void check_exact_backends(Predicate p, const double* x) {
+  const Sign e = call<Exact>(p, x);
+  RC_ASSERT(call<Adaptive>(p, x) == e);
+  RC_ASSERT(call<AdaptiveShewchuk>(p, x) == e);
+  RC_ASSERT(call<Cgal>(p, x) == e);
+}
+
+/// A call of family f with every coordinate below 1 in magnitude: scaled by the power of two
+/// above its largest coordinate (exact, so degenerate calls stay degenerate). Scaled by 2^k, k ≤
+/// 1023, it stays finite.
+std::vector<double> unit_call(Predicate p, xp::InputFamily f, std::mt19937_64& rng) {
+  std::vector<double> x(xp::doubles_per_call(p));
+  xp::make_call(p, f, rng, x.data());
+  double m = 0;
+  for (double c : x) m = std::max(m, std::abs(c));
+  if (m > 0) {
+    const int e = std::ilogb(m) + 1;
+    for (double& c : x) c = std::ldexp(c, -e);
+  }
+  return x;
+}
+constexpr int top_scale = 1023;
+
+MOLAR_PROP(PredicateAgreement, EveryMagnitudeFromSubnormalsTo1e308, 100, 100, (std::uint64_t seed)) {
+  // Half the cases near the ends of the range, where today's code went wrong.
+  const int k = *rc::gen::oneOf(rc::gen::inRange(-1074, top_scale + 1), rc::gen::inRange(-1100, -900),
+                                rc::gen::inRange(150, top_scale + 1));
+  std::mt19937_64 rng(seed);
+  for (auto p : all_predicates)
+    for (auto f : xp::input_families)
+      for (int i = 0; i < batch / 4; ++i) {
+        auto x = unit_call(p, f, rng);
+        for (double& c : x) c = std::ldexp(c, k);
+        check_exact_backends(p, x.data());
+      }
+}
+
+MOLAR_PROP(PredicateAgreement, MixedMagnitudesInOneCall, 100, 100, (std::uint64_t seed)) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> scale(-1074, top_scale);
+  for (auto p : all_predicates)
+    for (auto f : xp::input_families)
+      for (int i = 0; i < batch / 4; ++i) {
+        // Per point (the differences of far-apart points) and per coordinate (far-apart factors).
+        const int dim = xp::dimension(p);
+        auto x = unit_call(p, f, rng);
+        auto y = x;
+        for (int q = 0; q < xp::arity(p); ++q) {
+          const int kp = scale(rng);
+          for (int c = 0; c < dim; ++c) x[q * dim + c] = std::ldexp(x[q * dim + c], kp);
+        }
+        for (double& c : y) c = std::ldexp(c, scale(rng));
+        check_exact_backends(p, x.data());
+        check_exact_backends(p, y.data());
+      }
+}
+
+// Targeted: the magnitudes at which Delaunay runs with adaptive failed (zero signs at 1e-120 and
+// below, wrong signs between 1e±70 and 1e±100, overflow to ∞ − ∞ from 1e62 in insphere and from
+// 1e150 in every lifted predicate, coplanar verdicts at 1e200 and 1e300).
+TEST(PredicateMagnitudes, PowersOfTenWhereAdaptiveFailedAgreeWithExact) {
+  std::mt19937_64 rng(3);
+  for (double scale : {1e-300, 1e-200, 1e-150, 1e-120, 1e-100, 1e-70, 1e62, 1e70, 1e100, 1e150, 1e200, 1e300})
+    for (auto p : all_predicates)
+      for (auto f : xp::input_families)
+        for (int i = 0; i < 200; ++i) {
+          auto x = unit_call(p, f, rng);
+          for (double& c : x) c *= scale;
+          const Sign e = call<Exact>(p, x.data());
+          ASSERT_EQ(call<Adaptive>(p, x.data()), e)
+              << to_string(p) << " " << xp::to_string(f) << " at " << scale;
+          ASSERT_EQ(call<AdaptiveShewchuk>(p, x.data()), e) << to_string(p) << " at " << scale;
+          ASSERT_EQ(call<Cgal>(p, x.data()), e) << to_string(p) << " at " << scale;
+        }
+}
+
+// Hand-made calls of each failure kind, with the expected sign written down.
+TEST(PredicateMagnitudes, OverflowUnderflowAndSpreadByHand) {
+  // A unit right triangle scaled to 2^-1074·k (subnormal): counter-clockwise, not collinear.
+  const double t = 0x1p-1074;
+  const double a[2] = {0, 0}, b[2] = {4 * t, 0}, c[2] = {0, 4 * t};
+  EXPECT_EQ(Adaptive::orient2d(a, b, c), Sign::positive);
+  // The unit tetrahedron at 1e300: differences near 1e300, products overflow.
+  const double s = 1e300;
+  const double p[4][3] = {{0, 0, 0}, {s, 0, 0}, {0, s, 0}, {0, 0, s}}, in[3] = {s / 4, s / 4, s / 4},
+               on[3] = {s, s, s}, out[3] = {1.5 * s, 1.5 * s, 1.5 * s};
+  EXPECT_EQ(Adaptive::orient3d(p[0], p[1], p[2], p[3]), Sign::positive);
+  EXPECT_EQ(Adaptive::insphere(p[0], p[1], p[2], p[3], in), Sign::positive);
+  EXPECT_EQ(Adaptive::insphere(p[0], p[1], p[2], p[3], on), Sign::zero);  // (s,s,s) is on that sphere
+  EXPECT_EQ(Adaptive::insphere(p[0], p[1], p[2], p[3], out), Sign::negative);
+  // Opposite extremes: the difference itself overflows.
+  const double m = 1.7e308;
+  const double q[4][3] = {{-m, 0, 0}, {m, 0, 0}, {0, m, 0}, {0, 0, m}};
+  EXPECT_EQ(Adaptive::orient3d(q[0], q[1], q[2], q[3]), Exact::orient3d(q[0], q[1], q[2], q[3]));
+  // Mixed: a huge lift times a minor that underflows (the minor decides the sign).
+  const double u[3][2] = {{0x1p500, 0}, {0x1p-540, 0x1p-538}, {0x1p-538, 0x1p-539}}, o[2] = {0, 0};
+  EXPECT_EQ(Adaptive::incircle(u[0], u[1], u[2], o), Exact::incircle(u[0], u[1], u[2], o));
+  EXPECT_EQ(Adaptive::orient2d(u[1], u[2], o), Sign::negative);
 }
 
 /// Parity of a permutation (+1 even, −1 odd) by counting inversions.

@@ -26,10 +26,25 @@
 ///
 /// Statistics record which stage answered, each under its own name: 0..4 = A, B, C, D, W; 5 =
 /// "B-double" and 6 = "B-int128", stage B's shortcuts for small integer differences (adaptive.cpp),
-/// counted apart from the expansion stage B. The sign conventions are molar's (sign.hpp):
+/// counted apart from the expansion stage B; 7 = "scaled" and 8 = "gmp", the exact paths for
+/// calls outside the safe range (see "Every magnitude" below). The sign conventions are molar's (sign.hpp):
 /// orient3d and insphere are the negatives of Shewchuk's.
 ///
-/// Preconditions (§4): finite coordinates, no overflow or underflow in any intermediate.
+/// Every magnitude. Shewchuk's stages are exact only if no intermediate overflows or underflows
+/// (§4); `adaptive` is exact for *every* finite input, subnormals, 1.7e308 and mixed magnitudes in
+/// one call included, in two steps:
+/// - stage A's certificate holds for every finite input: its bound adds an absolute term for the
+///   error of products that underflow, `underflow · (1 + sum of the factors they are multiplied
+///   by)` (derived per predicate below), and it is tested as `|det| − bound ≥ 0`, which is false
+///   when an intermediate overflowed (∞ − ∞ is NaN: an overflow anywhere makes the permanent ∞,
+///   because every intermediate of det is bounded by the matching one of the permanent);
+/// - the later stages first check the call's coordinates against the range in which stages B, C,
+///   D and W are exact (adaptive.cpp, `safe range`); outside it, the coordinates are scaled by a
+///   power of two chosen for the call, which is exact and keeps the sign of these homogeneous
+///   polynomials (stage "scaled"), or, when the call's magnitudes are too far apart for any one
+///   scaling, evaluated in GMP rationals (stage "gmp").
+/// The filter's extra terms cost 3–12% of stage A on uniform inputs (measured with `molar
+/// predicates bench`; adaptive stays within 1.3× of floating).
 #include <cmath>
 
 #include "molar/predicates/sign.hpp"
@@ -61,13 +76,26 @@ inline constexpr double isperrboundC = (71.0 + 1408.0 * e) * e * e;
 /// additions), so |error| ≤ ((1+ε)^12 − 1)·permanent; 16ε also covers the rounding of the
 /// permanent itself.
 inline constexpr double liftederrboundA = 16.0 * e;
+/// Not Shewchuk's: the absolute error of one product that underflows is at most η = 2^-1075 (half
+/// the spacing of subnormals; sums and differences that underflow are exact, Hauser 1996). Stage
+/// A multiplies such a product by at most the other factors of its monomial, so its total error is
+/// below Σ over products of η·(the magnitude of the factors it is multiplied by later), and each
+/// filter bounds that sum by `underflow · (F + 1)` with F a sum it already has at hand: orient2d
+/// F = 0 (2η); orient3d F = Σ|z| (≤ 2η·Σ|z| + 3η); incircle and lifted_incircle F = Σ lifts
+/// (≤ 5η·Σlifts + 3η, using |minor| ≤ Σ lifts); insphere F = Σlifts·(Σ|z| + 1) (≤ η·(Σlifts·(14Σ|z|
+/// + 3) + 4), using |3×3 minor| ≤ Σ|z|·Σlifts). 32η = 2^-1070 would cover each with room for the
+/// roundings of F; the constant is 2^-1020 instead, 2^50 times more, so that the bound is a normal
+/// number: arithmetic on subnormals takes a microcode assist (measured: uniform orient3d 12.6 →
+/// 46–84 ns with 2^-1070). The looser term only sends calls whose determinant is below ~2^-1020·F
+/// to the later stages, which are exact there too.
+inline constexpr double underflow = 0x1p-1020;
 }  // namespace adaptive_bounds
 
 /// Stages B–D, out of line (adaptive.cpp). They receive the permanent of stage A and return
 /// Shewchuk's sign together with the stage that decided it. They are `pure` (the result depends
 /// only on the arguments; they write no memory the caller can see) and leave the statistics to the
-/// inline caller, so a loop of stage-A calls keeps its counters in registers across the rare call.
-/// `double_word` chooses whether stage W is tried (AdaptiveT's parameter; incircle and insphere).
+/// inline caller. `double_word` chooses whether stage W is tried (AdaptiveT's parameter; incircle
+/// and insphere).
 namespace adaptive_detail {
 /// Stage indices in `stage_names` order.
 enum Stage : int {
@@ -77,14 +105,126 @@ enum Stage : int {
   stage_d = 3,
   stage_w = 4,
   stage_b_double = 5,
-  stage_b_int128 = 6
+  stage_b_int128 = 6,
+  stage_scaled = 7,
+  stage_gmp = 8
 };
 
-/// A sign and the stage (1..6, see Stage) that decided it, packed as stage·4 + (sign + 1).
+/// A sign and the stage (1..8, see Stage) that decided it, packed as stage·4 + (sign + 1).
 using Verdict = int;
 constexpr Verdict verdict(Sign s, int stage) noexcept { return stage * 4 + (to_int(s) + 1); }
 constexpr Sign verdict_sign(Verdict v) noexcept { return static_cast<Sign>((v & 3) - 1); }
 constexpr int verdict_stage(Verdict v) noexcept { return v >> 2; }
+
+// ---- stage A: Shewchuk's determinant and permanent, filter valid at every magnitude -------------
+// Each returns whether the sign of `det` (Shewchuk's sign) is certain, and the permanent for the
+// later stages. They are inline for the hot path and shared with the scaled path (adaptive.cpp).
+
+[[gnu::always_inline]] inline bool orient2d_a(const double* a, const double* b, const double* c, double& det,
+                                              double& permanent) noexcept {
+  using namespace adaptive_bounds;
+  const double acx = a[0] - c[0], bcx = b[0] - c[0];
+  const double acy = a[1] - c[1], bcy = b[1] - c[1];
+  const double left = acx * bcy, right = acy * bcx;
+  det = left - right;
+  permanent = std::abs(left) + std::abs(right);
+  return std::abs(det) - (ccwerrboundA * permanent + underflow) >= 0.0;
+}
+
+[[gnu::always_inline]] inline bool incircle_a(const double* a, const double* b, const double* c,
+                                              const double* d, double& det, double& permanent) noexcept {
+  using namespace adaptive_bounds;
+  const double adx = a[0] - d[0], ady = a[1] - d[1];
+  const double bdx = b[0] - d[0], bdy = b[1] - d[1];
+  const double cdx = c[0] - d[0], cdy = c[1] - d[1];
+  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  const double cdxady = cdx * ady, adxcdy = adx * cdy;
+  const double adxbdy = adx * bdy, bdxady = bdx * ady;
+  const double alift = adx * adx + ady * ady;
+  const double blift = bdx * bdx + bdy * bdy;
+  const double clift = cdx * cdx + cdy * cdy;
+  det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
+  permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * alift + (std::abs(cdxady) + std::abs(adxcdy)) * blift +
+              (std::abs(adxbdy) + std::abs(bdxady)) * clift;
+  const double lifts = alift + blift + clift;
+  return std::abs(det) - (iccerrboundA * permanent + underflow * (lifts + 1.0)) >= 0.0;
+}
+
+[[gnu::always_inline]] inline bool orient3d_a(const double* a, const double* b, const double* c,
+                                              const double* d, double& det, double& permanent) noexcept {
+  using namespace adaptive_bounds;
+  const double adx = a[0] - d[0], ady = a[1] - d[1], adz = a[2] - d[2];
+  const double bdx = b[0] - d[0], bdy = b[1] - d[1], bdz = b[2] - d[2];
+  const double cdx = c[0] - d[0], cdy = c[1] - d[1], cdz = c[2] - d[2];
+  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  const double cdxady = cdx * ady, adxcdy = adx * cdy;
+  const double adxbdy = adx * bdy, bdxady = bdx * ady;
+  det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  const double adz_ = std::abs(adz), bdz_ = std::abs(bdz), cdz_ = std::abs(cdz);
+  permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * adz_ + (std::abs(cdxady) + std::abs(adxcdy)) * bdz_ +
+              (std::abs(adxbdy) + std::abs(bdxady)) * cdz_;
+  return std::abs(det) - (o3derrboundA * permanent + underflow * ((adz_ + bdz_ + cdz_) + 1.0)) >= 0.0;
+}
+
+[[gnu::always_inline]] inline bool insphere_a(const double* a, const double* b, const double* c,
+                                              const double* d, const double* e, double& det,
+                                              double& permanent) noexcept {
+  using namespace adaptive_bounds;
+  const double aex = a[0] - e[0], aey = a[1] - e[1], aez = a[2] - e[2];
+  const double bex = b[0] - e[0], bey = b[1] - e[1], bez = b[2] - e[2];
+  const double cex = c[0] - e[0], cey = c[1] - e[1], cez = c[2] - e[2];
+  const double dex = d[0] - e[0], dey = d[1] - e[1], dez = d[2] - e[2];
+  const double aexbey = aex * bey, bexaey = bex * aey;
+  const double bexcey = bex * cey, cexbey = cex * bey;
+  const double cexdey = cex * dey, dexcey = dex * cey;
+  const double dexaey = dex * aey, aexdey = aex * dey;
+  const double aexcey = aex * cey, cexaey = cex * aey;
+  const double bexdey = bex * dey, dexbey = dex * bey;
+  const double ab = aexbey - bexaey, bc = bexcey - cexbey, cd = cexdey - dexcey;
+  const double da = dexaey - aexdey, ac = aexcey - cexaey, bd = bexdey - dexbey;
+  const double abc = aez * bc - bez * ac + cez * ab;
+  const double bcd = bez * cd - cez * bd + dez * bc;
+  const double cda = cez * da + dez * ac + aez * cd;
+  const double dab = dez * ab + aez * bd + bez * da;
+  const double alift = aex * aex + aey * aey + aez * aez;
+  const double blift = bex * bex + bey * bey + bez * bez;
+  const double clift = cex * cex + cey * cey + cez * cez;
+  const double dlift = dex * dex + dey * dey + dez * dez;
+  det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+  const double aez_ = std::abs(aez), bez_ = std::abs(bez), cez_ = std::abs(cez), dez_ = std::abs(dez);
+  const double ab_ = std::abs(aexbey) + std::abs(bexaey), bc_ = std::abs(bexcey) + std::abs(cexbey);
+  const double cd_ = std::abs(cexdey) + std::abs(dexcey), da_ = std::abs(dexaey) + std::abs(aexdey);
+  const double ac_ = std::abs(aexcey) + std::abs(cexaey), bd_ = std::abs(bexdey) + std::abs(dexbey);
+  permanent = (aez_ * bc_ + bez_ * ac_ + cez_ * ab_) * dlift +
+              (dez_ * ab_ + aez_ * bd_ + bez_ * da_) * clift +
+              (cez_ * da_ + dez_ * ac_ + aez_ * cd_) * blift + (bez_ * cd_ + cez_ * bd_ + dez_ * bc_) * alift;
+  const double lifts = (alift + blift) + (clift + dlift), zs = (aez_ + bez_) + (cez_ + dez_);
+  return std::abs(det) - (isperrboundA * permanent + underflow * (lifts * (zs + 1.0) + 1.0)) >= 0.0;
+}
+
+/// Stage A of `lifted_incircle` (coplanar in-circle on axes (i, j), lifted with all three).
+[[gnu::always_inline]] inline bool lifted_incircle_a(const double* a, const double* b, const double* c,
+                                                     const double* d, int i, int j, double& det) noexcept {
+  using namespace adaptive_bounds;
+  const int k = 3 - i - j;
+  const double adx = a[i] - d[i], ady = a[j] - d[j], adz = a[k] - d[k];
+  const double bdx = b[i] - d[i], bdy = b[j] - d[j], bdz = b[k] - d[k];
+  const double cdx = c[i] - d[i], cdy = c[j] - d[j], cdz = c[k] - d[k];
+  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  const double cdxady = cdx * ady, adxcdy = adx * cdy;
+  const double adxbdy = adx * bdy, bdxady = bdx * ady;
+  const double alift = adx * adx + ady * ady + adz * adz;
+  const double blift = bdx * bdx + bdy * bdy + bdz * bdz;
+  const double clift = cdx * cdx + cdy * cdy + cdz * cdz;
+  det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
+  const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * alift +
+                           (std::abs(cdxady) + std::abs(adxcdy)) * blift +
+                           (std::abs(adxbdy) + std::abs(bdxady)) * clift;
+  const double lifts = alift + blift + clift;
+  return std::abs(det) - (liftederrboundA * permanent + underflow * (lifts + 1.0)) >= 0.0;
+}
+
+// ---- the later stages, out of line ---------------------------------------------------------------
 
 [[gnu::pure]] Verdict orient2d_adapt(const double* a, const double* b, const double* c,
                                      double permanent) noexcept;
@@ -94,7 +234,8 @@ constexpr int verdict_stage(Verdict v) noexcept { return v >> 2; }
                                      double permanent) noexcept;
 [[gnu::pure]] Verdict insphere_adapt(const double* a, const double* b, const double* c, const double* d,
                                      const double* e, double permanent, bool double_word) noexcept;
-/// Stage D alone: the exact Shewchuk-signed determinants of the original coordinates.
+/// Stage D alone: the exact Shewchuk-signed determinants of the original coordinates, as
+/// expansions. Exact only inside the safe range of adaptive.cpp (the `*_adapt` functions check it).
 [[gnu::pure]] Sign orient2d_exact(const double* a, const double* b, const double* c) noexcept;
 [[gnu::pure]] Sign incircle_exact(const double* a, const double* b, const double* c,
                                   const double* d) noexcept;
@@ -102,6 +243,7 @@ constexpr int verdict_stage(Verdict v) noexcept { return v >> 2; }
                                   const double* d) noexcept;
 [[gnu::pure]] Sign insphere_exact(const double* a, const double* b, const double* c, const double* d,
                                   const double* e) noexcept;
+/// The coplanar in-circle's exact path: GMP rationals (exact at every magnitude).
 Sign lifted_incircle_exact(const double* a, const double* b, const double* c, const double* d, int i, int j);
 }  // namespace adaptive_detail
 
@@ -110,7 +252,8 @@ template <bool DoubleWord>
 struct AdaptiveT {
   static constexpr std::string_view name = DoubleWord ? "adaptive" : "adaptive-shewchuk";
   static constexpr bool is_exact = true;
-  static constexpr StageNames stage_names{{"A", "B", "C", "D", "W", "B-double", "B-int128"}, 7};
+  static constexpr StageNames stage_names{{"A", "B", "C", "D", "W", "B-double", "B-int128", "scaled", "gmp"},
+                                          9};
 
   /// This thread's counts (stats.hpp); one sink per instantiation.
   static PredicateStats& stats() noexcept {
@@ -120,15 +263,10 @@ struct AdaptiveT {
 
   /// Sign of det[a−c, b−c] (= molar's orient2d), Shewchuk's orient2d with stage A inline.
   static Sign orient2d(const double* a, const double* b, const double* c) noexcept {
-    using namespace adaptive_bounds;
-    const double acx = a[0] - c[0], bcx = b[0] - c[0];
-    const double acy = a[1] - c[1], bcy = b[1] - c[1];
-    const double left = acx * bcy, right = acy * bcx;
-    const double det = left - right;
-    const double permanent = std::abs(left) + std::abs(right);
-    if (std::abs(det) >= ccwerrboundA * permanent) [[likely]] {
+    double det, permanent;
+    if (adaptive_detail::orient2d_a(a, b, c, det, permanent)) [[likely]] {
       const Sign s = sign_of(det);
-      record(stats(), Predicate::orient2d, 0, s);
+      record(stats(), Predicate::orient2d, adaptive_detail::stage_a, s);
       return s;
     }
     const auto v = adaptive_detail::orient2d_adapt(a, b, c, permanent);
@@ -139,23 +277,10 @@ struct AdaptiveT {
 
   /// molar's incircle (= Shewchuk's incircle).
   static Sign incircle(const double* a, const double* b, const double* c, const double* d) noexcept {
-    using namespace adaptive_bounds;
-    const double adx = a[0] - d[0], ady = a[1] - d[1];
-    const double bdx = b[0] - d[0], bdy = b[1] - d[1];
-    const double cdx = c[0] - d[0], cdy = c[1] - d[1];
-    const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-    const double cdxady = cdx * ady, adxcdy = adx * cdy;
-    const double adxbdy = adx * bdy, bdxady = bdx * ady;
-    const double alift = adx * adx + ady * ady;
-    const double blift = bdx * bdx + bdy * bdy;
-    const double clift = cdx * cdx + cdy * cdy;
-    const double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
-    const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * alift +
-                             (std::abs(cdxady) + std::abs(adxcdy)) * blift +
-                             (std::abs(adxbdy) + std::abs(bdxady)) * clift;
-    if (std::abs(det) >= iccerrboundA * permanent) [[likely]] {
+    double det, permanent;
+    if (adaptive_detail::incircle_a(a, b, c, d, det, permanent)) [[likely]] {
       const Sign s = sign_of(det);
-      record(stats(), Predicate::incircle, 0, s);
+      record(stats(), Predicate::incircle, adaptive_detail::stage_a, s);
       return s;
     }
     const auto v = adaptive_detail::incircle_adapt(a, b, c, d, permanent, DoubleWord);
@@ -166,20 +291,10 @@ struct AdaptiveT {
 
   /// molar's orient3d = −(Shewchuk's orient3d, det[a−d, b−d, c−d]).
   static Sign orient3d(const double* a, const double* b, const double* c, const double* d) noexcept {
-    using namespace adaptive_bounds;
-    const double adx = a[0] - d[0], ady = a[1] - d[1], adz = a[2] - d[2];
-    const double bdx = b[0] - d[0], bdy = b[1] - d[1], bdz = b[2] - d[2];
-    const double cdx = c[0] - d[0], cdy = c[1] - d[1], cdz = c[2] - d[2];
-    const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-    const double cdxady = cdx * ady, adxcdy = adx * cdy;
-    const double adxbdy = adx * bdy, bdxady = bdx * ady;
-    const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
-    const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * std::abs(adz) +
-                             (std::abs(cdxady) + std::abs(adxcdy)) * std::abs(bdz) +
-                             (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
-    if (std::abs(det) >= o3derrboundA * permanent) [[likely]] {
+    double det, permanent;
+    if (adaptive_detail::orient3d_a(a, b, c, d, det, permanent)) [[likely]] {
       const Sign s = -sign_of(det);
-      record(stats(), Predicate::orient3d, 0, s);
+      record(stats(), Predicate::orient3d, adaptive_detail::stage_a, s);
       return s;
     }
     const auto v = adaptive_detail::orient3d_adapt(a, b, c, d, permanent);
@@ -191,38 +306,10 @@ struct AdaptiveT {
   /// molar's insphere = −(Shewchuk's insphere).
   static Sign insphere(const double* a, const double* b, const double* c, const double* d,
                        const double* e) noexcept {
-    using namespace adaptive_bounds;
-    const double aex = a[0] - e[0], aey = a[1] - e[1], aez = a[2] - e[2];
-    const double bex = b[0] - e[0], bey = b[1] - e[1], bez = b[2] - e[2];
-    const double cex = c[0] - e[0], cey = c[1] - e[1], cez = c[2] - e[2];
-    const double dex = d[0] - e[0], dey = d[1] - e[1], dez = d[2] - e[2];
-    const double aexbey = aex * bey, bexaey = bex * aey;
-    const double bexcey = bex * cey, cexbey = cex * bey;
-    const double cexdey = cex * dey, dexcey = dex * cey;
-    const double dexaey = dex * aey, aexdey = aex * dey;
-    const double aexcey = aex * cey, cexaey = cex * aey;
-    const double bexdey = bex * dey, dexbey = dex * bey;
-    const double ab = aexbey - bexaey, bc = bexcey - cexbey, cd = cexdey - dexcey;
-    const double da = dexaey - aexdey, ac = aexcey - cexaey, bd = bexdey - dexbey;
-    const double abc = aez * bc - bez * ac + cez * ab;
-    const double bcd = bez * cd - cez * bd + dez * bc;
-    const double cda = cez * da + dez * ac + aez * cd;
-    const double dab = dez * ab + aez * bd + bez * da;
-    const double alift = aex * aex + aey * aey + aez * aez;
-    const double blift = bex * bex + bey * bey + bez * bez;
-    const double clift = cex * cex + cey * cey + cez * cez;
-    const double dlift = dex * dex + dey * dey + dez * dez;
-    const double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-    const double aez_ = std::abs(aez), bez_ = std::abs(bez), cez_ = std::abs(cez), dez_ = std::abs(dez);
-    const double ab_ = std::abs(aexbey) + std::abs(bexaey), bc_ = std::abs(bexcey) + std::abs(cexbey);
-    const double cd_ = std::abs(cexdey) + std::abs(dexcey), da_ = std::abs(dexaey) + std::abs(aexdey);
-    const double ac_ = std::abs(aexcey) + std::abs(cexaey), bd_ = std::abs(bexdey) + std::abs(dexbey);
-    const double permanent =
-        (aez_ * bc_ + bez_ * ac_ + cez_ * ab_) * dlift + (dez_ * ab_ + aez_ * bd_ + bez_ * da_) * clift +
-        (cez_ * da_ + dez_ * ac_ + aez_ * cd_) * blift + (bez_ * cd_ + cez_ * bd_ + dez_ * bc_) * alift;
-    if (std::abs(det) >= isperrboundA * permanent) [[likely]] {
+    double det, permanent;
+    if (adaptive_detail::insphere_a(a, b, c, d, e, det, permanent)) [[likely]] {
       const Sign s = -sign_of(det);
-      record(stats(), Predicate::insphere, 0, s);
+      record(stats(), Predicate::insphere, adaptive_detail::stage_a, s);
       return s;
     }
     const auto v = adaptive_detail::insphere_adapt(a, b, c, d, e, permanent, DoubleWord);
@@ -233,30 +320,17 @@ struct AdaptiveT {
 
   /// See coplanar.hpp and det::lifted_incircle. A floating filter with the sound bound
   /// `liftederrboundA` (adaptive_bounds), else the GMP evaluation (a rare path: only for points in
-  /// the plane of a hull face). Counted as lifted_incircle_kind, stage A or D.
+  /// the plane of a hull face). Counted as lifted_incircle_kind, stage A or gmp.
   static Sign lifted_incircle(const double* a, const double* b, const double* c, const double* d, int i,
                               int j) {
-    const int k = 3 - i - j;
-    const double adx = a[i] - d[i], ady = a[j] - d[j], adz = a[k] - d[k];
-    const double bdx = b[i] - d[i], bdy = b[j] - d[j], bdz = b[k] - d[k];
-    const double cdx = c[i] - d[i], cdy = c[j] - d[j], cdz = c[k] - d[k];
-    const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-    const double cdxady = cdx * ady, adxcdy = adx * cdy;
-    const double adxbdy = adx * bdy, bdxady = bdx * ady;
-    const double alift = adx * adx + ady * ady + adz * adz;
-    const double blift = bdx * bdx + bdy * bdy + bdz * bdz;
-    const double clift = cdx * cdx + cdy * cdy + cdz * cdz;
-    const double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
-    const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * alift +
-                             (std::abs(cdxady) + std::abs(adxcdy)) * blift +
-                             (std::abs(adxbdy) + std::abs(bdxady)) * clift;
-    if (std::abs(det) >= adaptive_bounds::liftederrboundA * permanent) {
+    double det;
+    if (adaptive_detail::lifted_incircle_a(a, b, c, d, i, j, det)) {
       const Sign s = sign_of(det);
       record(stats(), lifted_incircle_kind, adaptive_detail::stage_a, s);
       return s;
     }
     const Sign s = adaptive_detail::lifted_incircle_exact(a, b, c, d, i, j);
-    record(stats(), lifted_incircle_kind, adaptive_detail::stage_d, s);
+    record(stats(), lifted_incircle_kind, adaptive_detail::stage_gmp, s);
     return s;
   }
 };

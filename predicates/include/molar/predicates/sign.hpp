@@ -23,9 +23,10 @@
 /// Permutations: every predicate is alternating in its arguments — an odd permutation flips the sign,
 /// an even one keeps it.
 ///
-/// Preconditions (documented, not checked on the hot path): coordinates are finite and their
-/// products do not overflow or underflow in a way that loses the sign (Shewchuk 1997, §4: no overflow
-/// or underflow in any intermediate). Non-finite input is rejected where it enters: readers and CLI.
+/// Preconditions: coordinates are finite (non-finite input is rejected where it enters: readers and
+/// CLI). The exact backends (`is_exact`: adaptive, exact, cgal) then give the exact sign for every
+/// input, subnormal, huge (up to 1.7e308) and mixed magnitudes included; `floating` is exact only
+/// where nothing overflows or underflows and the rounding errors do not reach the sign.
 #include <cstdint>
 #include <string_view>
 
