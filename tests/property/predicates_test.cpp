@@ -1,8 +1,13 @@
 // Properties of the exact predicate backends (adaptive, exact, cgal): they agree on the sign of
 // all four predicates for uniform, ulp-perturbed near-degenerate and exactly degenerate inputs,
 // over magnitudes 2^-100..2^100 (1e-30..1e30) and under large exact translations, and the sign is
-// alternating under permutations of the arguments. Each RapidCheck case draws a seed and checks a
-// batch of calls; iteration counts are RapidCheck's fixed default (100 cases per property).
+// alternating under permutations of the arguments; and over the whole double range. Each RapidCheck
+// case draws a seed and checks a batch of calls, 100 cases per property.
+//
+// Seeds: MOLAR_PROP (delaunay_support.hpp) fixes each property's seed (FNV-1a of its id), so CI
+// runs the same cases every time. To fuzz with fresh seeds, set RapidCheck's seed, e.g.
+//   RC_PARAMS="seed=$RANDOM max_success=1000" build/release/tests/property_predicates
+// (scripts/fuzz --minutes N does this in a loop); a failure prints the RC_PARAMS that replay it.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
@@ -92,21 +97,21 @@ void check_family(xp::InputFamily f, std::uint64_t seed) {
     }
 }
 
-RC_GTEST_PROP(PredicateAgreement, UniformRandom, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, UniformRandom, 100, 100, (std::uint64_t seed)) {
   check_family(xp::InputFamily::uniform, seed);
 }
 
-RC_GTEST_PROP(PredicateAgreement, UlpPerturbedNearDegenerate, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, UlpPerturbedNearDegenerate, 100, 100, (std::uint64_t seed)) {
   check_family(xp::InputFamily::near_degenerate, seed);
 }
 
-RC_GTEST_PROP(PredicateAgreement, ExactlyDegenerateIntegerPoints, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, ExactlyDegenerateIntegerPoints, 100, 100, (std::uint64_t seed)) {
   check_family(xp::InputFamily::degenerate, seed);
 }
 
 // Scaling by a power of two keeps every input exact (so degenerate stays degenerate); scaling by
 // a power of ten rounds, which moves inputs off the degeneracy by an ulp or so.
-RC_GTEST_PROP(PredicateAgreement, MagnitudesFrom1em30To1e30, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, MagnitudesFrom1em30To1e30, 100, 100, (std::uint64_t seed)) {
   const int k = *rc::gen::inRange(-100, 101);
   const int m = *rc::gen::inRange(-30, 31);
   const double two_k = std::ldexp(1.0, k), ten_m = std::pow(10.0, m);
@@ -124,7 +129,7 @@ RC_GTEST_PROP(PredicateAgreement, MagnitudesFrom1em30To1e30, (std::uint64_t seed
 
 // Translations by ±2^40·t (t a small integer) are exact for the integer families (so they stay
 // degenerate) and round the others to what they are: the backends must agree on what remains.
-RC_GTEST_PROP(PredicateAgreement, LargeExactTranslations, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, LargeExactTranslations, 100, 100, (std::uint64_t seed)) {
   const double shift[3] = {std::ldexp(*rc::gen::inRange(-3, 4), 40), std::ldexp(*rc::gen::inRange(-3, 4), 40),
                            std::ldexp(*rc::gen::inRange(-3, 4), 40)};
   std::mt19937_64 rng(seed);
@@ -268,7 +273,7 @@ void check_permutation(Predicate p, const std::vector<double>& x, const std::vec
   RC_ASSERT(t == (parity(perm) > 0 ? s : -s));
 }
 
-RC_GTEST_PROP(PredicateAlternation, OddPermutationFlipsEvenKeeps, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAlternation, OddPermutationFlipsEvenKeeps, 100, 100, (std::uint64_t seed)) {
   std::mt19937_64 rng(seed);
   for (auto p : all_predicates)
     for (auto f : xp::input_families) {
@@ -376,7 +381,7 @@ std::vector<double> near_limit(Predicate p, std::mt19937_64& rng, int tier) {
   return x;
 }
 
-RC_GTEST_PROP(PredicateAgreement, SmallIntegerShortcutAtItsLimits, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, SmallIntegerShortcutAtItsLimits, 100, 100, (std::uint64_t seed)) {
   std::mt19937_64 rng(seed);
   for (auto p : all_predicates)
     for (int k = 0; k < batch; ++k) {
@@ -436,7 +441,7 @@ std::vector<double> inexact_degenerate(Predicate p, std::mt19937_64& rng) {
   return x;
 }
 
-RC_GTEST_PROP(PredicateAgreement, DegenerateWithInexactDifferencesAndUlpNudges, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, DegenerateWithInexactDifferencesAndUlpNudges, 100, 100, (std::uint64_t seed)) {
   std::mt19937_64 rng(seed);
   for (auto p : all_predicates)
     for (int k = 0; k < batch / 2; ++k) {
@@ -501,7 +506,7 @@ int cgal_side(const double* a, const double* b, const double* c, const double* d
 
 // Coplanar integer points c + i·u + j·v in a tilted plane; with u ⟂ v and |u| = |v| the lattice
 // circle x² + y² = 25 maps to a 3D circle, so cocircular cases are exercised as well.
-RC_GTEST_PROP(CoplanarSideOfCircle, AgreesWithCgalOnTiltedPlanes, (std::uint64_t seed)) {
+MOLAR_PROP(CoplanarSideOfCircle, AgreesWithCgalOnTiltedPlanes, 100, 100, (std::uint64_t seed)) {
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<int> small(-6, 6), big(-1000, 1000);
   const bool orthonormal_basis = rng() & 1;
