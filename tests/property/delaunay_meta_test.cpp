@@ -105,7 +105,7 @@ struct ZeroWhenSmall : predicates::Adaptive {
   static Sign insphere(const double* a, const double* b, const double* c, const double* d, const double* e) noexcept {
     const double det = predicates::det::insphere<double>(a, b, c, d, e);
     if (std::abs(det) < 1e-8 * insphere_scale(a, b, c, d, e)) return Sign::zero;
-    return Adaptive::insphere(a, b, c, d, e);
+    return predicates::Adaptive::insphere(a, b, c, d, e);
   }
 };
 
@@ -113,7 +113,7 @@ struct ZeroWhenSmall : predicates::Adaptive {
 struct FlipWhenSmall : predicates::Adaptive {
   static constexpr std::string_view name = "broken-flip";
   static Sign insphere(const double* a, const double* b, const double* c, const double* d, const double* e) noexcept {
-    const Sign s = Adaptive::insphere(a, b, c, d, e);
+    const Sign s = predicates::Adaptive::insphere(a, b, c, d, e);
     const double det = predicates::det::insphere<double>(a, b, c, d, e);
     if (s != Sign::zero && std::abs(det) < 1e-8 * insphere_scale(a, b, c, d, e)) return -s;
     return s;
