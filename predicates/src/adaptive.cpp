@@ -1,6 +1,8 @@
 // Stages B, C and D of the adaptive predicates (Shewchuk 1997, §4.3), and the double-word stage W
 // of incircle and insphere (not Shewchuk's, see below); stage A is inline in adaptive.hpp. Written
-// from the paper's description of the staged evaluation.
+// from the paper's description of the staged evaluation. Also the safe range, the exact rescaling
+// and the GMP fallback that make them exact at every magnitude (at the end). Over 600 lines on
+// purpose: the four predicates' stages share the file-private expansion helpers below.
 #include "molar/predicates/adaptive.hpp"
 
 #include <algorithm>
