@@ -1,10 +1,16 @@
 // Stages B, C and D of the adaptive predicates (Shewchuk 1997, §4.3), and the double-word stage W
 // of incircle and insphere (not Shewchuk's, see below); stage A is inline in adaptive.hpp. Written
-// from the paper's description of the staged evaluation.
+// from the paper's description of the staged evaluation. Also the safe range, the exact rescaling
+// and the GMP fallback that make them exact at every magnitude (at the end). Over 600 lines on
+// purpose: the four predicates' stages share the file-private expansion helpers below.
 #include "molar/predicates/adaptive.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <initializer_list>
 
 #include "molar/predicates/determinants.hpp"
 #include "molar/predicates/exact.hpp"
@@ -195,8 +201,6 @@ int lift_times(int mlen, const double* m, double x, double y, double z, double* 
 
 }  // namespace
 
-bool double_word_stage_enabled = true;
-
 // ---- orient2d ----------------------------------------------------------------------------------
 
 Sign orient2d_exact(const double* a, const double* b, const double* c) noexcept {
@@ -205,8 +209,7 @@ Sign orient2d_exact(const double* a, const double* b, const double* c) noexcept 
   return expansion_sign(n, h);
 }
 
-MOLAR_COLD Verdict orient2d_adapt(const double* a, const double* b, const double* c,
-                               double permanent) noexcept {
+static Verdict orient2d_stages(const double* a, const double* b, const double* c, double permanent) noexcept {
   const Tail acx = diff(a[0], c[0]), bcx = diff(b[0], c[0]);
   const Tail acy = diff(a[1], c[1]), bcy = diff(b[1], c[1]);
   // Stage B: the rounded differences' determinant, exactly.
@@ -214,17 +217,17 @@ MOLAR_COLD Verdict orient2d_adapt(const double* a, const double* b, const double
   minor2(acx.v, acy.v, bcx.v, bcy.v, B);
   double det = ex::estimate(4, B);
   if (std::abs(det) >= ccwerrboundB * permanent) {
-    return verdict(sign_of(det), 1);
+    return verdict(sign_of(det), stage_b);
   }
   if (acx.t == 0.0 && acy.t == 0.0 && bcx.t == 0.0 && bcy.t == 0.0) {
-    return verdict(sign_of(det), 1);  // B was exact
+    return verdict(sign_of(det), stage_b);  // B was exact
   }
   // Stage C: add the first-order tail terms.
   det += (acx * bcy - acy * bcx).t;
   if (std::abs(det) >= ccwerrboundC * permanent + resulterrbound * std::abs(det)) {
-    return verdict(sign_of(det), 2);
+    return verdict(sign_of(det), stage_c);
   }
-  return verdict(orient2d_exact(a, b, c), 3);
+  return verdict(orient2d_exact(a, b, c), stage_d);
 }
 
 // ---- incircle ----------------------------------------------------------------------------------
@@ -251,27 +254,27 @@ Sign incircle_exact(const double* a, const double* b, const double* c, const dou
   return expansion_sign(n, h);
 }
 
-MOLAR_COLD Verdict incircle_adapt(const double* a, const double* b, const double* c, const double* d,
-                               double permanent) noexcept {
+static Verdict incircle_stages(const double* a, const double* b, const double* c, const double* d,
+                               double permanent, bool double_word) noexcept {
   const Tail adx = diff(a[0], d[0]), ady = diff(a[1], d[1]);
   const Tail bdx = diff(b[0], d[0]), bdy = diff(b[1], d[1]);
   const Tail cdx = diff(c[0], d[0]), cdy = diff(c[1], d[1]);
-  const bool exact_differences = adx.t == 0.0 && ady.t == 0.0 && bdx.t == 0.0 && bdy.t == 0.0 &&
-                                 cdx.t == 0.0 && cdy.t == 0.0;
+  const bool exact_differences =
+      adx.t == 0.0 && ady.t == 0.0 && bdx.t == 0.0 && bdy.t == 0.0 && cdx.t == 0.0 && cdy.t == 0.0;
   if (exact_differences && small_integers<12>(adx, ady, bdx, bdy, cdx, cdy)) {
-    return verdict(sign_of(det::incircle<double>(a, b, c, d)), 1);
+    return verdict(sign_of(det::incircle<double>(a, b, c, d)), stage_b_double);
   }
   if (exact_differences && small_integers<30>(adx, ady, bdx, bdy, cdx, cdy)) {
     const Translated<3> t{{{adx.v, ady.v, 0}, {bdx.v, bdy.v, 0}, {cdx.v, cdy.v, 0}}};
-    return verdict(sign_of_int128(det::incircle<Int128>(t.p[0], t.p[1], t.p[2], t.origin)), 1);
+    return verdict(sign_of_int128(det::incircle<Int128>(t.p[0], t.p[1], t.p[2], t.origin)), stage_b_int128);
   }
-  if (double_word_stage_enabled) {
+  if (double_word) {
     // Stage W (see above): stage A's tree in double-words; depth 5.
     const DW ax = to_dw(adx), ay = to_dw(ady), bx = to_dw(bdx), by = to_dw(bdy), cx = to_dw(cdx),
              cy = to_dw(cdy);
     const DW al = ax * ax + ay * ay, bl = bx * bx + by * by, cl = cx * cx + cy * cy;
     const DW w = (al * (bx * cy - cx * by) + bl * (cx * ay - ax * cy)) + cl * (ax * by - bx * ay);
-    if (std::abs(w.hi) >= dwerrbound * permanent) return verdict(sign_of(w.hi), 4);
+    if (std::abs(w.hi) >= dwerrbound * permanent) return verdict(sign_of(w.hi), stage_w);
   }
   // Stage B: Σ (x² + y²)·minor over the rounded differences, exactly.
   double bc[4], ca[4], ab[4], ta[96], tb[96], tc[96], tab[192], B[288];  // 12·4 per lift
@@ -288,21 +291,20 @@ MOLAR_COLD Verdict incircle_adapt(const double* a, const double* b, const double
   const int n = ex::expansion_sum_zeroelim(nab, tab, nc, tc, B);
   double det = ex::estimate(n, B);
   if (std::abs(det) >= iccerrboundB * permanent) {
-    return verdict(sign_of(det), 1);
+    return verdict(sign_of(det), stage_b);
   }
   if (exact_differences) {
-    return verdict(expansion_sign(n, B), 1);
+    return verdict(expansion_sign(n, B), stage_b);
   }
   // Stage C.
-  const Tail alift = adx * adx + ady * ady, blift = bdx * bdx + bdy * bdy,
-             clift = cdx * cdx + cdy * cdy;
-  const Tail first = alift * (bdx * cdy - cdx * bdy) + blift * (cdx * ady - adx * cdy) +
-                     clift * (adx * bdy - bdx * ady);
+  const Tail alift = adx * adx + ady * ady, blift = bdx * bdx + bdy * bdy, clift = cdx * cdx + cdy * cdy;
+  const Tail first =
+      alift * (bdx * cdy - cdx * bdy) + blift * (cdx * ady - adx * cdy) + clift * (adx * bdy - bdx * ady);
   det += first.t;
   if (std::abs(det) >= iccerrboundC * permanent + resulterrbound * std::abs(det)) {
-    return verdict(sign_of(det), 2);
+    return verdict(sign_of(det), stage_c);
   }
-  return verdict(incircle_exact(a, b, c, d), 3);
+  return verdict(incircle_exact(a, b, c, d), stage_d);
 }
 
 // ---- orient3d ----------------------------------------------------------------------------------
@@ -313,20 +315,19 @@ Sign orient3d_exact(const double* a, const double* b, const double* c, const dou
   return expansion_sign(n, h);
 }
 
-MOLAR_COLD Verdict orient3d_adapt(const double* a, const double* b, const double* c, const double* d,
+static Verdict orient3d_stages(const double* a, const double* b, const double* c, const double* d,
                                double permanent) noexcept {
   const Tail adx = diff(a[0], d[0]), ady = diff(a[1], d[1]), adz = diff(a[2], d[2]);
   const Tail bdx = diff(b[0], d[0]), bdy = diff(b[1], d[1]), bdz = diff(b[2], d[2]);
   const Tail cdx = diff(c[0], d[0]), cdy = diff(c[1], d[1]), cdz = diff(c[2], d[2]);
   const bool exact_differences = adx.t == 0.0 && ady.t == 0.0 && adz.t == 0.0 && bdx.t == 0.0 &&
-                                 bdy.t == 0.0 && bdz.t == 0.0 && cdx.t == 0.0 && cdy.t == 0.0 &&
-                                 cdz.t == 0.0;
+                                 bdy.t == 0.0 && bdz.t == 0.0 && cdx.t == 0.0 && cdy.t == 0.0 && cdz.t == 0.0;
   if (exact_differences && small_integers<16>(adx, ady, adz, bdx, bdy, bdz, cdx, cdy, cdz)) {
-    return verdict(sign_of(det::orient3d<double>(a, b, c, d)), 1);
+    return verdict(sign_of(det::orient3d<double>(a, b, c, d)), stage_b_double);
   }
   if (exact_differences && small_integers<41>(adx, ady, adz, bdx, bdy, bdz, cdx, cdy, cdz)) {
     const Translated<3> t{{{adx.v, ady.v, adz.v}, {bdx.v, bdy.v, bdz.v}, {cdx.v, cdy.v, cdz.v}}};
-    return verdict(sign_of_int128(det::orient3d<Int128>(t.p[0], t.p[1], t.p[2], t.origin)), 1);
+    return verdict(sign_of_int128(det::orient3d<Int128>(t.p[0], t.p[1], t.p[2], t.origin)), stage_b_int128);
   }
   // Stage B: adz·bc + bdz·ca + cdz·ab over the rounded differences, exactly.
   double bc[4], ca[4], ab[4], ta[8], tb[8], tc[8], tab[16], B[24];
@@ -341,19 +342,19 @@ MOLAR_COLD Verdict orient3d_adapt(const double* a, const double* b, const double
   const int n = ex::expansion_sum_zeroelim(nab, tab, nc, tc, B);
   double det = ex::estimate(n, B);
   if (std::abs(det) >= o3derrboundB * permanent) {
-    return verdict(sign_of(det), 1);
+    return verdict(sign_of(det), stage_b);
   }
   if (exact_differences) {
-    return verdict(expansion_sign(n, B), 1);
+    return verdict(expansion_sign(n, B), stage_b);
   }
   // Stage C.
-  const Tail first = adz * (bdx * cdy - cdx * bdy) + bdz * (cdx * ady - adx * cdy) +
-                     cdz * (adx * bdy - bdx * ady);
+  const Tail first =
+      adz * (bdx * cdy - cdx * bdy) + bdz * (cdx * ady - adx * cdy) + cdz * (adx * bdy - bdx * ady);
   det += first.t;
   if (std::abs(det) >= o3derrboundC * permanent + resulterrbound * std::abs(det)) {
-    return verdict(sign_of(det), 2);
+    return verdict(sign_of(det), stage_c);
   }
-  return verdict(orient3d_exact(a, b, c, d), 3);
+  return verdict(orient3d_exact(a, b, c, d), stage_d);
 }
 
 // ---- insphere ----------------------------------------------------------------------------------
@@ -385,8 +386,8 @@ Sign insphere_exact(const double* a, const double* b, const double* c, const dou
   return expansion_sign(n, h);
 }
 
-MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double* c, const double* d,
-                               const double* e, double permanent) noexcept {
+static Verdict insphere_stages(const double* a, const double* b, const double* c, const double* d,
+                               const double* e, double permanent, bool double_word) noexcept {
   const Tail aex = diff(a[0], e[0]), aey = diff(a[1], e[1]), aez = diff(a[2], e[2]);
   const Tail bex = diff(b[0], e[0]), bey = diff(b[1], e[1]), bez = diff(b[2], e[2]);
   const Tail cex = diff(c[0], e[0]), cey = diff(c[1], e[1]), cez = diff(c[2], e[2]);
@@ -394,17 +395,16 @@ MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double
   const bool exact_differences = aex.t == 0.0 && aey.t == 0.0 && aez.t == 0.0 && bex.t == 0.0 &&
                                  bey.t == 0.0 && bez.t == 0.0 && cex.t == 0.0 && cey.t == 0.0 &&
                                  cez.t == 0.0 && dex.t == 0.0 && dey.t == 0.0 && dez.t == 0.0;
-  if (exact_differences &&
-      small_integers<9>(aex, aey, aez, bex, bey, bez, cex, cey, cez, dex, dey, dez)) {
-    return verdict(sign_of(det::insphere<double>(a, b, c, d, e)), 1);
+  if (exact_differences && small_integers<9>(aex, aey, aez, bex, bey, bez, cex, cey, cez, dex, dey, dez)) {
+    return verdict(sign_of(det::insphere<double>(a, b, c, d, e)), stage_b_double);
   }
-  if (exact_differences &&
-      small_integers<24>(aex, aey, aez, bex, bey, bez, cex, cey, cez, dex, dey, dez)) {
+  if (exact_differences && small_integers<24>(aex, aey, aez, bex, bey, bez, cex, cey, cez, dex, dey, dez)) {
     const Translated<4> t{
         {{aex.v, aey.v, aez.v}, {bex.v, bey.v, bez.v}, {cex.v, cey.v, cez.v}, {dex.v, dey.v, dez.v}}};
-    return verdict(sign_of_int128(det::insphere<Int128>(t.p[0], t.p[1], t.p[2], t.p[3], t.origin)), 1);
+    return verdict(sign_of_int128(det::insphere<Int128>(t.p[0], t.p[1], t.p[2], t.p[3], t.origin)),
+                   stage_b_int128);
   }
-  if (double_word_stage_enabled) {
+  if (double_word) {
     // Stage W (see above): stage A's tree in double-words; depth 8.
     const DW ax = to_dw(aex), ay = to_dw(aey), az = to_dw(aez), bx = to_dw(bex), by = to_dw(bey),
              bz = to_dw(bez), cx = to_dw(cex), cy = to_dw(cey), cz = to_dw(cez), dx = to_dw(dex),
@@ -418,7 +418,7 @@ MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double
     const DW al = (ax * ax + ay * ay) + az * az, bl = (bx * bx + by * by) + bz * bz;
     const DW cl = (cx * cx + cy * cy) + cz * cz, dl = (dx * dx + dy * dy) + dz * dz;
     const DW w = (dl * abc - cl * dab) + (bl * cda - al * bcd);
-    if (std::abs(w.hi) >= dwerrbound * permanent) return verdict(sign_of(w.hi), 4);
+    if (std::abs(w.hi) >= dwerrbound * permanent) return verdict(sign_of(w.hi), stage_w);
   }
   // Stage B: (dlift·abc − clift·dab) + (blift·cda − alift·bcd) over the rounded differences,
   // exactly, with the 3×3 minors built from the six 2×2 minors as in stage A.
@@ -439,8 +439,8 @@ MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double
     return 4;
   };
   // minor3(z1, m1, z2, m2, z3, m3) = z1·m1 + z2·m2 + z3·m3, compressed; room for 24.
-  auto minor3 = [&](double z1, const double* m1, double z2, const double* m2, double z3,
-                    const double* m3, double* h) {
+  auto minor3 = [&](double z1, const double* m1, double z2, const double* m2, double z3, const double* m3,
+                    double* h) {
     double t1[8], t2[8], t3[8], t12[16];
     const int n1 = ex::scale_expansion_zeroelim(length(m1), m1, z1, t1);
     const int n2 = ex::scale_expansion_zeroelim(length(m2), m2, z2, t2);
@@ -466,10 +466,10 @@ MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double
   const int n = ex::expansion_sum_zeroelim(nu, u, nv, v, B);
   double det = ex::estimate(n, B);
   if (std::abs(det) >= isperrboundB * permanent) {
-    return verdict(sign_of(det), 1);
+    return verdict(sign_of(det), stage_b);
   }
   if (exact_differences) {
-    return verdict(expansion_sign(n, B), 1);
+    return verdict(expansion_sign(n, B), stage_b);
   }
   // Stage C.
   const Tail tab = aex * bey - bex * aey, tbc = bex * cey - cex * bey, tcd = cex * dey - dex * cey;
@@ -485,15 +485,157 @@ MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double
   const Tail first = (dlift * tabc - clift * tdab) + (blift * tcda - alift * tbcd);
   det += first.t;
   if (std::abs(det) >= isperrboundC * permanent + resulterrbound * std::abs(det)) {
-    return verdict(sign_of(det), 2);
+    return verdict(sign_of(det), stage_c);
   }
-  return verdict(insphere_exact(a, b, c, d, e), 3);
+  return verdict(insphere_exact(a, b, c, d, e), stage_d);
 }
 
-Sign lifted_incircle_exact(const double* a, const double* b, const double* c, const double* d,
-                           int i, int j) {
+// ---- every magnitude: the safe range, exact rescaling, GMP ---------------------------------------
+//
+// The stages above are exact, and their bounds sound, when no operation overflows and every
+// operation obeys the standard model fl(x∘y) = (x∘y)(1+δ), |δ| ≤ ε, or is exact. Both hold for the
+// coordinates of a call of degree d (orient2d 2, orient3d 3, incircle 4, insphere 5) when:
+//
+// - (no overflow) every |x| < 2^hi(d), hi(d) = ⌊980/d⌋ − 1: differences are below 2^(hi+1), a
+//   monomial of degree d below 2^980, a sum of the at most 2^9 monomials of any stage below 2^989,
+//   and Dekker's split multiplies a factor (of degree < d) by 2^27 + 1, all far below 2^1024;
+// - (no harmful underflow) every nonzero x has its lowest set bit at 2^g or above, g(d) =
+//   −⌊1074/d⌋ + 6. Then every quantity that the stages form exactly by additions from the
+//   coordinates (differences, tails, expansion components) is a multiple of 2^g, every product
+//   of degree k ≤ d of such quantities, rounded or exact, is a multiple of 2^(k·g) ≥ 2^-1074 + 6k,
+//   so a product that lands in the subnormal range is exactly representable (no rounding at all),
+//   the error term of two_product and the partial products of Dekker's algorithm are
+//   representable, and everything else rounds in the normal range, relatively.
+//
+// The range test on the hot side of the slow path uses magnitudes, not lowest bits: |x| ≥
+// 2^(g+52) implies a lowest bit ≥ 2^g. Outside the range, the call's coordinates are all scaled by
+// 2^k: exact when no bit is lost (lowest bit + k ≥ −1074) and nothing overflows, and the predicates
+// are homogeneous polynomials of degree d in the coordinates (translation-invariant
+// determinants), so the sign of p(2^k·x) = 2^(k·d)·p(x) is the sign of p(x). k puts the largest
+// coordinate just below 2^hi; if the lowest bit then sits below 2^g (from the top bit of the largest
+// coordinate to the lowest bit of the smallest the call spans more than hi − g − 1 binades: 1019,
+// 676, 505, 402 for d = 2, 3, 4, 5), no scaling fits and the call is evaluated in GMP rationals.
+namespace {
+
+constexpr double pow2(int k) {
+  double x = 1.0;
+  for (; k > 0; --k) x *= 2.0;
+  for (; k < 0; ++k) x *= 0.5;
+  return x;
+}
+constexpr int safe_high(int d) { return 980 / d - 1; }
+constexpr int safe_lowest_bit(int d) { return -(1074 / d) + 6; }
+
+/// Whether every coordinate is 0 or has a magnitude in [2^(g+52), 2^hi).
+template <int d>
+bool in_safe_range(const double* x, int n) noexcept {
+  constexpr double lo = pow2(safe_lowest_bit(d) + 52), hi = pow2(safe_high(d));
+  bool ok = true;
+  for (int i = 0; i < n; ++i) {
+    const double m = std::abs(x[i]);
+    ok &= (m >= lo && m < hi) || m == 0.0;
+  }
+  return ok;
+}
+
+/// Exponent of the lowest set bit of a nonzero finite double.
+int lowest_bit(double x) noexcept {
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+  std::uint64_t m = bits & ((std::uint64_t{1} << 52) - 1);
+  if (biased != 0) m |= std::uint64_t{1} << 52;
+  return (biased == 0 ? -1074 : biased - 1075) + std::countr_zero(m);
+}
+
+/// Scales the n coordinates of `x` by one power of two into `y` so that they lie in the safe range
+/// of degree d (see above); false if no power of two does (the magnitudes are too far apart).
+template <int d>
+bool rescale(const double* x, int n, double* y) noexcept {
+  int top = -2000, low = 2000;
+  for (int i = 0; i < n; ++i)
+    if (x[i] != 0.0) {
+      top = std::max(top, std::ilogb(x[i]));
+      low = std::min(low, lowest_bit(x[i]));
+    }
+  const int k = top == -2000 ? 0 : safe_high(d) - 1 - top;
+  if (top != -2000 && low + k < safe_lowest_bit(d)) return false;
+  for (int i = 0; i < n; ++i) y[i] = std::ldexp(x[i], k);
+  return true;
+}
+
+/// The call's coordinates, gathered in one array (points of `dim` coordinates each).
+template <int n, int dim>
+struct Gathered {
+  double x[n * dim];
+  explicit Gathered(std::initializer_list<const double*> pts) noexcept {
+    int i = 0;
+    for (const double* p : pts)
+      for (int c = 0; c < dim; ++c) x[i++] = p[c];
+  }
+  const double* point(int i) const noexcept { return x + i * dim; }
+};
+
+Verdict restaged(Verdict v) noexcept { return verdict(verdict_sign(v), stage_scaled); }
+
+}  // namespace
+
+MOLAR_COLD Verdict orient2d_adapt(const double* a, const double* b, const double* c,
+                                  double permanent) noexcept {
+  const Gathered<3, 2> in{a, b, c};
+  if (in_safe_range<2>(in.x, 6)) [[likely]]
+    return orient2d_stages(a, b, c, permanent);
+  Gathered<3, 2> s = in;
+  if (!rescale<2>(in.x, 6, s.x)) return verdict(exact_detail::orient2d(a, b, c), stage_gmp);
+  double det, p;
+  if (orient2d_a(s.point(0), s.point(1), s.point(2), det, p)) return verdict(sign_of(det), stage_scaled);
+  return restaged(orient2d_stages(s.point(0), s.point(1), s.point(2), p));
+}
+
+MOLAR_COLD Verdict incircle_adapt(const double* a, const double* b, const double* c, const double* d,
+                                  double permanent, bool double_word) noexcept {
+  const Gathered<4, 2> in{a, b, c, d};
+  if (in_safe_range<4>(in.x, 8)) [[likely]]
+    return incircle_stages(a, b, c, d, permanent, double_word);
+  Gathered<4, 2> s = in;
+  if (!rescale<4>(in.x, 8, s.x)) return verdict(exact_detail::incircle(a, b, c, d), stage_gmp);
+  double det, p;
+  if (incircle_a(s.point(0), s.point(1), s.point(2), s.point(3), det, p))
+    return verdict(sign_of(det), stage_scaled);
+  return restaged(incircle_stages(s.point(0), s.point(1), s.point(2), s.point(3), p, double_word));
+}
+
+MOLAR_COLD Verdict orient3d_adapt(const double* a, const double* b, const double* c, const double* d,
+                                  double permanent) noexcept {
+  const Gathered<4, 3> in{a, b, c, d};
+  if (in_safe_range<3>(in.x, 12)) [[likely]]
+    return orient3d_stages(a, b, c, d, permanent);
+  Gathered<4, 3> s = in;
+  // exact_detail answers in molar's sign; the verdicts here carry Shewchuk's (the negative).
+  if (!rescale<3>(in.x, 12, s.x)) return verdict(-exact_detail::orient3d(a, b, c, d), stage_gmp);
+  double det, p;
+  if (orient3d_a(s.point(0), s.point(1), s.point(2), s.point(3), det, p))
+    return verdict(sign_of(det), stage_scaled);
+  return restaged(orient3d_stages(s.point(0), s.point(1), s.point(2), s.point(3), p));
+}
+
+MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double* c, const double* d,
+                                  const double* e, double permanent, bool double_word) noexcept {
+  const Gathered<5, 3> in{a, b, c, d, e};
+  if (in_safe_range<5>(in.x, 15)) [[likely]]
+    return insphere_stages(a, b, c, d, e, permanent, double_word);
+  Gathered<5, 3> s = in;
+  if (!rescale<5>(in.x, 15, s.x)) return verdict(-exact_detail::insphere(a, b, c, d, e), stage_gmp);
+  double det, p;
+  if (insphere_a(s.point(0), s.point(1), s.point(2), s.point(3), s.point(4), det, p))
+    return verdict(sign_of(det), stage_scaled);
+  return restaged(
+      insphere_stages(s.point(0), s.point(1), s.point(2), s.point(3), s.point(4), p, double_word));
+}
+
+Sign lifted_incircle_exact(const double* a, const double* b, const double* c, const double* d, int i, int j) {
   // Rare path (coplanar points on a hull face): the GMP evaluation of the same formula.
-  return Exact::lifted_incircle(a, b, c, d, i, j);
+  return exact_detail::lifted_incircle(a, b, c, d, i, j);
 }
 
 }  // namespace molar::predicates::adaptive_detail

@@ -1,8 +1,14 @@
 // Properties of the exact predicate backends (adaptive, exact, cgal): they agree on the sign of
 // all four predicates for uniform, ulp-perturbed near-degenerate and exactly degenerate inputs,
 // over magnitudes 2^-100..2^100 (1e-30..1e30) and under large exact translations, and the sign is
-// alternating under permutations of the arguments. Each RapidCheck case draws a seed and checks a
-// batch of calls; iteration counts are RapidCheck's fixed default (100 cases per property).
+// alternating under permutations of the arguments; and over the whole double range. Each RapidCheck
+// case draws a seed and checks a batch of calls, 100 cases per property.
+//
+// Seeds: MOLAR_PROP (delaunay_support.hpp) fixes each property's seed (FNV-1a of its id), so CI
+// runs the same cases every time. To fuzz with fresh seeds, set RapidCheck's seed, e.g.
+//   RC_PARAMS="seed=$RANDOM max_success=1000" build/release/tests/property_predicates
+// (scripts/fuzz --minutes N does this in a loop); a failure prints the RC_PARAMS that replay it.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
@@ -14,8 +20,7 @@
 #include <random>
 #include <vector>
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-
+#include "delaunay_support.hpp"
 #include "molar/experiments/predicate_inputs.hpp"
 #include "molar/predicates/backends.hpp"
 #include "molar/predicates/coplanar.hpp"
@@ -32,10 +37,14 @@ constexpr int batch = 16;  // calls per RapidCheck case and predicate
 template <class B>
 Sign call(Predicate p, const double* x) {
   switch (p) {
-    case Predicate::orient2d: return B::orient2d(x, x + 2, x + 4);
-    case Predicate::incircle: return B::incircle(x, x + 2, x + 4, x + 6);
-    case Predicate::orient3d: return B::orient3d(x, x + 3, x + 6, x + 9);
-    case Predicate::insphere: return B::insphere(x, x + 3, x + 6, x + 9, x + 12);
+    case Predicate::orient2d:
+      return B::orient2d(x, x + 2, x + 4);
+    case Predicate::incircle:
+      return B::incircle(x, x + 2, x + 4, x + 6);
+    case Predicate::orient3d:
+      return B::orient3d(x, x + 3, x + 6, x + 9);
+    case Predicate::insphere:
+      return B::insphere(x, x + 3, x + 6, x + 9, x + 12);
   }
   return Sign::zero;
 }
@@ -44,22 +53,20 @@ Sign call(Predicate p, const double* x) {
 Sign call_stage_d(Predicate p, const double* x) {
   namespace d = adaptive_detail;
   switch (p) {
-    case Predicate::orient2d: return d::orient2d_exact(x, x + 2, x + 4);
-    case Predicate::incircle: return d::incircle_exact(x, x + 2, x + 4, x + 6);
-    case Predicate::orient3d: return -d::orient3d_exact(x, x + 3, x + 6, x + 9);
-    case Predicate::insphere: return -d::insphere_exact(x, x + 3, x + 6, x + 9, x + 12);
+    case Predicate::orient2d:
+      return d::orient2d_exact(x, x + 2, x + 4);
+    case Predicate::incircle:
+      return d::incircle_exact(x, x + 2, x + 4, x + 6);
+    case Predicate::orient3d:
+      return -d::orient3d_exact(x, x + 3, x + 6, x + 9);
+    case Predicate::insphere:
+      return -d::insphere_exact(x, x + 3, x + 6, x + 9, x + 12);
   }
   return Sign::zero;
 }
 
-/// adaptive with its double-word stage W switched off: Shewchuk's stages A–D alone.
-Sign call_without_w(Predicate p, const double* x) {
-  struct Restore {
-    ~Restore() { adaptive_detail::double_word_stage_enabled = true; }
-  } restore;
-  adaptive_detail::double_word_stage_enabled = false;
-  return call<Adaptive>(p, x);
-}
+/// adaptive without its double-word stage W: Shewchuk's stages A–D alone.
+Sign call_without_w(Predicate p, const double* x) { return call<AdaptiveShewchuk>(p, x); }
 
 /// Checks that adaptive (with and without stage W), cgal and adaptive's stage D agree with exact
 /// on one call.
@@ -90,21 +97,21 @@ void check_family(xp::InputFamily f, std::uint64_t seed) {
     }
 }
 
-RC_GTEST_PROP(PredicateAgreement, UniformRandom, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, UniformRandom, 100, 100, (std::uint64_t seed)) {
   check_family(xp::InputFamily::uniform, seed);
 }
 
-RC_GTEST_PROP(PredicateAgreement, UlpPerturbedNearDegenerate, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, UlpPerturbedNearDegenerate, 100, 100, (std::uint64_t seed)) {
   check_family(xp::InputFamily::near_degenerate, seed);
 }
 
-RC_GTEST_PROP(PredicateAgreement, ExactlyDegenerateIntegerPoints, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, ExactlyDegenerateIntegerPoints, 100, 100, (std::uint64_t seed)) {
   check_family(xp::InputFamily::degenerate, seed);
 }
 
 // Scaling by a power of two keeps every input exact (so degenerate stays degenerate); scaling by
 // a power of ten rounds, which moves inputs off the degeneracy by an ulp or so.
-RC_GTEST_PROP(PredicateAgreement, MagnitudesFrom1em30To1e30, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, MagnitudesFrom1em30To1e30, 100, 100, (std::uint64_t seed)) {
   const int k = *rc::gen::inRange(-100, 101);
   const int m = *rc::gen::inRange(-30, 31);
   const double two_k = std::ldexp(1.0, k), ten_m = std::pow(10.0, m);
@@ -122,7 +129,7 @@ RC_GTEST_PROP(PredicateAgreement, MagnitudesFrom1em30To1e30, (std::uint64_t seed
 
 // Translations by ±2^40·t (t a small integer) are exact for the integer families (so they stay
 // degenerate) and round the others to what they are: the backends must agree on what remains.
-RC_GTEST_PROP(PredicateAgreement, LargeExactTranslations, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, LargeExactTranslations, 100, 100, (std::uint64_t seed)) {
   const double shift[3] = {std::ldexp(*rc::gen::inRange(-3, 4), 40), std::ldexp(*rc::gen::inRange(-3, 4), 40),
                            std::ldexp(*rc::gen::inRange(-3, 4), 40)};
   std::mt19937_64 rng(seed);
@@ -136,6 +143,116 @@ RC_GTEST_PROP(PredicateAgreement, LargeExactTranslations, (std::uint64_t seed)) 
         check_agreement(p, x.data());
         if (f == xp::InputFamily::degenerate) RC_ASSERT(call<Exact>(p, x.data()) == Sign::zero);
       }
+}
+
+// ---- every magnitude ----------------------------------------------------------------------------
+//
+// Shewchuk's stages are exact only without overflow and underflow. The exact backends must give
+// the sign of `exact` (GMP rationals, exact for every double) for every finite input: whole calls
+// scaled by 2^k for k over the whole double range (subnormal sets included), and calls whose
+// coordinates have wildly different magnitudes. Scaling rounds (that is the point near the
+// subnormal end), so degenerate inputs need not stay degenerate: only agreement is asserted.
+
+/// Checks agreement with `exact` of every exact backend (stage D alone is exact only inside its
+/// safe range, so it is not among them here).
+void check_exact_backends(Predicate p, const double* x) {
+  const Sign e = call<Exact>(p, x);
+  RC_ASSERT(call<Adaptive>(p, x) == e);
+  RC_ASSERT(call<AdaptiveShewchuk>(p, x) == e);
+  RC_ASSERT(call<Cgal>(p, x) == e);
+}
+
+/// A call of family f with every coordinate below 1 in magnitude: scaled by the power of two
+/// above its largest coordinate (exact, so degenerate calls stay degenerate). Scaled by 2^k, k ≤
+/// 1023, it stays finite.
+std::vector<double> unit_call(Predicate p, xp::InputFamily f, std::mt19937_64& rng) {
+  std::vector<double> x(xp::doubles_per_call(p));
+  xp::make_call(p, f, rng, x.data());
+  double m = 0;
+  for (double c : x) m = std::max(m, std::abs(c));
+  if (m > 0) {
+    const int e = std::ilogb(m) + 1;
+    for (double& c : x) c = std::ldexp(c, -e);
+  }
+  return x;
+}
+constexpr int top_scale = 1023;
+
+MOLAR_PROP(PredicateAgreement, EveryMagnitudeFromSubnormalsTo1e308, 100, 100, (std::uint64_t seed)) {
+  // Half the cases near the ends of the range, where today's code went wrong.
+  const int k = *rc::gen::oneOf(rc::gen::inRange(-1074, top_scale + 1), rc::gen::inRange(-1100, -900),
+                                rc::gen::inRange(150, top_scale + 1));
+  std::mt19937_64 rng(seed);
+  for (auto p : all_predicates)
+    for (auto f : xp::input_families)
+      for (int i = 0; i < batch / 4; ++i) {
+        auto x = unit_call(p, f, rng);
+        for (double& c : x) c = std::ldexp(c, k);
+        check_exact_backends(p, x.data());
+      }
+}
+
+MOLAR_PROP(PredicateAgreement, MixedMagnitudesInOneCall, 100, 100, (std::uint64_t seed)) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> scale(-1074, top_scale);
+  for (auto p : all_predicates)
+    for (auto f : xp::input_families)
+      for (int i = 0; i < batch / 4; ++i) {
+        // Per point (the differences of far-apart points) and per coordinate (far-apart factors).
+        const int dim = xp::dimension(p);
+        auto x = unit_call(p, f, rng);
+        auto y = x;
+        for (int q = 0; q < xp::arity(p); ++q) {
+          const int kp = scale(rng);
+          for (int c = 0; c < dim; ++c) x[q * dim + c] = std::ldexp(x[q * dim + c], kp);
+        }
+        for (double& c : y) c = std::ldexp(c, scale(rng));
+        check_exact_backends(p, x.data());
+        check_exact_backends(p, y.data());
+      }
+}
+
+// Targeted: the magnitudes at which Delaunay runs with adaptive failed (zero signs at 1e-120 and
+// below, wrong signs between 1e±70 and 1e±100, overflow to ∞ − ∞ from 1e62 in insphere and from
+// 1e150 in every lifted predicate, coplanar verdicts at 1e200 and 1e300).
+TEST(PredicateMagnitudes, PowersOfTenWhereAdaptiveFailedAgreeWithExact) {
+  std::mt19937_64 rng(3);
+  for (double scale : {1e-300, 1e-200, 1e-150, 1e-120, 1e-100, 1e-70, 1e62, 1e70, 1e100, 1e150, 1e200, 1e300})
+    for (auto p : all_predicates)
+      for (auto f : xp::input_families)
+        for (int i = 0; i < 200; ++i) {
+          auto x = unit_call(p, f, rng);
+          for (double& c : x) c *= scale;
+          const Sign e = call<Exact>(p, x.data());
+          ASSERT_EQ(call<Adaptive>(p, x.data()), e)
+              << to_string(p) << " " << xp::to_string(f) << " at " << scale;
+          ASSERT_EQ(call<AdaptiveShewchuk>(p, x.data()), e) << to_string(p) << " at " << scale;
+          ASSERT_EQ(call<Cgal>(p, x.data()), e) << to_string(p) << " at " << scale;
+        }
+}
+
+// Hand-made calls of each failure kind, with the expected sign written down.
+TEST(PredicateMagnitudes, OverflowUnderflowAndSpreadByHand) {
+  // A unit right triangle scaled to 2^-1074·k (subnormal): counter-clockwise, not collinear.
+  const double t = 0x1p-1074;
+  const double a[2] = {0, 0}, b[2] = {4 * t, 0}, c[2] = {0, 4 * t};
+  EXPECT_EQ(Adaptive::orient2d(a, b, c), Sign::positive);
+  // The unit tetrahedron at 1e300: differences near 1e300, products overflow.
+  const double s = 1e300;
+  const double p[4][3] = {{0, 0, 0}, {s, 0, 0}, {0, s, 0}, {0, 0, s}}, in[3] = {s / 4, s / 4, s / 4},
+               on[3] = {s, s, s}, out[3] = {1.5 * s, 1.5 * s, 1.5 * s};
+  EXPECT_EQ(Adaptive::orient3d(p[0], p[1], p[2], p[3]), Sign::positive);
+  EXPECT_EQ(Adaptive::insphere(p[0], p[1], p[2], p[3], in), Sign::positive);
+  EXPECT_EQ(Adaptive::insphere(p[0], p[1], p[2], p[3], on), Sign::zero);  // (s,s,s) is on that sphere
+  EXPECT_EQ(Adaptive::insphere(p[0], p[1], p[2], p[3], out), Sign::negative);
+  // Opposite extremes: the difference itself overflows.
+  const double m = 1.7e308;
+  const double q[4][3] = {{-m, 0, 0}, {m, 0, 0}, {0, m, 0}, {0, 0, m}};
+  EXPECT_EQ(Adaptive::orient3d(q[0], q[1], q[2], q[3]), Exact::orient3d(q[0], q[1], q[2], q[3]));
+  // Mixed: a huge lift times a minor that underflows (the minor decides the sign).
+  const double u[3][2] = {{0x1p500, 0}, {0x1p-540, 0x1p-538}, {0x1p-538, 0x1p-539}}, o[2] = {0, 0};
+  EXPECT_EQ(Adaptive::incircle(u[0], u[1], u[2], o), Exact::incircle(u[0], u[1], u[2], o));
+  EXPECT_EQ(Adaptive::orient2d(u[1], u[2], o), Sign::negative);
 }
 
 /// Parity of a permutation (+1 even, −1 odd) by counting inversions.
@@ -156,7 +273,7 @@ void check_permutation(Predicate p, const std::vector<double>& x, const std::vec
   RC_ASSERT(t == (parity(perm) > 0 ? s : -s));
 }
 
-RC_GTEST_PROP(PredicateAlternation, OddPermutationFlipsEvenKeeps, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAlternation, OddPermutationFlipsEvenKeeps, 100, 100, (std::uint64_t seed)) {
   std::mt19937_64 rng(seed);
   for (auto p : all_predicates)
     for (auto f : xp::input_families) {
@@ -248,7 +365,8 @@ std::vector<double> near_limit(Predicate p, std::mt19937_64& rng, int tier) {
       const double u[3] = {1, 3, 2}, v[3] = {3, -1, 3};
       for (int k = 0; k < 4; ++k) {
         const long i = pick(range), j = pick(range);
-        for (int c = 0; c < 3; ++c) x[3 * k + c] = static_cast<double>(i) * u[c] + static_cast<double>(j) * v[c];
+        for (int c = 0; c < 3; ++c)
+          x[3 * k + c] = static_cast<double>(i) * u[c] + static_cast<double>(j) * v[c];
       }
       if (nudge) x[11] += 1;
       break;
@@ -263,7 +381,7 @@ std::vector<double> near_limit(Predicate p, std::mt19937_64& rng, int tier) {
   return x;
 }
 
-RC_GTEST_PROP(PredicateAgreement, SmallIntegerShortcutAtItsLimits, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, SmallIntegerShortcutAtItsLimits, 100, 100, (std::uint64_t seed)) {
   std::mt19937_64 rng(seed);
   for (auto p : all_predicates)
     for (int k = 0; k < batch; ++k) {
@@ -301,8 +419,7 @@ std::vector<double> inexact_degenerate(Predicate p, std::mt19937_64& rng) {
       const double v[2] = {random_spread(rng), random_spread(rng)};
       std::vector<std::array<double, 2>> pts;
       for (int s = 0; s < 4; ++s)
-        for (int o = 0; o < 2; ++o)
-          pts.push_back({(s & 1 ? -1 : 1) * v[o], (s & 2 ? -1 : 1) * v[1 - o]});
+        for (int o = 0; o < 2; ++o) pts.push_back({(s & 1 ? -1 : 1) * v[o], (s & 2 ? -1 : 1) * v[1 - o]});
       std::shuffle(pts.begin(), pts.end(), rng);
       for (int i = 0; i < 4; ++i) std::copy_n(pts[i].begin(), 2, x.begin() + 2 * i);
       break;
@@ -313,7 +430,8 @@ std::vector<double> inexact_degenerate(Predicate p, std::mt19937_64& rng) {
       int perm[3] = {0, 1, 2};
       do {
         for (int s = 0; s < 8; ++s)
-          pts.push_back({(s & 1 ? -1 : 1) * v[perm[0]], (s & 2 ? -1 : 1) * v[perm[1]], (s & 4 ? -1 : 1) * v[perm[2]]});
+          pts.push_back(
+              {(s & 1 ? -1 : 1) * v[perm[0]], (s & 2 ? -1 : 1) * v[perm[1]], (s & 4 ? -1 : 1) * v[perm[2]]});
       } while (std::next_permutation(perm, perm + 3));
       std::shuffle(pts.begin(), pts.end(), rng);
       for (int i = 0; i < 5; ++i) std::copy_n(pts[i].begin(), 3, x.begin() + 3 * i);
@@ -323,7 +441,7 @@ std::vector<double> inexact_degenerate(Predicate p, std::mt19937_64& rng) {
   return x;
 }
 
-RC_GTEST_PROP(PredicateAgreement, DegenerateWithInexactDifferencesAndUlpNudges, (std::uint64_t seed)) {
+MOLAR_PROP(PredicateAgreement, DegenerateWithInexactDifferencesAndUlpNudges, 100, 100, (std::uint64_t seed)) {
   std::mt19937_64 rng(seed);
   for (auto p : all_predicates)
     for (int k = 0; k < batch / 2; ++k) {
@@ -353,16 +471,15 @@ TEST(PredicateStages, InexactDegenerateInputsReachStageD) {
   }
   // And the near-degenerate family reaches stages B and C; for incircle and insphere only with
   // stage W off, because W decides nearly all of those (and must, or it is not worth its place).
-  for (const bool w : {true, false}) {
-    adaptive_detail::double_word_stage_enabled = w;
-    Adaptive::stats().reset();
+  auto near_degenerate_stages = [&]<class B>(bool w) {
+    B::stats().reset();
     for (auto p : all_predicates) {
       const auto x = xp::make_calls(p, xp::InputFamily::near_degenerate, 2000, 11);
       for (int k = 0; k < 2000; ++k) {
         const double* c = x.data() + k * xp::doubles_per_call(p);
-        EXPECT_EQ(call<Adaptive>(p, c), call<Exact>(p, c)) << to_string(p) << " W " << w;
+        EXPECT_EQ(call<B>(p, c), call<Exact>(p, c)) << to_string(p) << " W " << w;
       }
-      const auto& s = Adaptive::stats();
+      const auto& s = B::stats();
       const int i = static_cast<int>(p);
       const bool lifted = p == Predicate::incircle || p == Predicate::insphere;
       if (w && lifted) {
@@ -373,8 +490,9 @@ TEST(PredicateStages, InexactDegenerateInputsReachStageD) {
         EXPECT_EQ(s.stage[i][4], 0u) << to_string(p) << " W " << w;
       }
     }
-  }
-  adaptive_detail::double_word_stage_enabled = true;
+  };
+  near_degenerate_stages.operator()<Adaptive>(true);
+  near_degenerate_stages.operator()<AdaptiveShewchuk>(false);
 }
 
 // ---- coplanar in-circle -----------------------------------------------------------------------
@@ -388,7 +506,7 @@ int cgal_side(const double* a, const double* b, const double* c, const double* d
 
 // Coplanar integer points c + i·u + j·v in a tilted plane; with u ⟂ v and |u| = |v| the lattice
 // circle x² + y² = 25 maps to a 3D circle, so cocircular cases are exercised as well.
-RC_GTEST_PROP(CoplanarSideOfCircle, AgreesWithCgalOnTiltedPlanes, (std::uint64_t seed)) {
+MOLAR_PROP(CoplanarSideOfCircle, AgreesWithCgalOnTiltedPlanes, 100, 100, (std::uint64_t seed)) {
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<int> small(-6, 6), big(-1000, 1000);
   const bool orthonormal_basis = rng() & 1;

@@ -16,6 +16,7 @@
 #include "molar/triangulation/bounding_box.hpp"
 #include "molar/triangulation/random.hpp"
 #include "molar/triangulation/strategy.hpp"
+#include "molar/triangulation/tet_mesh.hpp"
 
 namespace molar::degeneracy::cure {
 

@@ -323,17 +323,14 @@ class BasicTriangulation final : public Triangulation {
   /// whatever else the thread did before (the thread's cumulative counts are restored).
   class StatsGuard {
    public:
-    explicit StatsGuard(BasicTriangulation& t) : t_(t), outer_(B::stats()) { B::stats().reset(); }
-    ~StatsGuard() {
-      t_.predicate_stats_ += B::stats();
-      B::stats() += outer_;
-    }
+    explicit StatsGuard(BasicTriangulation& t) : t_(t) {}
+    ~StatsGuard() { t_.predicate_stats_ += scope_.counts(); }  // before scope_ restores the thread's
     StatsGuard(const StatsGuard&) = delete;
     StatsGuard& operator=(const StatsGuard&) = delete;
 
    private:
     BasicTriangulation& t_;
-    predicates::PredicateStats outer_;
+    predicates::StatsScope<B> scope_;
   };
 
   struct Naming {
