@@ -296,9 +296,30 @@ TEST(Steiner, InsertsAPointThatFollowsTheInputPoints) {
   for (const auto& t : r.tets)
     for (auto v : t) used |= v >= points.size();
   EXPECT_TRUE(used) << "no tetrahedron uses the Steiner point";
-  // The Steiner point lies near the unit sphere (it is near the centroid of a face of points on it).
+  // The Steiner point is put off the centroid of the offending face by steiner_offset (1e-3) times
+  // the face's longest edge, so some triangle of input points has its centroid that close. (The
+  // face is in no final tetrahedron any more, hence the search over all triangles; which face it
+  // is depends on the insertion order.) Catches a point put elsewhere than the paper's rule says.
   const double* s = r.steiner_points.data();
-  EXPECT_NEAR(std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), 1.0, 0.2);
+  double best = 1e300;
+  const std::size_t n = points.size();
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b)
+      for (std::size_t c = b + 1; c < n; ++c) {
+        double d2 = 0, longest = 0;
+        for (int k = 0; k < 3; ++k) {
+          const double m = (points[a][k] + points[b][k] + points[c][k]) / 3 - s[k];
+          d2 += m * m;
+        }
+        for (auto [u, v] : {std::pair{a, b}, {b, c}, {a, c}}) {
+          double e2 = 0;
+          for (int k = 0; k < 3; ++k) e2 += (points[u][k] - points[v][k]) * (points[u][k] - points[v][k]);
+          longest = std::max(longest, e2);
+        }
+        best = std::min(best, std::sqrt(d2) / std::sqrt(longest));
+      }
+  EXPECT_LE(best, 1.001e-3);
+  EXPECT_LE(std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), 1.0 + 2.01e-3);  // inside the ball
   const auto report = verdict(points, r);
   EXPECT_EQ(report.counts.missing_points, 0u);
   EXPECT_EQ(report.counts.flat + report.counts.inverted, 0u);
