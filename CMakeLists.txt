@@ -64,6 +64,7 @@ include(MolarLibrary)
 
 add_subdirectory(predicates)
 add_subdirectory(triangulation)
+add_subdirectory(io)
 add_subdirectory(degeneracy)
 add_subdirectory(tooth)
 add_subdirectory(experiments)
@@ -71,7 +72,7 @@ add_subdirectory(experiments)
 # Everything at once, for tests and tools.
 add_library(molar_all INTERFACE)
 add_library(molar::all ALIAS molar_all)
-target_link_libraries(molar_all INTERFACE molar::predicates molar::triangulation molar::degeneracy
+target_link_libraries(molar_all INTERFACE molar::predicates molar::triangulation molar::io molar::degeneracy
   molar::tooth molar::experiments)
 
 add_subdirectory(apps)

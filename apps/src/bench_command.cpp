@@ -4,7 +4,7 @@
 
 #include "commands.hpp"
 #include "molar/experiments/delaunay_bench.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace molar::apps {
 
@@ -44,7 +44,7 @@ void add_bench_command(CLI::App& app, int& exit_code) {
     }
     std::cout << experiments::format_table(rows);
     if (!a->json.empty())
-      triangulation::write_atomically(a->json, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
+      io::write_atomically(a->json, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
     exit_code = 0;
   });
 }

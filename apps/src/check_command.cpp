@@ -19,7 +19,7 @@
 
 #include "commands.hpp"
 #include "molar/triangulation/checker.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace molar::apps {
 namespace {
@@ -61,11 +61,11 @@ int run_check(const CheckArgs& args) {
   if (args.inputs.size() == 1) {
     if (std::filesystem::path(args.inputs[0]).extension() == ".tets")
       throw UsageError("a .tets file holds no points: use `molar check POINTS " + args.inputs[0] + "`");
-    mesh = tri::read_mesh(args.inputs[0]);
+    mesh = io::read_mesh(args.inputs[0]);
     input_points = first_steiner(mesh);
   } else {
-    mesh.points = tri::read_points(args.inputs[0]);
-    mesh.tets = tri::read_tets(args.inputs[1], mesh.points.size());
+    mesh.points = io::read_points(args.inputs[0]);
+    mesh.tets = io::read_tets(args.inputs[1], mesh.points.size());
     // Canonical .tets lists each tetrahedron's indices ascending, without orientation: orient each
     // one positively first, so only flat tetrahedra (not inverted ones) can show up from this form.
     tri::orient_positively(mesh.points, mesh.tets);
@@ -84,7 +84,7 @@ int run_check(const CheckArgs& args) {
     j["inputs"] = args.inputs;
     j["require_convex_hull"] = options.require_convex_hull;
     j["seconds"] = seconds;
-    tri::write_atomically(args.json_file, [&j](std::ostream& out) { out << j.dump(2) << '\n'; });
+    io::write_atomically(args.json_file, [&j](std::ostream& out) { out << j.dump(2) << '\n'; });
   }
   if (!args.quiet) print_summary(std::cout, report, mesh.points.size(), seconds);
   return tri::is_valid(report.outcome) ? 0 : 1;

@@ -2,7 +2,7 @@
 /// \file commands.hpp
 /// Each subcommand lives in its own file and registers itself on the top-level app. A callback
 /// stores its exit code in `exit_code`: 0 success, 1 a result that failed its check, 2 bad input or
-/// usage. Bad input is thrown as molar::UsageError or triangulation::InputError and mapped to 2 in main.
+/// usage. Bad input is thrown as molar::UsageError or io::InputError and mapped to 2 in main.
 #include <stdexcept>
 #include <string>
 

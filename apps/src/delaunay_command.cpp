@@ -19,12 +19,13 @@
 #include "molar/experiments/families.hpp"
 #include "molar/experiments/isolation.hpp"
 #include "molar/triangulation/checker.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace molar::apps {
 namespace {
 
 using namespace molar::triangulation;
+using namespace molar::io;
 using clock_type = std::chrono::steady_clock;
 
 double since(clock_type::time_point t0) {

@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"molar: robust 3D Delaunay testbed and multi-material tetrahedral mesher for teeth"};
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
-  } catch (const molar::triangulation::InputError& e) {
+  } catch (const molar::io::InputError& e) {
     std::cerr << "molar: " << e.what() << '\n';
     return 2;
   } catch (const molar::apps::UsageError& e) {

@@ -11,7 +11,7 @@
 #include <exception>
 #include <string_view>
 
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace molar::fuzz {
 

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
-namespace mt = molar::triangulation;
+namespace mt = molar::io;
 namespace fs = std::filesystem;
 
 namespace {

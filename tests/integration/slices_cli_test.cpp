@@ -13,7 +13,7 @@
 #include "cli.hpp"
 #include "molar/tooth/points.hpp"
 #include "molar/tooth/slices.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace {
 
@@ -61,7 +61,7 @@ TEST_F(SlicesCli, PointsFromThePhantomAreAFewThousand) {
   const auto n = cloud.counts();
   EXPECT_GT(n[1] * n[2] * n[3], 0u) << "all three boundaries present";
   // The Delaunay stage's reader takes the first three columns.
-  EXPECT_EQ(molar::triangulation::read_points(path("ph.xyz")).size(), cloud.points.size());
+  EXPECT_EQ(molar::io::read_points(path("ph.xyz")).size(), cloud.points.size());
   // --raw keeps the digitised vertices; a finer --point-spacing gives more points.
   ASSERT_EQ(run("slices points --raw " + path("ph.json") + " -o " + path("raw.xyz")).code, 0);
   EXPECT_EQ(read_labelled_xyz(path("raw.xyz")).points.size(), read_slices(path("ph.json")).point_count());

@@ -37,7 +37,7 @@ MOLAR_PROP(DelaunayExact, SymbolicMatchesCgal, 60, 100, ()) {
     for (const auto& b : exact_backends()) {
       const RunResult x = run(c.points, b, "symbolic");
       RC_ASSERT(!x.degenerate);
-      RC_ASSERT(triangulation::canonical_tets(x.result.tets) == expected);
+      RC_ASSERT(io::canonical_tets(x.result.tets) == expected);
     }
   });
 }
@@ -111,7 +111,7 @@ MOLAR_PROP(DelaunayExact, SymbolicIsInvariantUnderExactTranslationAndScaling, 40
       const RunResult x = run(c.points, b, "symbolic");
       const RunResult y = run(moved, b, "symbolic");
       RC_ASSERT(!x.degenerate && !y.degenerate);
-      RC_ASSERT(triangulation::canonical_tets(y.result.tets) == triangulation::canonical_tets(x.result.tets));
+      RC_ASSERT(io::canonical_tets(y.result.tets) == io::canonical_tets(x.result.tets));
     }
   });
 }

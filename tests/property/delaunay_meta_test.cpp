@@ -138,7 +138,7 @@ rc::detail::TestResult exact_properties_with(const std::string& id) {
           RC_ASSERT(r.outcome != triangulation::Outcome::failed);
           const auto report = triangulation::check_mesh(c.points, r.tets, {}, r.neighbours);
           RC_ASSERT(report.outcome == triangulation::Outcome::valid_delaunay);
-          RC_ASSERT(triangulation::canonical_tets(r.tets) == cgal_delaunay(c.points));
+          RC_ASSERT(io::canonical_tets(r.tets) == cgal_delaunay(c.points));
         });
       },
       150, 100);

@@ -44,7 +44,7 @@
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/generators.hpp"
 #include "molar/triangulation/checker.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define MOLAR_UNDER_ASAN 1
@@ -278,7 +278,7 @@ inline std::vector<Tet> canonical_by_first_occurrence(const PointSet& points, st
                  .first->second;
   for (auto& t : tets)
     for (auto& v : t) v = v < rep.size() ? rep[v] : v;
-  return triangulation::canonical_tets(std::move(tets));
+  return io::canonical_tets(std::move(tets));
 }
 
 /// An exact verdict computed without the checker: global empty spheres instead of local faces, and

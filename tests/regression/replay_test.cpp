@@ -52,7 +52,7 @@ TEST_P(Replay, ExpectationsHold) {
   const fs::path file = GetParam();
   const auto expect = expectations(file);
   ASSERT_FALSE(expect.empty()) << file << ": no '# expect:' line";
-  const PointSet points = triangulation::read_points(file);
+  const PointSet points = io::read_points(file);
   ASSERT_GE(points.size(), 4u);
   for (const auto& e : expect) {
     SCOPED_TRACE(file.filename().string() + ":" + std::to_string(e.line) + ": " + e.backend + "/" + e.strategy +
@@ -72,7 +72,7 @@ TEST_P(Replay, ExpectationsHold) {
     }
     ASSERT_FALSE(x.degenerate) << x.message;
     if (e.what == "matches-cgal") {
-      EXPECT_EQ(triangulation::canonical_tets(x.result.tets), cgal_delaunay(points));
+      EXPECT_EQ(io::canonical_tets(x.result.tets), cgal_delaunay(points));
       continue;
     }
     const auto want = triangulation::outcome_from_string(e.what);

@@ -11,7 +11,7 @@
 #include <tuple>
 #include <vector>
 
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 #include "molar/triangulation/mesh_data.hpp"
 
 namespace molar::test_support {
@@ -32,7 +32,7 @@ inline std::vector<triangulation::Tet> cgal_delaunay(const triangulation::PointS
   std::vector<triangulation::Tet> tets;
   for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c)
     tets.push_back({c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()});
-  return triangulation::canonical_tets(std::move(tets));
+  return io::canonical_tets(std::move(tets));
 }
 
 }  // namespace molar::test_support

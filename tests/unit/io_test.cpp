@@ -1,6 +1,6 @@
 /// Readers and writers: round trips for every format, every malformed case with its line number,
 /// atomic writes and the canonical .tets form.
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-namespace mt = molar::triangulation;
+namespace mt = molar::io;
 namespace fs = std::filesystem;
 
 namespace {

@@ -32,7 +32,7 @@
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/families.hpp"
 #include "molar/triangulation/checker.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace {
 
@@ -172,7 +172,7 @@ TEST_P(Cures, OutcomeIsHonestAndNothingIsLost) {
   // The outcome the command line reports equals the checker's verdict computed here, and the
   // command line built the same mesh.
   const fs::path xyz = temp_dir() / (std::string(fam.name) + ".xyz");
-  if (!fs::exists(xyz)) triangulation::write_points(xyz, points);
+  if (!fs::exists(xyz)) io::write_points(xyz, points);
   const std::string stem = (temp_dir() / (backend + "_" + strategy + "_" + fam.name)).string();
   const CliRun cli = run_cli("delaunay " + xyz.string() + " --predicates " + backend + " --strategy " + strategy +
                              " --quiet -o " + stem + ".tets --stats " + stem + ".json");
@@ -184,7 +184,7 @@ TEST_P(Cures, OutcomeIsHonestAndNothingIsLost) {
     std::ifstream in(stem + ".tets");
     std::stringstream text;
     text << in.rdbuf();
-    EXPECT_EQ(text.str(), triangulation::canonical_tets_text(triangulation::canonical_tets(r.tets)));
+    EXPECT_EQ(text.str(), io::canonical_tets_text(io::canonical_tets(r.tets)));
     EXPECT_EQ(j["check"]["flat"].get<std::size_t>(), report.counts.flat);
     EXPECT_EQ(j["check"]["non_delaunay_faces"].get<std::size_t>(), report.counts.non_delaunay_faces);
   }
@@ -266,12 +266,12 @@ TEST(Perturb, PerturbsAndIsJudgedOnTheOriginalCoordinates) {
   // Another seed: another perturbation, another triangulation of the same points.
   DelaunayOptions o = options_for("exact", "perturb");
   o.strategy_options.seed = 2;
-  EXPECT_NE(triangulation::canonical_tets(degeneracy::triangulate(points, o).tets),
-            triangulation::canonical_tets(r.tets));
+  EXPECT_NE(io::canonical_tets(degeneracy::triangulate(points, o).tets),
+            io::canonical_tets(r.tets));
   // On points in general position a small perturbation changes nothing.
   const PointSet uniform = experiments::uniform_cube(300, 4);
-  EXPECT_EQ(triangulation::canonical_tets(degeneracy::triangulate(uniform, options_for("exact", "perturb")).tets),
-            triangulation::canonical_tets(degeneracy::triangulate(uniform, options_for("exact", "symbolic")).tets));
+  EXPECT_EQ(io::canonical_tets(degeneracy::triangulate(uniform, options_for("exact", "perturb")).tets),
+            io::canonical_tets(degeneracy::triangulate(uniform, options_for("exact", "symbolic")).tets));
 }
 
 TEST(Perturb, AMoveBelowHalfAnUlpRoundsAwayAndIsCounted) {
@@ -305,14 +305,14 @@ TEST(Steiner, InsertsAPointThatFollowsTheInputPoints) {
 
   // Through the command line: the .vtu flags it, the stats count it.
   const fs::path xyz = temp_dir() / "steiner_sphere.xyz";
-  triangulation::write_points(xyz, points);
+  io::write_points(xyz, points);
   const fs::path vtu = temp_dir() / "steiner.vtu", stats = temp_dir() / "steiner.json";
   const CliRun cli = run_cli("delaunay " + xyz.string() + " --predicates floating --strategy steiner --quiet -o " +
                              vtu.string() + " --stats " + stats.string());
   const auto j = nlohmann::json::parse(std::ifstream(stats));
   EXPECT_EQ(j["steiner_points"].get<long>(), steiner) << cli.out;
   EXPECT_EQ(j["options"]["steiner_offset"], 1e-3);
-  const auto mesh = triangulation::read_mesh(vtu);
+  const auto mesh = io::read_mesh(vtu);
   EXPECT_EQ(mesh.points.size(), points.size() + std::size_t(steiner));
   std::ifstream in(vtu);
   std::stringstream text;

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "molar/tooth/slices.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace molar::tooth {
 namespace {
@@ -38,7 +38,7 @@ void expect_error(const std::string& text, const std::vector<std::string>& needl
   try {
     parse_slices(text, "test.json");
     ADD_FAILURE() << "accepted:\n" << text.substr(0, 400);
-  } catch (const triangulation::InputError& e) {
+  } catch (const io::InputError& e) {
     const std::string what = e.what();
     EXPECT_EQ(what.rfind("test.json:", 0), 0u) << what;
     for (const auto& n : needles)
@@ -102,7 +102,7 @@ TEST(ToothSlices, HeightsMustStrictlyIncrease) {
   try {
     validate_slices(set, "equal.json");
     ADD_FAILURE() << "equal heights accepted";
-  } catch (const triangulation::InputError& e) {
+  } catch (const io::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("slice 1"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("strictly increase"), std::string::npos) << e.what();
   }
@@ -143,7 +143,7 @@ TEST(ToothSlices, MalformedFilesNameTheLine) {
         "{\n  \"format\": \"molar-slices\",\n  \"version\": 1,\n  \"slices\": [\n    {\"height\": 1,,}\n",
         "bad.json");
     ADD_FAILURE();
-  } catch (const triangulation::InputError& e) {
+  } catch (const io::InputError& e) {
     EXPECT_EQ(e.line(), 5u) << e.what();
   }
   expect_error(R"({"format": "other", "version": 1, "slices": []})", {"not a molar slice file"});
@@ -165,7 +165,7 @@ TEST(ToothSlices, ReadsAndWritesFiles) {
   EXPECT_EQ(back.contour_count(), good_set().contour_count());
   EXPECT_EQ(back.point_count(), good_set().point_count());
   std::filesystem::remove(file);
-  EXPECT_THROW(read_slices(file), triangulation::InputError);
+  EXPECT_THROW(read_slices(file), io::InputError);
 }
 
 TEST(ToothSlices, FrameMapsToWorld) {

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "molar/tooth/surface_slicer.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace molar::tooth {
 namespace {
@@ -211,7 +211,7 @@ void expect_input_error(const std::function<void()>& f, const std::string& needl
   try {
     f();
     ADD_FAILURE() << "no error; expected \"" << needle << "\"";
-  } catch (const triangulation::InputError& e) {
+  } catch (const io::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
 }

@@ -9,7 +9,7 @@
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/families.hpp"
 #include "molar/triangulation/checker.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace {
 
@@ -50,7 +50,7 @@ TEST_P(WatsonOracle, SymbolicMatchesCgalAndChecks) {
   ASSERT_EQ(r.outcome, triangulation::Outcome::valid_delaunay) << r.failure;
   EXPECT_EQ(r.stats.unresolved, 0u);
   const auto expected = test_support::cgal_delaunay(points);
-  const auto got = triangulation::canonical_tets(r.tets);
+  const auto got = io::canonical_tets(r.tets);
   EXPECT_EQ(got.size(), expected.size());
   EXPECT_TRUE(got == expected) << fam.name << ": molar's .tets differs from CGAL's";
   const auto report = triangulation::check_mesh(points, r.tets, {}, r.neighbours);
@@ -70,18 +70,18 @@ TEST(Watson, OrdersAndLocateModesAgree) {
   const PointSet points = experiments::integer_rings(4, 65, true);
   DelaunayOptions o;
   o.predicates = "adaptive";
-  const auto reference = triangulation::canonical_tets(degeneracy::triangulate(points, o).tets);
+  const auto reference = io::canonical_tets(degeneracy::triangulate(points, o).tets);
   for (auto order : {triangulation::InsertionOrder::hilbert, triangulation::InsertionOrder::input})
     for (auto locate : {triangulation::LocateMode::walk, triangulation::LocateMode::scan}) {
       o.order = order;
       o.locate = locate;
-      EXPECT_EQ(triangulation::canonical_tets(degeneracy::triangulate(points, o).tets), reference);
+      EXPECT_EQ(io::canonical_tets(degeneracy::triangulate(points, o).tets), reference);
     }
   for (std::uint64_t seed : {2u, 3u, 99u}) {
     o.order = triangulation::InsertionOrder::brio;
     o.locate = triangulation::LocateMode::walk;
     o.seed = seed;
-    EXPECT_EQ(triangulation::canonical_tets(degeneracy::triangulate(points, o).tets), reference);
+    EXPECT_EQ(io::canonical_tets(degeneracy::triangulate(points, o).tets), reference);
   }
 }
 
@@ -91,12 +91,12 @@ TEST(Watson, BoxModeKeepsTheInteriorAndLosesOnlyHullTetrahedra) {
   PointSet points = experiments::uniform_cube(400, 5);
   DelaunayOptions o;
   o.predicates = "adaptive";
-  const auto truth = triangulation::canonical_tets(degeneracy::triangulate(points, o).tets);
+  const auto truth = io::canonical_tets(degeneracy::triangulate(points, o).tets);
   o.hull = triangulation::HullMode::box;
   o.box_scale = 1e4;
   const auto r = degeneracy::triangulate(points, o);
   ASSERT_NE(r.outcome, triangulation::Outcome::failed);
-  const auto boxed = triangulation::canonical_tets(r.tets);
+  const auto boxed = io::canonical_tets(r.tets);
   std::vector<triangulation::Tet> common;
   std::set_intersection(truth.begin(), truth.end(), boxed.begin(), boxed.end(), std::back_inserter(common));
   // A box far away (1e4) leaves every tetrahedron of the Delaunay triangulation that is not near
@@ -119,11 +119,11 @@ TEST(Watson, BoxModeEqualsDefaultWhenTheBoxDoesNotTouchTheHull) {
     points.push_back(0.25 + 0.5 * inner[i][0], 0.25 + 0.5 * inner[i][1], 0.25 + 0.5 * inner[i][2]);
   DelaunayOptions o;
   o.predicates = "exact";
-  const auto truth = triangulation::canonical_tets(degeneracy::triangulate(points, o).tets);
+  const auto truth = io::canonical_tets(degeneracy::triangulate(points, o).tets);
   o.hull = triangulation::HullMode::box;
   o.box_scale = 1e6;
   const auto r = degeneracy::triangulate(points, o);
-  const auto boxed = triangulation::canonical_tets(r.tets);
+  const auto boxed = io::canonical_tets(r.tets);
   std::vector<triangulation::Tet> lost;
   std::set_difference(truth.begin(), truth.end(), boxed.begin(), boxed.end(), std::back_inserter(lost));
   std::vector<triangulation::Tet> extra;
@@ -182,7 +182,7 @@ TEST(Watson, HugeCavitiesAreLinkedToo) {
     ASSERT_EQ(r.outcome, molar::triangulation::Outcome::valid_delaunay) << r.failure;
     EXPECT_GT(r.stats.max_cavity, 100u);
     EXPECT_GT(r.stats.huge_cavities, 0u);
-    EXPECT_EQ(molar::triangulation::canonical_tets(r.tets), molar::test_support::cgal_delaunay(points)) << backend;
+    EXPECT_EQ(molar::io::canonical_tets(r.tets), molar::test_support::cgal_delaunay(points)) << backend;
   }
 }
 

@@ -7,7 +7,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace molar::tooth {
 
@@ -62,7 +62,7 @@ PointCloud contours_to_points(const SliceSet& set, const PointCloudOptions& opti
 
 void write_labelled_xyz(const std::filesystem::path& file, const PointCloud& cloud,
                         const std::string& source) {
-  triangulation::write_atomically(file, [&](std::ostream& os) {
+  io::write_atomically(file, [&](std::ostream& os) {
     os << "# molar labelled points, version 1" << (source.empty() ? "" : ", from " + source) << "\n";
     os << "# columns: x y z slice boundary contour (boundary 1 = enamel, 2 = dentine, 3 = pulp)\n";
     os << std::setprecision(17);
@@ -74,7 +74,7 @@ void write_labelled_xyz(const std::filesystem::path& file, const PointCloud& clo
 
 PointCloud read_labelled_xyz(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw triangulation::InputError(file.string(), 0, "cannot open");
+  if (!in) throw io::InputError(file.string(), 0, "cannot open");
   PointCloud cloud;
   std::string line;
   std::size_t number = 0;
@@ -86,11 +86,11 @@ PointCloud read_labelled_xyz(const std::filesystem::path& file) {
     LabelledPoint p{};
     int boundary = 0;
     if (!(is >> p.xyz[0] >> p.xyz[1] >> p.xyz[2] >> p.slice >> boundary >> p.contour))
-      throw triangulation::InputError(file.string(), number, "expected: x y z slice boundary contour");
+      throw io::InputError(file.string(), number, "expected: x y z slice boundary contour");
     if (!std::isfinite(p.xyz[0]) || !std::isfinite(p.xyz[1]) || !std::isfinite(p.xyz[2]))
-      throw triangulation::InputError(file.string(), number, "non-finite coordinate");
+      throw io::InputError(file.string(), number, "non-finite coordinate");
     if (boundary < 1 || boundary > 3)
-      throw triangulation::InputError(file.string(), number,
+      throw io::InputError(file.string(), number,
                                       "boundary must be 1 (enamel), 2 (dentine) or 3 (pulp)");
     p.boundary = static_cast<Boundary>(boundary);
     cloud.points.push_back(p);

@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace molar::tooth {
 
@@ -23,7 +23,7 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using CgalPoint = Kernel::Point_2;
 using CgalSegment = Kernel::Segment_2;
 using nlohmann::json;
-using triangulation::InputError;
+using io::InputError;
 
 constexpr int format_version = 1;
 
@@ -369,7 +369,7 @@ std::string slices_to_json(const SliceSet& set) {
 
 void write_slices(const std::filesystem::path& file, const SliceSet& set) {
   const std::string text = slices_to_json(set);
-  triangulation::write_atomically(file, [&](std::ostream& os) { os << text; });
+  io::write_atomically(file, [&](std::ostream& os) { os << text; });
 }
 
 }  // namespace molar::tooth

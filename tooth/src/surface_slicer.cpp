@@ -21,7 +21,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace molar::tooth {
 
@@ -32,7 +32,7 @@ using Point3 = Kernel::Point_3;
 using Mesh = CGAL::Surface_mesh<Point3>;
 using Slicer = CGAL::Polygon_mesh_slicer<Mesh, Kernel>;
 namespace PMP = CGAL::Polygon_mesh_processing;
-using triangulation::InputError;
+using io::InputError;
 
 std::array<double, 3> normalised(std::array<double, 3> a, const std::string& what) {
   const double n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);

@@ -7,7 +7,7 @@
 /// `.xyz` layout (tooth/README.md): `#` comment lines, then one point a line
 /// `x y z slice boundary contour` — coordinates in the slice frame (x, y in the slice plane, z the
 /// slice height) unless `world` is set, slice and contour 0-based indices into the slice file,
-/// boundary 1 = enamel, 2 = dentine, 3 = pulp. triangulation::read_points reads the first three
+/// boundary 1 = enamel, 2 = dentine, 3 = pulp. io::read_points reads the first three
 /// columns and ignores the rest.
 #include <cstddef>
 #include <cstdint>

@@ -4,7 +4,7 @@
 /// slice the closed boundary contours of enamel, dentine and pulp (the paper digitises them as point
 /// sets). The text format is JSON, `"format": "molar-slices", "version": 1`, documented in
 /// tooth/README.md. Reading validates (see validate_slices); every violation is an
-/// triangulation::InputError naming the file, the slice and the contour (exit code 2 at the CLI).
+/// io::InputError naming the file, the slice and the contour (exit code 2 at the CLI).
 #include <array>
 #include <cstddef>
 #include <filesystem>

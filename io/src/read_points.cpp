@@ -1,4 +1,4 @@
-/// \file io_points.cpp
+/// \file read_points.cpp
 /// Point readers: .xyz, TetGen .node, .off, .ply (ASCII and binary). Each is a function over the
 /// whole file in memory; every index into the buffer is checked against its size.
 #include <algorithm>
@@ -9,10 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "io_scan.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/mesh.hpp"
+#include "molar/io/points.hpp"
+#include "scan.hpp"
 
-namespace molar::triangulation {
+namespace molar::io {
 namespace detail {
 namespace {
 
@@ -385,4 +386,4 @@ PointSet read_points(const std::filesystem::path& file) {
   return read_points_from_buffer(file.string(), bytes, file.extension().string());
 }
 
-}  // namespace molar::triangulation
+}  // namespace molar::io

@@ -1,127 +1,18 @@
-/// \file io.cpp
-/// InputError, atomic writes, the canonical .tets form and every writer. Readers are in
-/// io_points.cpp (point sets) and io_mesh.cpp (meshes).
-#include "molar/triangulation/io.hpp"
-
-#include <unistd.h>
-
+/// \file writers.cpp
+/// Every mesh writer and the `.xyz` point writer. Readers are in read_points.cpp (point sets),
+/// read_mesh.cpp (meshes) and tets.cpp (`.tets`).
 #include <algorithm>
-#include <cctype>
-#include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
-#include <system_error>
 
-#include "io_scan.hpp"
+#include "molar/io/atomic.hpp"
+#include "molar/io/mesh.hpp"
+#include "molar/io/points.hpp"
+#include "molar/io/tets.hpp"
+#include "scan.hpp"
 
-namespace molar::triangulation {
-
-namespace {
-std::string input_error_message(const std::string& file, std::size_t line, const std::string& reason) {
-  return line == 0 ? file + ": " + reason : file + ":" + std::to_string(line) + ": " + reason;
-}
-}  // namespace
-
-InputError::InputError(std::string file, std::size_t line, const std::string& reason)
-    : std::runtime_error(input_error_message(file, line, reason)), file_(std::move(file)), line_(line) {}
-
-namespace detail {
-
-std::string normalized_format(std::string_view format_or_extension) {
-  std::string f(format_or_extension);
-  for (char& c : f) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (f.empty() || f.front() != '.') f.insert(f.begin(), '.');
-  return f;
-}
-
-std::string read_file_bytes(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), 0, std::string("cannot open: ") + std::strerror(errno));
-  std::error_code ec;
-  auto size = std::filesystem::file_size(file, ec);
-  std::string bytes;
-  if (!ec) bytes.reserve(static_cast<std::size_t>(size));
-  char chunk[1 << 16];
-  while (in.read(chunk, sizeof chunk) || in.gcount() > 0)
-    bytes.append(chunk, static_cast<std::size_t>(in.gcount()));
-  if (in.bad()) throw InputError(file.string(), 0, "read error");
-  return bytes;
-}
-
-}  // namespace detail
-
-// ---- atomic writes ---------------------------------------------------------------------------
-
-void write_files_atomically(
-    const std::vector<std::pair<std::filesystem::path, std::function<void(std::ostream&)>>>& files) {
-  std::vector<std::filesystem::path> temps;
-  std::size_t renamed = 0;
-  auto clean_up = [&] {
-    std::error_code ignored;
-    for (std::size_t i = 0; i < temps.size(); ++i) std::filesystem::remove(temps[i], ignored);
-    // A companion already moved into place belongs to a write that failed as a whole.
-    for (std::size_t i = 0; i < renamed; ++i) std::filesystem::remove(files[i].first, ignored);
-  };
-  try {
-    for (const auto& [file, body] : files) {
-      std::filesystem::path temp = file;
-      temp += ".tmp." + std::to_string(::getpid());
-      temps.push_back(temp);
-      std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-      if (!out)
-        throw InputError(file.string(), 0, std::string("cannot open for writing: ") + std::strerror(errno));
-      body(out);
-      out.flush();
-      if (!out) throw InputError(file.string(), 0, "write failed (disk full?)");
-      out.close();
-      if (out.fail()) throw InputError(file.string(), 0, "write failed on close");
-    }
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      std::error_code ec;
-      std::filesystem::rename(temps[i], files[i].first, ec);
-      if (ec) throw InputError(files[i].first.string(), 0, "cannot rename temporary file: " + ec.message());
-      ++renamed;
-    }
-  } catch (...) {
-    clean_up();
-    throw;
-  }
-}
-
-void write_atomically(const std::filesystem::path& file, const std::function<void(std::ostream&)>& body) {
-  write_files_atomically({{file, body}});
-}
-
-// ---- canonical tetrahedra --------------------------------------------------------------------
-
-std::vector<Tet> canonical_tets(std::vector<Tet> tets) {
-  for (Tet& t : tets) std::sort(t.begin(), t.end());
-  std::sort(tets.begin(), tets.end());
-  return tets;
-}
-
-namespace {
-
-void write_tets_text(detail::OutBuffer& out, const std::vector<Tet>& sorted) {
-  for (const Tet& t : sorted) {
-    out.integer(t[0]).ch(' ').integer(t[1]).ch(' ').integer(t[2]).ch(' ').integer(t[3]).ch('\n');
-  }
-}
-
-}  // namespace
-
-std::string canonical_tets_text(const std::vector<Tet>& tets) {
-  std::ostringstream s;
-  {
-    detail::OutBuffer out(s);
-    write_tets_text(out, canonical_tets(tets));
-    out.flush();
-  }
-  return std::move(s).str();
-}
+namespace molar::io {
 
 // ---- writers ---------------------------------------------------------------------------------
 
@@ -143,7 +34,7 @@ void check_mesh_fields(const std::filesystem::path& file, const MeshData& mesh) 
 
 void write_tets_file(std::ostream& os, const MeshData& mesh) {
   detail::OutBuffer out(os);
-  write_tets_text(out, canonical_tets(mesh.tets));
+  detail::write_tets_text(out, canonical_tets(mesh.tets));
   out.flush();
 }
 
@@ -359,37 +250,4 @@ void write_points(const std::filesystem::path& file, const PointSet& points) {
   });
 }
 
-// ---- .tets reader ----------------------------------------------------------------------------
-
-std::vector<Tet> read_tets_from_buffer(std::string_view name, std::string_view bytes,
-                                       std::size_t vertex_count) {
-  if (bytes.empty()) throw InputError(std::string(name), 1, "empty file");
-  detail::Scanner s(name, bytes, false);
-  std::vector<Tet> tets;
-  tets.reserve(detail::safe_reserve(bytes.size() / 16, bytes.size(), 8));
-  while (!s.at_end()) {
-    Tet t{};
-    for (int k = 0; k < 4; ++k) {
-      std::int64_t v = s.integer(k != 0, [&] {
-        return "index " + std::to_string(k + 1) + " of tetrahedron " + std::to_string(tets.size());
-      });
-      if (v < 0 || v >= static_cast<std::int64_t>(no_index))
-        s.fail("vertex index " + std::to_string(v) + " out of range");
-      if (vertex_count != 0 && static_cast<std::uint64_t>(v) >= vertex_count)
-        s.fail("vertex index " + std::to_string(v) + " out of range (" + std::to_string(vertex_count) +
-               " points)");
-      t[static_cast<std::size_t>(k)] = static_cast<Index>(v);
-    }
-    if (!s.at_line_end()) s.fail("more than 4 indices on a line");
-    tets.push_back(t);
-    s.next_line();
-  }
-  return tets;
-}
-
-std::vector<Tet> read_tets(const std::filesystem::path& file, std::size_t vertex_count) {
-  std::string bytes = detail::read_file_bytes(file);
-  return read_tets_from_buffer(file.string(), bytes, vertex_count);
-}
-
-}  // namespace molar::triangulation
+}  // namespace molar::io

@@ -1,5 +1,5 @@
 #pragma once
-/// \file io_scan.hpp
+/// \file scan.hpp
 /// Internal to the readers and writers (not installed): a bounds-checked tokenizer over a whole-file
 /// buffer that tracks line numbers, number parsing with std::from_chars, and a chunked output buffer.
 /// Every reader is a function over a std::string_view, so it can be fuzzed without files; nothing
@@ -14,10 +14,21 @@
 #include <string_view>
 #include <system_error>
 #include <type_traits>
+#include <vector>
 
-#include "molar/triangulation/io.hpp"
+#include "molar/io/error.hpp"
+#include "molar/triangulation/mesh_data.hpp"
 
-namespace molar::triangulation::detail {
+namespace molar::io {
+// The plain data types of triangulation/mesh_data.hpp, by their short names inside io.
+using triangulation::Index;
+using triangulation::MeshData;
+using triangulation::no_index;
+using triangulation::PointSet;
+using triangulation::Tet;
+}  // namespace molar::io
+
+namespace molar::io::detail {
 
 /// Blank characters inside a line ('\n' ends a line and is handled separately).
 inline bool is_blank(char c) noexcept { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
@@ -285,4 +296,7 @@ std::string normalized_format(std::string_view format_or_extension);
 /// Reads a whole file into memory; InputError (line 0) when it cannot be opened or read.
 std::string read_file_bytes(const std::filesystem::path& file);
 
-}  // namespace molar::triangulation::detail
+/// Writes sorted tetrahedra as `.tets` lines (tets.cpp).
+void write_tets_text(OutBuffer& out, const std::vector<Tet>& sorted);
+
+}  // namespace molar::io::detail

@@ -1,4 +1,4 @@
-/// \file io_mesh.cpp
+/// \file read_mesh.cpp
 /// Mesh readers for `molar check MESH`: ASCII .vtu (as write_mesh writes it), TetGen .node + .ele,
 /// Gmsh MSH 4.1 ASCII and Medit .mesh. Each is a function over the file in memory.
 #include <algorithm>
@@ -8,10 +8,11 @@
 #include <unordered_map>
 #include <vector>
 
-#include "io_scan.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/mesh.hpp"
+#include "molar/io/points.hpp"
+#include "scan.hpp"
 
-namespace molar::triangulation {
+namespace molar::io {
 namespace detail {
 namespace {
 
@@ -641,4 +642,4 @@ MeshData read_mesh(const std::filesystem::path& file) {
   return read_mesh_from_buffer(file.string(), bytes, f);
 }
 
-}  // namespace molar::triangulation
+}  // namespace molar::io

@@ -1,0 +1,48 @@
+#pragma once
+/// \file mesh.hpp
+/// Mesh readers (for `molar check MESH`) and writers. Writers choose the format by extension and
+/// write atomically (atomic.hpp).
+///
+/// Mesh readers: `.vtu` (ASCII, as molar writes it), TetGen `.node`+`.ele` (given either name),
+/// Gmsh `.msh` 4.1 ASCII, Medit `.mesh`.
+/// Writers: `.tets` (canonical, tets.hpp), `.vtu`, `.node` (+ `.ele` beside it), `.msh` 4.1, `.mesh`.
+///
+/// What each mesh format keeps besides points and tetrahedra (and the readers read back):
+/// - `.vtu`: labels as cell data "label" (Int32), Steiner flags as point data "steiner" (UInt8);
+///   points as Float64 with 17 significant digits.
+/// - `.node`/`.ele`: 0-based; labels as the region attribute (one element attribute). No Steiner flags.
+/// - `.msh` 4.1: one volume entity without labels; with labels one volume entity per distinct label,
+///   whose physical tag is the label (MSH attaches physical tags to entities). Node tags are 1..n;
+///   reading maps any tags to 0-based indices in file order. Elements of other types are skipped.
+/// - `.mesh` (Medit): 1-based; the label is the tetrahedron reference; vertex references are 0. On
+///   reading, all-zero references mean "no labels".
+/// - `.tets`: tetrahedra only.
+/// Numbers are written with std::to_chars (shortest round-trip form), so doubles read back bit-exact.
+#include <filesystem>
+#include <string_view>
+
+#include "molar/io/error.hpp"
+#include "molar/triangulation/mesh_data.hpp"
+
+namespace molar::io {
+
+using triangulation::MeshData;
+
+/// Reads a tetrahedral mesh (points and tetrahedra) by extension.
+MeshData read_mesh(const std::filesystem::path& file);
+
+/// Writes by extension (see the file comment); the format's companion files too (.node → .ele).
+void write_mesh(const std::filesystem::path& file, const MeshData& mesh);
+
+/// True when the extension names a format write_mesh knows.
+bool is_mesh_extension(const std::filesystem::path& file);
+
+/// Single-file mesh formats over bytes in memory: vtu, msh, mesh (see read_points_from_buffer for
+/// `name` and `format`). TetGen's pair: read_tetgen_from_buffers.
+MeshData read_mesh_from_buffer(std::string_view name, std::string_view bytes, std::string_view format);
+
+/// TetGen `.node` + `.ele`; the region attribute (first element attribute) becomes the label.
+MeshData read_tetgen_from_buffers(std::string_view node_name, std::string_view node_bytes,
+                                  std::string_view ele_name, std::string_view ele_bytes);
+
+}  // namespace molar::io
