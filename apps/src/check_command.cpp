@@ -56,6 +56,10 @@ void print_summary(std::ostream& out, const tri::CheckReport& report, std::size_
 }
 
 int run_check(const CheckArgs& args) {
+  // Before any work: the report must not replace a mesh it judges (`check c.vtu --json c.vtu`).
+  const std::vector<std::filesystem::path> inputs(args.inputs.begin(), args.inputs.end());
+  const std::vector<std::filesystem::path> outputs{args.json_file};
+  io::require_distinct_files(inputs, outputs);
   tri::MeshData mesh;
   std::size_t input_points = static_cast<std::size_t>(-1);
   if (args.inputs.size() == 1) {

@@ -5,5 +5,6 @@
 #include "molar/io/atomic.hpp"
 #include "molar/io/error.hpp"
 #include "molar/io/mesh.hpp"
+#include "molar/io/paths.hpp"
 #include "molar/io/points.hpp"
 #include "molar/io/tets.hpp"
