@@ -35,8 +35,8 @@ struct CheckArgs {
 
 /// The index of the first Steiner vertex: Steiner points follow the input points (DESIGN.md).
 std::size_t first_steiner(const tri::MeshData& mesh) {
-  for (std::size_t i = 0; i < mesh.steiner.size(); ++i)
-    if (mesh.steiner[i] != 0) return i;
+  for (std::size_t i = 0; i < mesh.points.steiner.size(); ++i)
+    if (mesh.points.steiner[i] != 0) return i;
   return mesh.points.size();
 }
 

@@ -174,9 +174,11 @@ nlohmann::json compute(PointSet points, const std::string& source, const Delauna
     mesh.points = std::move(points);
     mesh.tets = std::move(r.tets);
     if (steiner) {
-      mesh.steiner.assign(n + steiner, 0);
-      std::fill(mesh.steiner.begin() + std::ptrdiff_t(n), mesh.steiner.end(), 1);
+      mesh.points.steiner.assign(n + steiner, 0);
+      std::fill(mesh.points.steiner.begin() + std::ptrdiff_t(n), mesh.points.steiner.end(), 1);
     }
+    // Input point labels (an .xyz 4th column) do not cover the Steiner points: label those 0.
+    if (!mesh.points.labels.empty()) mesh.points.labels.resize(mesh.points.size(), 0);
     write_mesh(a.output, mesh);
     t_write = since(tw);
   }

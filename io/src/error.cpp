@@ -21,6 +21,14 @@ std::string input_error_message(const std::string& file, std::size_t line, const
 InputError::InputError(std::string file, std::size_t line, const std::string& reason)
     : std::runtime_error(input_error_message(file, line, reason)), file_(std::move(file)), line_(line) {}
 
+std::vector<std::string> ReadReport::warnings() const {
+  std::vector<std::string> out;
+  if (underflows > 0)
+    out.push_back(std::to_string(underflows) + " number" + (underflows == 1 ? "" : "s") +
+                  " below the smallest subnormal double read as 0 (first: " + first_underflow + ")");
+  return out;
+}
+
 namespace detail {
 
 std::string normalized_format(std::string_view format_or_extension) {

@@ -1,8 +1,10 @@
 /// \file read_mesh.cpp
-/// Mesh readers for `molar check MESH`: ASCII .vtu (as write_mesh writes it), TetGen .node + .ele,
-/// Gmsh MSH 4.1 ASCII and Medit .mesh. Each is a function over the file in memory.
+/// Mesh readers for `molar check MESH`: TetGen .node + .ele, Gmsh MSH 2.2 and 4.1 ASCII, Medit
+/// .mesh (the .vtu reader is read_vtu.cpp). Each is a function over the file in memory.
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -36,261 +38,14 @@ int label_value(Scanner& s, double v) {
   return static_cast<int>(v);
 }
 
-// ---- VTU -------------------------------------------------------------------------------------
-
-/// Line numbers for byte offsets, counted incrementally as the scan moves forward.
-class LineCounter {
- public:
-  explicit LineCounter(std::string_view text) : text_(text) {}
-  std::size_t line_at(std::size_t pos) {
-    pos = std::min(pos, text_.size());
-    if (pos < pos_) {
-      pos_ = 0;
-      line_ = 1;
-    }
-    line_ += static_cast<std::size_t>(std::count(text_.begin() + static_cast<std::ptrdiff_t>(pos_),
-                                                 text_.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
-    pos_ = pos;
-    return line_;
-  }
-
- private:
-  std::string_view text_;
-  std::size_t pos_ = 0;
-  std::size_t line_ = 1;
-};
-
-/// The value of XML attribute `key` in a tag's text, or nullopt.
-std::optional<std::string_view> xml_attribute(std::string_view tag, std::string_view key) {
-  std::size_t from = 0;
-  while (true) {
-    std::size_t k = tag.find(key, from);
-    if (k == std::string_view::npos) return std::nullopt;
-    from = k + 1;
-    if (k == 0 || !(is_blank(tag[k - 1]) || tag[k - 1] == '\n')) continue;
-    std::size_t p = k + key.size();
-    while (p < tag.size() && (is_blank(tag[p]) || tag[p] == '\n')) ++p;
-    if (p >= tag.size() || tag[p] != '=') continue;
-    ++p;
-    while (p < tag.size() && (is_blank(tag[p]) || tag[p] == '\n')) ++p;
-    if (p >= tag.size() || (tag[p] != '"' && tag[p] != '\'')) continue;
-    char q = tag[p];
-    std::size_t end = tag.find(q, p + 1);
-    if (end == std::string_view::npos) return std::nullopt;
-    return tag.substr(p + 1, end - p - 1);
-  }
-}
-
-MeshData read_vtu(std::string_view name, std::string_view bytes) {
-  LineCounter lines(bytes);
-  auto fail_at = [&](std::size_t pos, const std::string& reason) -> void {
-    throw InputError(std::string(name), lines.line_at(pos), reason);
-  };
-  std::size_t vtk = bytes.find("<VTKFile");
-  if (vtk == std::string_view::npos) fail_at(0, "not a VTK XML file (no <VTKFile>)");
-
-  MeshData mesh;
-  std::uint64_t n = 0, m = 0;
-  bool have_piece = false, have_points = false, have_conn = false, have_offsets = false, have_types = false;
-  std::vector<std::int64_t> connectivity;
-  unsigned seen_arrays = 0;  // one bit per array kind read so far
-  std::string section;
-  std::size_t pos = vtk;
-  while (true) {
-    std::size_t lt = bytes.find('<', pos);
-    if (lt == std::string_view::npos) break;
-    if (bytes.substr(lt, 4) == "<!--") {
-      std::size_t end = bytes.find("-->", lt);
-      if (end == std::string_view::npos) fail_at(lt, "unterminated XML comment");
-      pos = end + 3;
-      continue;
-    }
-    std::size_t gt = bytes.find('>', lt);
-    if (gt == std::string_view::npos) fail_at(lt, "unterminated XML tag");
-    std::string_view tag = bytes.substr(lt + 1, gt - lt - 1);
-    pos = gt + 1;
-    bool self_closing = !tag.empty() && tag.back() == '/';
-    std::size_t name_end = 0;
-    while (name_end < tag.size() && !is_blank(tag[name_end]) && tag[name_end] != '\n' && tag[name_end] != '/')
-      ++name_end;
-    if (!tag.empty() && tag.front() == '/') {
-      name_end = 1;
-      while (name_end < tag.size() && !is_blank(tag[name_end]) && tag[name_end] != '\n') ++name_end;
-    }
-    std::string_view tag_name = tag.substr(0, name_end);
-
-    if (tag_name == "VTKFile") {
-      auto type = xml_attribute(tag, "type");
-      if (!type || *type != "UnstructuredGrid")
-        fail_at(lt,
-                "VTK file type " + quoted(type.value_or("")) + " is not supported (only UnstructuredGrid)");
-      auto compressor = xml_attribute(tag, "compressor");
-      if (compressor) fail_at(lt, "compressed VTU is not supported (only ASCII)");
-    } else if (tag_name == "Piece") {
-      if (have_piece) fail_at(lt, "more than one <Piece> is not supported");
-      have_piece = true;
-      auto np = xml_attribute(tag, "NumberOfPoints");
-      auto nc = xml_attribute(tag, "NumberOfCells");
-      std::int64_t a = 0, b = 0;
-      if (!np || !parse_int(*np, a) || a < 0 || a >= static_cast<std::int64_t>(no_index))
-        fail_at(lt, "<Piece> without a valid NumberOfPoints");
-      if (!nc || !parse_int(*nc, b) || b < 0 || b >= static_cast<std::int64_t>(no_index))
-        fail_at(lt, "<Piece> without a valid NumberOfCells");
-      n = static_cast<std::uint64_t>(a);
-      m = static_cast<std::uint64_t>(b);
-    } else if (tag_name == "AppendedData") {
-      fail_at(lt, "appended VTU data is not supported (only ASCII)");
-    } else if (tag_name == "Points" || tag_name == "Cells" || tag_name == "PointData" ||
-               tag_name == "CellData") {
-      section = self_closing ? "" : std::string(tag_name);
-    } else if (tag_name == "/Points" || tag_name == "/Cells" || tag_name == "/PointData" ||
-               tag_name == "/CellData") {
-      section.clear();
-    } else if (tag_name == "DataArray") {
-      if (!have_piece) fail_at(lt, "<DataArray> outside a <Piece>");
-      std::string array_name(xml_attribute(tag, "Name").value_or(""));
-      std::string_view content;
-      std::size_t content_start = pos;
-      if (!self_closing) {
-        std::size_t close = bytes.find("</DataArray", pos);
-        if (close == std::string_view::npos) fail_at(lt, "<DataArray> without </DataArray>");
-        content = bytes.substr(pos, close - pos);
-        pos = close;
-      }
-      enum class Kind { none, points, connectivity, offsets, types, label, steiner } kind = Kind::none;
-      if (section == "Points")
-        kind = Kind::points;
-      else if (section == "Cells" && array_name == "connectivity")
-        kind = Kind::connectivity;
-      else if (section == "Cells" && array_name == "offsets")
-        kind = Kind::offsets;
-      else if (section == "Cells" && array_name == "types")
-        kind = Kind::types;
-      else if (section == "CellData" && array_name == "label")
-        kind = Kind::label;
-      else if (section == "PointData" && array_name == "steiner")
-        kind = Kind::steiner;
-      if (kind == Kind::none) continue;
-      const int slot = static_cast<int>(kind);
-      if (seen_arrays & (1u << slot)) fail_at(lt, "DataArray '" + array_name + "' appears twice");
-      seen_arrays |= 1u << slot;
-      auto format = xml_attribute(tag, "format");
-      if (!format || *format != "ascii")
-        fail_at(lt, "DataArray '" + array_name + "' has format " + quoted(format.value_or("")) +
-                        ": only format=\"ascii\" is supported");
-      Scanner s(name, content, false, lines.line_at(content_start));
-      std::uint64_t expected = 0;
-      switch (kind) {
-        case Kind::points: {
-          auto comps = xml_attribute(tag, "NumberOfComponents");
-          if (!comps || *comps != "3") fail_at(lt, "Points must have NumberOfComponents=\"3\"");
-          expected = 3 * n;
-          have_points = true;
-          break;
-        }
-        case Kind::connectivity:
-          expected = 4 * m;
-          have_conn = true;
-          break;
-        case Kind::offsets:
-          expected = m;
-          have_offsets = true;
-          break;
-        case Kind::types:
-          expected = m;
-          have_types = true;
-          break;
-        case Kind::label:
-          expected = m;
-          break;
-        case Kind::steiner:
-          expected = n;
-          break;
-        case Kind::none:
-          break;
-      }
-      auto what = [&](std::uint64_t i) {
-        return [&array_name, i, expected] {
-          return "value " + std::to_string(i) + " of " + std::to_string(expected) + " in DataArray '" +
-                 array_name + "'";
-        };
-      };
-      std::size_t reserve = safe_reserve(expected, content.size(), 2);
-      if (kind == Kind::points) mesh.points.xyz.reserve(reserve);
-      if (kind == Kind::connectivity) connectivity.reserve(reserve);
-      if (kind == Kind::label) mesh.labels.reserve(reserve);
-      if (kind == Kind::steiner) mesh.steiner.reserve(reserve);
-      for (std::uint64_t i = 0; i < expected; ++i) {
-        if (s.at_end())
-          fail_at(pos, "DataArray '" + array_name + "' ends after " + std::to_string(i) +
-                           " values, expected " + std::to_string(expected));
-        switch (kind) {
-          case Kind::points:
-            mesh.points.xyz.push_back(s.coordinate(false, what(i)));
-            break;
-          case Kind::connectivity: {
-            std::int64_t v = s.integer(false, what(i));
-            if (v < 0 || static_cast<std::uint64_t>(v) >= n)
-              s.fail("vertex index " + std::to_string(v) + " out of range (" + std::to_string(n) +
-                     " points)");
-            connectivity.push_back(v);
-            break;
-          }
-          case Kind::offsets: {
-            std::int64_t v = s.integer(false, what(i));
-            if (v != static_cast<std::int64_t>(4 * (i + 1)))
-              s.fail("cell " + std::to_string(i) + " has offset " + std::to_string(v) + ", expected " +
-                     std::to_string(4 * (i + 1)) + ": only tetrahedra (4 vertices each) are supported");
-            break;
-          }
-          case Kind::types: {
-            std::int64_t v = s.integer(false, what(i));
-            if (v != 10)
-              s.fail("cell " + std::to_string(i) + " has VTK cell type " + std::to_string(v) +
-                     ": only VTK_TETRA (10) is supported");
-            break;
-          }
-          case Kind::label: {
-            std::int64_t v = s.integer(false, what(i));
-            if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
-              s.fail("label out of range");
-            mesh.labels.push_back(static_cast<int>(v));
-            break;
-          }
-          case Kind::steiner: {
-            std::int64_t v = s.integer(false, what(i));
-            if (v < 0 || v > 255) s.fail("steiner flag " + std::to_string(v) + " is not a UInt8");
-            mesh.steiner.push_back(static_cast<std::uint8_t>(v));
-            break;
-          }
-          case Kind::none:
-            break;
-        }
-      }
-      if (!s.at_end()) {
-        s.token();
-        s.fail("DataArray '" + array_name + "' has more than the " + std::to_string(expected) +
-               " values declared");
-      }
-    }
-  }
-  if (!have_piece) fail_at(bytes.size(), "no <Piece> element");
-  if (!have_points) fail_at(bytes.size(), "no <Points> array");
-  if (m > 0 && (!have_conn || !have_offsets || !have_types))
-    fail_at(bytes.size(), "<Cells> needs DataArrays connectivity, offsets and types");
-  mesh.tets.resize(static_cast<std::size_t>(m));
-  for (std::size_t c = 0; c < m && have_conn; ++c)
-    for (std::size_t k = 0; k < 4; ++k) mesh.tets[c][k] = static_cast<Index>(connectivity[4 * c + k]);
-  return mesh;
-}
-
 // ---- TetGen .ele -----------------------------------------------------------------------------
 
-void read_ele(std::string_view name, std::string_view bytes, std::int64_t base, MeshData& mesh) {
+void read_ele(std::string_view name, std::string_view bytes, std::int64_t base, MeshData& mesh,
+              ReadReport* report) {
   // TetGen manual, section 5.2.4: "<# of tetrahedra> <nodes per tet. (4 or 10)> <region attribute (0 or 1)>",
   // then "<tetrahedron #> <node> <node> ... [attribute]".
   if (bytes.empty()) throw InputError(std::string(name), 1, "empty file");
-  Scanner s(name, bytes, true);
+  Scanner s(name, bytes, true, 1, report);
   std::uint64_t m = s.count(false, "tetrahedron count");
   std::int64_t per_tet = 4, attributes = 0;
   if (!s.at_line_end()) per_tet = s.integer(true, "nodes per tetrahedron");
@@ -359,10 +114,138 @@ class TagMap {
   std::vector<std::pair<std::int64_t, Index>> sparse_;
 };
 
-MeshData read_msh(std::string_view name, std::string_view bytes) {
-  Scanner s(name, bytes, false);
+/// Skips a section we do not need ($PhysicalNames, $Comments, ...) up to its $End line.
+void skip_section(Scanner& s, const std::string& sname) {
+  std::string end = "$End" + sname;
+  while (true) {
+    std::string_view t = s.token();
+    if (t.empty()) s.fail("unexpected end of file: missing " + end);
+    if (t == end) return;
+  }
+}
+
+/// $NodeData (the same in MSH 2.2 and 4.1): string tags (the first is the view's name), real tags,
+/// integer tags (time step, components, node count), then "node-tag value..." lines. A view named
+/// "label" or "steiner" with one component fills the points' labels or Steiner flags; other views
+/// are skipped.
+void read_node_data(Scanner& s, const TagMap& tags, MeshData& mesh) {
+  std::uint64_t strings = s.count(false, "string tag count", 1024);
+  std::string view;
+  for (std::uint64_t k = 0; k < strings; ++k) {
+    std::string_view t = s.token();
+    if (t.empty()) s.fail("unexpected end of file in $NodeData");
+    std::string word(t);
+    // A quoted string may hold blanks: read up to its closing quote.
+    if (word.front() == '"')
+      while (word.size() < 2 || word.back() != '"') {
+        std::string_view more = s.token_in_line();
+        if (more.empty()) s.fail("unterminated string tag in $NodeData");
+        word += ' ';
+        word += more;
+      }
+    if (k == 0) view = word.size() >= 2 && word.front() == '"' ? word.substr(1, word.size() - 2) : word;
+  }
+  std::uint64_t reals = s.count(false, "real tag count", 1024);
+  for (std::uint64_t k = 0; k < reals; ++k) s.real(false, "real tag");
+  std::uint64_t ints = s.count(false, "integer tag count", 1024);
+  std::vector<std::int64_t> itag;
+  for (std::uint64_t k = 0; k < ints; ++k) itag.push_back(s.integer(false, "integer tag"));
+  const std::int64_t components = ints > 1 ? itag[1] : 1;
+  const std::uint64_t count = ints > 2 ? static_cast<std::uint64_t>(std::max<std::int64_t>(itag[2], 0)) : 0;
+  const bool wanted = (view == "label" || view == "steiner") && components == 1;
+  if (components < 1 || components > 9)
+    s.fail("$NodeData with " + std::to_string(components) + " components");
+  const std::size_t n = mesh.points.size();
+  if (wanted) {
+    if (view == "label")
+      mesh.points.labels.assign(n, 0);
+    else
+      mesh.points.steiner.assign(n, 0);
+  }
+  for (std::uint64_t i = 0; i < count; ++i) {
+    std::int64_t tag = s.integer(false, "node tag in $NodeData");
+    Index v = tags.find(tag);
+    if (v == no_index) s.fail("$NodeData refers to unknown node tag " + std::to_string(tag));
+    for (std::int64_t c = 0; c < components; ++c) {
+      double value = s.real(
+          true, [&] { return "value of node " + std::to_string(tag) + " in $NodeData '" + view + "'"; });
+      if (!wanted) continue;
+      if (view == "label") {
+        if (!(value == std::floor(value)) || value < std::numeric_limits<std::int32_t>::min() ||
+            value > std::numeric_limits<std::int32_t>::max())
+          s.fail("label " + std::to_string(value) + " of node " + std::to_string(tag) +
+                 " is not a 32-bit integer");
+        mesh.points.labels[v] = static_cast<std::int32_t>(value);
+      } else {
+        if (value != 0 && value != 1)
+          s.fail("steiner flag " + std::to_string(value) + " of node " + std::to_string(tag) +
+                 " is not 0 or 1");
+        mesh.points.steiner[v] = static_cast<std::uint8_t>(value);
+      }
+    }
+  }
+}
+
+/// Gmsh MSH 2.2 ASCII (Gmsh reference manual, "Legacy formats"): $Nodes "n", then "tag x y z"
+/// lines; $Elements "m", then "tag type ntags tags... nodes..." lines. A tetrahedron (type 4)
+/// takes its first tag, the physical entity, as its label; all-zero physical tags mean no labels.
+void read_msh2_nodes(Scanner& s, MeshData& mesh, TagMap& tags, std::size_t size) {
+  std::uint64_t total = s.count(false, "node count");
+  std::size_t section_line = s.line();
+  std::vector<std::pair<std::int64_t, Index>> node_tags;
+  node_tags.reserve(safe_reserve(total, size, 8));
+  mesh.points.reserve(safe_reserve(total, size, 8));
+  for (std::uint64_t i = 0; i < total; ++i) {
+    std::int64_t tag = s.integer(
+        false, [&] { return "tag of node " + std::to_string(i + 1) + " of " + std::to_string(total); });
+    if (tag <= 0) s.fail("node tag " + std::to_string(tag) + " must be positive");
+    auto what = [&] { return "coordinate of node " + std::to_string(tag); };
+    double x = s.coordinate(true, what), y = s.coordinate(true, what), z = s.coordinate(true, what);
+    mesh.points.push_back(x, y, z);
+    node_tags.emplace_back(tag, static_cast<Index>(i));
+    s.next_line();
+  }
+  tags.build(s, std::move(node_tags), section_line);
+}
+
+void read_msh2_elements(Scanner& s, MeshData& mesh, const TagMap& tags, std::vector<int>& labels,
+                        bool& any_label) {
+  std::uint64_t total = s.count(false, "element count", std::uint64_t{1} << 62);
+  s.next_line();
+  for (std::uint64_t c = 0; c < total; ++c) {
+    s.integer(false,
+              [&] { return "tag of element " + std::to_string(c + 1) + " of " + std::to_string(total); });
+    std::int64_t type = s.integer(true, "element type");
+    std::uint64_t ntags = s.count(true, "element tag count", 1024);
+    std::int64_t physical = 0;
+    for (std::uint64_t k = 0; k < ntags; ++k) {
+      std::int64_t t = s.integer(true, "element tag");
+      if (k == 0) physical = t;
+    }
+    if (type == 4) {
+      Tet t{};
+      for (std::size_t k = 0; k < 4; ++k) {
+        std::int64_t tag =
+            s.integer(true, [&] { return "node " + std::to_string(k + 1) + " of a tetrahedron"; });
+        Index v = tags.find(tag);
+        if (v == no_index) s.fail("element refers to unknown node tag " + std::to_string(tag));
+        t[k] = v;
+      }
+      if (physical < std::numeric_limits<int>::min() || physical > std::numeric_limits<int>::max())
+        s.fail("physical tag out of range");
+      any_label = any_label || physical != 0;
+      mesh.tets.push_back(t);
+      labels.push_back(static_cast<int>(physical));
+    }
+    // Other element types (points, lines, triangles, ...) are skipped, one element a line.
+    s.next_line();
+  }
+}
+
+MeshData read_msh(std::string_view name, std::string_view bytes, ReadReport* report) {
+  Scanner s(name, bytes, false, 1, report);
   MeshData mesh;
-  bool have_format = false, have_nodes = false;
+  bool have_format = false, have_nodes = false, legacy = false;
   std::unordered_map<std::int64_t, int> volume_physical;  // volume entity tag → first physical tag
   TagMap tags;
   bool any_label = false;
@@ -375,12 +258,24 @@ MeshData read_msh(std::string_view name, std::string_view bytes) {
     if (!have_format && sname != "MeshFormat") s.fail("not a Gmsh MSH file: expected $MeshFormat first");
     if (sname == "MeshFormat") {
       std::string_view version = s.require(false, "MSH version");
-      if (version != "4.1") s.fail("MSH version " + quoted(version) + " is not supported (only 4.1)");
+      legacy = version == "2.2" || version == "2.1" || version == "2" || version == "2.0";
+      if (!legacy && version != "4.1")
+        s.fail("MSH version " + quoted(version) + " is not supported (2.2 and 4.1, ASCII)");
       std::int64_t file_type = s.integer(true, "file type");
-      if (file_type != 0) s.fail("binary MSH is not supported (only ASCII)");
+      if (file_type != 0) s.fail("binary MSH is not supported (2.2 and 4.1, ASCII only)");
       s.require(true, "data size");
       have_format = true;
-    } else if (sname == "Entities") {
+    } else if (sname == "Nodes" && legacy) {
+      if (have_nodes) s.fail("more than one $Nodes section");
+      have_nodes = true;
+      read_msh2_nodes(s, mesh, tags, bytes.size());
+    } else if (sname == "Elements" && legacy) {
+      if (!have_nodes) s.fail("$Elements before $Nodes");
+      read_msh2_elements(s, mesh, tags, labels, any_label);
+    } else if (sname == "NodeData") {
+      if (!have_nodes) s.fail("$NodeData before $Nodes");
+      read_node_data(s, tags, mesh);
+    } else if (sname == "Entities" && !legacy) {
       std::uint64_t counts[4];
       for (int d = 0; d < 4; ++d) counts[d] = s.count(false, "entity count");
       for (int d = 0; d < 4; ++d) {
@@ -483,13 +378,7 @@ MeshData read_msh(std::string_view name, std::string_view bytes) {
         s.fail("$Elements declares " + std::to_string(total) + " elements but its blocks hold " +
                std::to_string(seen));
     } else {
-      // A section we do not need ($PhysicalNames, $NodeData, $Comments, ...): skipped to its end.
-      std::string end = "$End" + sname;
-      while (true) {
-        std::string_view t = s.token();
-        if (t.empty()) s.fail("unexpected end of file: missing " + end);
-        if (t == end) break;
-      }
+      skip_section(s, sname);
       continue;
     }
     s.expect("$End" + sname);
@@ -508,8 +397,10 @@ bool iequals(std::string_view a, std::string_view b) {
          });
 }
 
-MeshData read_medit(std::string_view name, std::string_view bytes) {
-  Scanner s(name, bytes, true);
+MeshData read_medit(std::string_view name, std::string_view bytes, ReadReport* report) {
+  Scanner s(name, bytes, true, 1, report);
+  std::vector<std::int32_t> vertex_refs;
+  bool any_vertex_ref = false;
   MeshData mesh;
   bool have_version = false, have_vertices = false, any_label = false;
   std::vector<int> labels;
@@ -554,7 +445,11 @@ MeshData read_medit(std::string_view name, std::string_view bytes) {
           return "coordinate of vertex " + std::to_string(i + 1) + " of " + std::to_string(n);
         };
         double x = s.coordinate(false, what), y = s.coordinate(false, what), z = s.coordinate(false, what);
-        s.integer(false, [&] { return "reference of vertex " + std::to_string(i + 1); });
+        std::int64_t ref = s.integer(false, [&] { return "reference of vertex " + std::to_string(i + 1); });
+        if (ref < std::numeric_limits<std::int32_t>::min() || ref > std::numeric_limits<std::int32_t>::max())
+          s.fail("vertex reference out of range");
+        any_vertex_ref = any_vertex_ref || ref != 0;
+        vertex_refs.push_back(static_cast<std::int32_t>(ref));
         mesh.points.push_back(x, y, z);
       }
     } else if (iequals(kw, "Tetrahedra")) {
@@ -595,6 +490,8 @@ MeshData read_medit(std::string_view name, std::string_view bytes) {
   if (!have_vertices) s.fail("no Vertices section");
   // Medit has no "no reference" value: all-zero references mean the mesh carries no labels.
   if (any_label) mesh.labels = std::move(labels);
+  // The same for vertex references, which carry the points' labels.
+  if (any_vertex_ref) mesh.points.labels = std::move(vertex_refs);
   return mesh;
 }
 
@@ -602,26 +499,30 @@ MeshData read_medit(std::string_view name, std::string_view bytes) {
 }  // namespace detail
 
 MeshData read_tetgen_from_buffers(std::string_view node_name, std::string_view node_bytes,
-                                  std::string_view ele_name, std::string_view ele_bytes) {
+                                  std::string_view ele_name, std::string_view ele_bytes, ReadReport* report) {
+  node_bytes = detail::strip_bom(node_bytes);
+  ele_bytes = detail::strip_bom(ele_bytes);
   if (node_bytes.empty()) throw InputError(std::string(node_name), 1, "empty file");
-  detail::NodeFile node = detail::read_node_buffer(node_name, node_bytes);
+  detail::NodeFile node = detail::read_node_buffer(node_name, node_bytes, report);
   MeshData mesh;
   mesh.points = std::move(node.points);
-  detail::read_ele(ele_name, ele_bytes, node.base, mesh);
+  detail::read_ele(ele_name, ele_bytes, node.base, mesh, report);
   return mesh;
 }
 
-MeshData read_mesh_from_buffer(std::string_view name, std::string_view bytes, std::string_view format) {
+MeshData read_mesh_from_buffer(std::string_view name, std::string_view bytes, std::string_view format,
+                               ReadReport* report) {
   std::string f = detail::normalized_format(format);
+  bytes = detail::strip_bom(bytes);
   if (bytes.empty()) throw InputError(std::string(name), 1, "empty file");
-  if (f == ".vtu") return detail::read_vtu(name, bytes);
-  if (f == ".msh") return detail::read_msh(name, bytes);
-  if (f == ".mesh") return detail::read_medit(name, bytes);
+  if (f == ".vtu") return detail::read_vtu(name, bytes, report);
+  if (f == ".msh") return detail::read_msh(name, bytes, report);
+  if (f == ".mesh") return detail::read_medit(name, bytes, report);
   throw InputError(std::string(name), 0,
                    "unknown single-file mesh format '" + f + "' (expected .vtu, .msh or .mesh)");
 }
 
-MeshData read_mesh(const std::filesystem::path& file) {
+MeshData read_mesh(const std::filesystem::path& file, ReadReport* report) {
   std::string f = detail::normalized_format(file.extension().string());
   if (f == ".node" || f == ".ele") {
     std::filesystem::path node = file, ele = file;
@@ -629,7 +530,7 @@ MeshData read_mesh(const std::filesystem::path& file) {
     ele.replace_extension(".ele");
     std::string node_bytes = detail::read_file_bytes(node);
     std::string ele_bytes = detail::read_file_bytes(ele);
-    return read_tetgen_from_buffers(node.string(), node_bytes, ele.string(), ele_bytes);
+    return read_tetgen_from_buffers(node.string(), node_bytes, ele.string(), ele_bytes, report);
   }
   if (f == ".tets")
     throw InputError(file.string(), 0,
@@ -639,7 +540,7 @@ MeshData read_mesh(const std::filesystem::path& file) {
         file.string(), 0,
         "unknown mesh format '" + file.extension().string() + "' (expected .vtu, .node/.ele, .msh or .mesh)");
   std::string bytes = detail::read_file_bytes(file);
-  return read_mesh_from_buffer(file.string(), bytes, f);
+  return read_mesh_from_buffer(file.string(), bytes, f, report);
 }
 
 }  // namespace molar::io

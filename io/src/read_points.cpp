@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,30 +24,82 @@ auto vertex_what(const char* axis, std::uint64_t i) {
   return [axis, i] { return std::string(axis) + " coordinate of vertex " + std::to_string(i); };
 }
 
-/// `.xyz`: x y z per line; '#' comments, blank lines and extra columns ignored.
-PointSet read_xyz(std::string_view name, std::string_view bytes) {
-  Scanner s(name, bytes, true);
+/// An integer label read as a real (PLY property, TetGen attribute): integer-valued and in range.
+bool label_of(double v, std::int32_t& out) {
+  if (!(v == std::floor(v)) || v < std::numeric_limits<std::int32_t>::min() ||
+      v > std::numeric_limits<std::int32_t>::max())
+    return false;
+  out = static_cast<std::int32_t>(v);
+  return true;
+}
+
+/// `.xyz`: x y z per line; '#' comments and blank lines ignored. The rules, in order:
+/// - a first line holding a single integer is the point count (CGAL's XYZ allows it); the file
+///   must then hold exactly that many points;
+/// - the first point line fixes the columns: with exactly 4 (x y z label) the 4th column is an
+///   integer label of every point and every point line must have 4 columns; with 3, or 5 and more
+///   (normals, colours, the tooth's x y z slice boundary contour), columns after z are ignored.
+PointSet read_xyz(std::string_view name, std::string_view bytes, ReadReport* report) {
+  Scanner s(name, bytes, true, 1, report);
   PointSet points;
-  points.reserve(safe_reserve(bytes.size() / 24, bytes.size(), 6));
+  std::optional<std::uint64_t> declared;
+  std::size_t declared_line = 0;
+  {
+    Scanner probe = s;
+    std::int64_t count = 0;
+    if (!probe.at_end() && parse_int(probe.token(), count) && probe.at_line_end() && count >= 0) {
+      declared = static_cast<std::uint64_t>(count);
+      declared_line = probe.line();
+      s = probe;
+      s.next_line();
+    }
+  }
+  bool labelled = false;
+  {
+    Scanner probe = s;
+    int columns = 0;
+    if (!probe.at_end())
+      while (!probe.token_in_line().empty()) ++columns;
+    labelled = columns == 4;
+  }
+  points.reserve(safe_reserve(declared.value_or(bytes.size() / 24), bytes.size(), 6));
+  if (labelled) points.labels.reserve(points.xyz.capacity() / 3);
   while (!s.at_end()) {
     std::uint64_t i = points.size();
     double x = s.coordinate(false, vertex_what("x", i));
     double y = s.coordinate(true, vertex_what("y", i));
     double z = s.coordinate(true, vertex_what("z", i));
     points.push_back(x, y, z);
+    if (labelled) {
+      std::int64_t label = s.integer(true, [i] {
+        return "label of point " + std::to_string(i) +
+               " (the first point line has 4 columns, x y z label, so the 4th column is an integer label)";
+      });
+      if (label < std::numeric_limits<std::int32_t>::min() ||
+          label > std::numeric_limits<std::int32_t>::max())
+        s.fail("label " + std::to_string(label) + " of point " + std::to_string(i) +
+               " is outside 32-bit range");
+      points.labels.push_back(static_cast<std::int32_t>(label));
+      if (!s.at_line_end())
+        s.fail("point " + std::to_string(i) +
+               " has more than 4 columns; the first point line has 4 (x y z label)");
+    }
     s.next_line();
   }
   if (points.empty()) {
     s.token();  // moves the error line to the end of the file
     s.fail("no points");
   }
+  if (declared && *declared != points.size())
+    s.fail_at(declared_line, "the first line declares " + std::to_string(*declared) +
+                                 " points, the file has " + std::to_string(points.size()));
   return points;
 }
 
 /// `.off`: an optional OFF/COFF/NOFF/CNOFF keyword, then "vertices faces edges", then one vertex a
 /// line (extra columns such as colours ignored). Faces are not read.
-PointSet read_off(std::string_view name, std::string_view bytes) {
-  Scanner s(name, bytes, true);
+PointSet read_off(std::string_view name, std::string_view bytes, ReadReport* report) {
+  Scanner s(name, bytes, true, 1, report);
   std::string_view first = s.require(false, "OFF header");
   std::uint64_t n = 0;
   std::int64_t probe = 0;
@@ -143,9 +197,9 @@ double ply_binary_value(const unsigned char* p, const PlyType& type, bool big_en
   }
 }
 
-PointSet read_ply(std::string_view name, std::string_view bytes) {
+PointSet read_ply(std::string_view name, std::string_view bytes, ReadReport* report) {
   // The header is ASCII lines up to "end_header" (Turk, "The PLY Polygon File Format", 1994).
-  Scanner s(name, bytes, false);
+  Scanner s(name, bytes, false, 1, report);
   if (s.token() != "ply") s.fail("not a PLY file: the first line must be 'ply'");
   s.next_line();
   enum class Format { none, ascii, little, big } format = Format::none;
@@ -211,6 +265,9 @@ PointSet read_ply(std::string_view name, std::string_view bytes) {
   // Locate the vertex element and its x, y, z properties.
   std::size_t vertex_element = elements.size();
   std::array<std::size_t, 3> xyz_index{};
+  // Optional per-vertex integer properties molar writes and reads back.
+  constexpr std::size_t none = static_cast<std::size_t>(-1);
+  std::size_t label_index = none, steiner_index = none;
   for (std::size_t e = 0; e < elements.size(); ++e) {
     if (elements[e].name != "vertex") continue;
     if (vertex_element != elements.size()) s.fail_at(elements[e].line, "more than one vertex element");
@@ -225,6 +282,13 @@ PointSet read_ply(std::string_view name, std::string_view bytes) {
       if (it->is_list) s.fail_at(elements[e].line, std::string("vertex property ") + axes[a] + " is a list");
       xyz_index[a] = static_cast<std::size_t>(it - props.begin());
     }
+    for (std::size_t k = 0; k < elements[e].properties.size(); ++k) {
+      const PlyProperty& p = elements[e].properties[k];
+      if (p.name != "label" && p.name != "steiner") continue;
+      if (p.is_list)
+        s.fail_at(elements[e].line, "vertex property " + p.name + " is a list, expected a scalar");
+      (p.name == "label" ? label_index : steiner_index) = k;
+    }
   }
   if (vertex_element == elements.size()) s.fail_at(header_end_line, "PLY file has no vertex element");
   std::uint64_t n = elements[vertex_element].count;
@@ -235,6 +299,23 @@ PointSet read_ply(std::string_view name, std::string_view bytes) {
   PointSet points;
   points.reserve(safe_reserve(n, bytes.size(), format == Format::ascii ? 6 : 3));
   std::array<double, 3> v{};
+  if (label_index != none) points.labels.reserve(points.xyz.capacity() / 3);
+  if (steiner_index != none) points.steiner.reserve(points.xyz.capacity() / 3);
+  // A label or steiner value of vertex i; nullopt-free: the error names the vertex.
+  auto attribute = [&](double d, std::size_t k, std::uint64_t i, std::size_t line) {
+    std::int32_t l = 0;
+    if (k == label_index) {
+      if (!label_of(d, l))
+        s.fail_at(line, "vertex " + std::to_string(i) + ": label " + std::to_string(d) +
+                            " is not a 32-bit integer");
+      points.labels.push_back(l);
+    } else if (k == steiner_index) {
+      if (!(d == 0 || d == 1))
+        s.fail_at(line,
+                  "vertex " + std::to_string(i) + ": steiner flag " + std::to_string(d) + " is not 0 or 1");
+      points.steiner.push_back(static_cast<std::uint8_t>(d));
+    }
+  };
 
   if (format == Format::ascii) {
     // Error text is built only on failure: a message string per value would dominate the run time.
@@ -262,6 +343,7 @@ PointSet read_ply(std::string_view name, std::string_view bytes) {
             for (double j = 0; j < m; ++j) value(el, i, p, false);
           } else {
             double d = value(el, i, p, false);
+            if (is_vertex && (k == label_index || k == steiner_index)) attribute(d, k, i, s.line());
             if (is_vertex)
               for (int a = 0; a < 3; ++a)
                 if (xyz_index[a] == k) {
@@ -316,6 +398,7 @@ PointSet read_ply(std::string_view name, std::string_view bytes) {
           if (size - pos < p.type.size) short_data(el, i);
           if (e == vertex_element) {
             double value = ply_binary_value(data + pos, p.type, big);
+            if (k == label_index || k == steiner_index) attribute(value, k, i, el.line);
             for (int a = 0; a < 3; ++a)
               if (xyz_index[a] == k) {
                 if (!std::isfinite(value))
@@ -335,19 +418,59 @@ PointSet read_ply(std::string_view name, std::string_view bytes) {
 
 }  // namespace
 
-NodeFile read_node_buffer(std::string_view name, std::string_view bytes) {
+NodeFile read_node_buffer(std::string_view name, std::string_view bytes, ReadReport* report) {
   // TetGen manual, section 5.2.1: "<# of points> <dimension (3)> <# of attributes> <boundary markers
   // (0 or 1)>", then "<point #> <x> <y> <z> [attributes] [boundary marker]"; numbering starts at 0 or 1.
-  Scanner s(name, bytes, true);
+  // Labels: molar writes a second line "# molar point attributes: label steiner" (or one of the two)
+  // naming its attributes. Without it the first attribute is the label when it is an integer for
+  // every point (TetGen attributes are reals: others are ignored), else the boundary marker is.
+  Scanner s(name, bytes, true, 1, report);
   std::uint64_t n = s.count(false, "point count");
+  std::int64_t attributes = 0, markers = 0;
   if (!s.at_line_end()) {
     std::int64_t dim = s.integer(true, "dimension");
     if (dim != 3) s.fail("dimension " + std::to_string(dim) + " is not supported (only 3)");
+  }
+  if (!s.at_line_end()) attributes = static_cast<std::int64_t>(s.count(true, "attribute count", 1u << 20));
+  if (!s.at_line_end()) {
+    markers = s.integer(true, "boundary marker flag");
+    if (markers != 0 && markers != 1)
+      s.fail("boundary marker flag must be 0 or 1, found " + std::to_string(markers));
+  }
+  // The molar comment, if the next line is one.
+  int label_attribute = -1, steiner_attribute = -1;
+  bool named = false;
+  {
+    std::size_t eol = bytes.find('\n', s.position());
+    if (eol != std::string_view::npos) {
+      std::string_view next = bytes.substr(eol + 1);
+      constexpr std::string_view tag = "# molar point attributes:";
+      if (next.substr(0, tag.size()) == tag) {
+        named = true;
+        std::string_view rest = next.substr(tag.size());
+        Scanner names(name, rest.substr(0, rest.find('\n')), false, s.line() + 1);
+        int k = 0;
+        for (std::string_view w = names.token_in_line(); !w.empty(); w = names.token_in_line(), ++k) {
+          if (w == "label")
+            label_attribute = k;
+          else if (w == "steiner")
+            steiner_attribute = k;
+          else
+            names.fail("unknown attribute name " + quoted(w) + " (molar writes label and steiner)");
+        }
+        if (k != attributes)
+          names.fail("names " + std::to_string(k) + " attributes, the header declares " +
+                     std::to_string(attributes));
+      }
+    }
   }
   s.next_line();
   if (n == 0) s.fail("no points (a .node with 0 points refers to a .poly file, which is not supported)");
   NodeFile out;
   out.points.reserve(safe_reserve(n, bytes.size(), 8));
+  std::vector<double> first_attribute;
+  std::vector<std::int64_t> marker_values;
+  if (!named && attributes > 0) first_attribute.reserve(out.points.xyz.capacity() / 3);
   for (std::uint64_t i = 0; i < n; ++i) {
     std::int64_t index =
         s.integer(false, [&] { return "index of point " + std::to_string(i) + " of " + std::to_string(n); });
@@ -363,27 +486,65 @@ NodeFile read_node_buffer(std::string_view name, std::string_view bytes) {
     double y = s.coordinate(true, vertex_what("y", i));
     double z = s.coordinate(true, vertex_what("z", i));
     out.points.push_back(x, y, z);
+    for (std::int64_t k = 0; k < attributes; ++k) {
+      double a = s.real(
+          true, [&] { return "attribute " + std::to_string(k + 1) + " of point " + std::to_string(i); });
+      if (named && k == label_attribute) {
+        std::int32_t l = 0;
+        if (!label_of(a, l))
+          s.fail("label " + std::to_string(a) + " of point " + std::to_string(i) +
+                 " is not a 32-bit integer");
+        out.points.labels.push_back(l);
+      } else if (named && k == steiner_attribute) {
+        if (!(a == 0 || a == 1))
+          s.fail("steiner flag " + std::to_string(a) + " of point " + std::to_string(i) + " is not 0 or 1");
+        out.points.steiner.push_back(static_cast<std::uint8_t>(a));
+      } else if (!named && k == 0) {
+        first_attribute.push_back(a);
+      }
+    }
+    if (markers) {
+      const std::int64_t m = s.integer(true, [&] { return "boundary marker of point " + std::to_string(i); });
+      if (m < std::numeric_limits<std::int32_t>::min() || m > std::numeric_limits<std::int32_t>::max())
+        s.fail("boundary marker " + std::to_string(m) + " is outside 32-bit range");
+      marker_values.push_back(m);
+    }
     s.next_line();
+  }
+  if (!named) {
+    std::vector<std::int32_t> labels(first_attribute.size());
+    bool integral = !first_attribute.empty();
+    for (std::size_t i = 0; i < first_attribute.size() && integral; ++i)
+      integral = label_of(first_attribute[i], labels[i]);
+    if (integral) {
+      out.points.labels = std::move(labels);
+    } else if (markers) {
+      out.points.labels.resize(marker_values.size());
+      for (std::size_t i = 0; i < marker_values.size(); ++i)
+        out.points.labels[i] = static_cast<std::int32_t>(marker_values[i]);
+    }
   }
   return out;
 }
 
 }  // namespace detail
 
-PointSet read_points_from_buffer(std::string_view name, std::string_view bytes, std::string_view format) {
+PointSet read_points_from_buffer(std::string_view name, std::string_view bytes, std::string_view format,
+                                 ReadReport* report) {
   std::string f = detail::normalized_format(format);
+  bytes = detail::strip_bom(bytes);
   if (bytes.empty()) throw InputError(std::string(name), 1, "empty file");
-  if (f == ".xyz") return detail::read_xyz(name, bytes);
-  if (f == ".node") return detail::read_node_buffer(name, bytes).points;
-  if (f == ".off") return detail::read_off(name, bytes);
-  if (f == ".ply") return detail::read_ply(name, bytes);
+  if (f == ".xyz") return detail::read_xyz(name, bytes, report);
+  if (f == ".node") return detail::read_node_buffer(name, bytes, report).points;
+  if (f == ".off") return detail::read_off(name, bytes, report);
+  if (f == ".ply") return detail::read_ply(name, bytes, report);
   throw InputError(std::string(name), 0,
                    "unknown point format '" + f + "' (expected .xyz, .node, .off or .ply)");
 }
 
-PointSet read_points(const std::filesystem::path& file) {
+PointSet read_points(const std::filesystem::path& file, ReadReport* report) {
   std::string bytes = detail::read_file_bytes(file);
-  return read_points_from_buffer(file.string(), bytes, file.extension().string());
+  return read_points_from_buffer(file.string(), bytes, file.extension().string(), report);
 }
 
 }  // namespace molar::io

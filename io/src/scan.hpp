@@ -33,17 +33,69 @@ namespace molar::io::detail {
 /// Blank characters inside a line ('\n' ends a line and is handled separately).
 inline bool is_blank(char c) noexcept { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
-/// Parses the whole of `s` as a double (a leading '+' allowed). Returns false on any leftover
-/// character or an out-of-range value; "nan"/"inf" parse (the caller decides whether they are allowed).
-inline bool parse_double(std::string_view s, double& out) noexcept {
+/// Why a decimal did not fit a double: its magnitude is above DBL_MAX or below the smallest
+/// subnormal. Decided from the decimal exponent of the leading significant digit, which is >= 308
+/// or <= -325 whenever std::from_chars reports out of range.
+inline bool decimal_underflows(std::string_view s) noexcept {
+  std::size_t i = 0;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::int64_t lead = 0;  // decimal exponent of the first nonzero digit, before the 'e' part
+  bool seen_digit = false, after_point = false;
+  std::int64_t integer_digits = 0, zeros_after_point = 0;
+  for (; i < s.size() && s[i] != 'e' && s[i] != 'E'; ++i) {
+    if (s[i] == '.') {
+      after_point = true;
+    } else if (!seen_digit && s[i] == '0') {
+      if (after_point) ++zeros_after_point;
+    } else {
+      if (!seen_digit) seen_digit = true;
+      if (!after_point) ++integer_digits;
+    }
+  }
+  if (!seen_digit) return true;
+  lead = integer_digits > 0 ? integer_digits - 1 : -(zeros_after_point + 1);
+  std::int64_t exponent = 0;
+  if (i < s.size()) {
+    ++i;
+    bool negative = false;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) negative = s[i++] == '-';
+    for (; i < s.size() && exponent < (std::int64_t{1} << 40); ++i) exponent = 10 * exponent + (s[i] - '0');
+    if (negative) exponent = -exponent;
+  }
+  return lead + exponent < 0;
+}
+
+enum class ParsedReal { ok, bad, underflow, overflow };
+
+/// Parses the whole of `s` as a double (a leading '+' allowed); "nan"/"inf" parse (the caller
+/// decides whether they are allowed). A decimal below the smallest subnormal gives a zero of its
+/// sign and `underflow`; one above DBL_MAX gives `overflow`.
+inline ParsedReal parse_real(std::string_view s, double& out) noexcept {
   if (!s.empty() && s.front() == '+') {
     s.remove_prefix(1);
-    if (!s.empty() && s.front() == '-') return false;
+    if (!s.empty() && s.front() == '-') return ParsedReal::bad;
   }
-  if (s.empty()) return false;
+  if (s.empty()) return ParsedReal::bad;
   const char* end = s.data() + s.size();
   auto [p, ec] = std::from_chars(s.data(), end, out);
-  return ec == std::errc() && p == end;
+  if (p != end) return ParsedReal::bad;
+  if (ec == std::errc::result_out_of_range) {
+    if (!decimal_underflows(s)) return ParsedReal::overflow;
+    out = s.front() == '-' ? -0.0 : 0.0;
+    return ParsedReal::underflow;
+  }
+  return ec == std::errc() ? ParsedReal::ok : ParsedReal::bad;
+}
+
+/// Parses the whole of `s` as a double; false on anything parse_real does not call ok.
+inline bool parse_double(std::string_view s, double& out) noexcept {
+  return parse_real(s, out) == ParsedReal::ok;
+}
+
+/// A UTF-8 byte order mark at the start of a text file (some Windows tools write one) is not data.
+inline std::string_view strip_bom(std::string_view bytes) noexcept {
+  if (bytes.size() >= 3 && bytes.substr(0, 3) == "\xEF\xBB\xBF") bytes.remove_prefix(3);
+  return bytes;
 }
 
 /// Parses the whole of `s` as a signed 64-bit integer (a leading '+' allowed).
@@ -71,13 +123,16 @@ inline std::string quoted(std::string_view token) {
 /// formats (.xyz, .node, .off) use to ignore extra columns and detect short lines.
 class Scanner {
  public:
-  Scanner(std::string_view file, std::string_view text, bool hash_comments, std::size_t first_line = 1)
+  /// `report` (may be null) counts decimals read as 0 because they underflow.
+  Scanner(std::string_view file, std::string_view text, bool hash_comments, std::size_t first_line = 1,
+          ReadReport* report = nullptr)
       : file_(file),
         text_(text),
         hash_comments_(hash_comments),
         line_(first_line),
         first_line_(first_line),
-        token_line_(first_line) {}
+        token_line_(first_line),
+        report_(report) {}
 
   std::string_view token() {
     skip_blank(true);
@@ -136,7 +191,20 @@ class Scanner {
   double real(bool in_line, const What& what) {
     std::string_view t = require(in_line, what);
     double v = 0;
-    if (!parse_double(t, v)) fail("cannot parse " + quoted(t) + " as a number (" + describe(what) + ")");
+    switch (parse_real(t, v)) {
+      case ParsedReal::ok:
+        break;
+      case ParsedReal::underflow:
+        if (report_ && report_->underflows++ == 0)
+          report_->first_underflow =
+              std::string(file_) + ":" + std::to_string(token_line_) + ": " + quoted(t);
+        break;
+      case ParsedReal::overflow:
+        fail("cannot parse " + quoted(t) + ": beyond the largest double, 1.7976931348623157e308 (" +
+             describe(what) + ")");
+      case ParsedReal::bad:
+        fail("cannot parse " + quoted(t) + " as a number (" + describe(what) + ")");
+    }
     return v;
   }
   /// A finite coordinate: NaN and infinities are rejected (DESIGN.md, "bad input").
@@ -219,6 +287,7 @@ class Scanner {
   std::size_t line_;
   std::size_t first_line_;
   std::size_t token_line_;
+  ReadReport* report_;
 };
 
 /// Capacity to reserve for `declared` items when each takes at least `min_bytes` of the buffer:
@@ -288,7 +357,10 @@ struct NodeFile {
   PointSet points;
   std::int64_t base = 0;
 };
-NodeFile read_node_buffer(std::string_view name, std::string_view bytes);
+NodeFile read_node_buffer(std::string_view name, std::string_view bytes, ReadReport* report = nullptr);
+
+/// The `.vtu` reader (read_vtu.cpp).
+MeshData read_vtu(std::string_view name, std::string_view bytes, ReadReport* report);
 
 /// Lower-case extension including the dot (".ply"), or the format name given with or without a dot.
 std::string normalized_format(std::string_view format_or_extension);

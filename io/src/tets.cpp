@@ -41,6 +41,7 @@ std::string canonical_tets_text(const std::vector<Tet>& tets) {
 
 std::vector<Tet> read_tets_from_buffer(std::string_view name, std::string_view bytes,
                                        std::size_t vertex_count) {
+  bytes = detail::strip_bom(bytes);
   if (bytes.empty()) throw InputError(std::string(name), 1, "empty file");
   detail::Scanner s(name, bytes, false);
   std::vector<Tet> tets;

@@ -18,13 +18,20 @@ namespace molar::io {
 
 namespace {
 
+void check_point_fields(const std::filesystem::path& file, const PointSet& points) {
+  if (!points.labels.empty() && points.labels.size() != points.size())
+    throw std::invalid_argument(file.string() + ": point labels has " + std::to_string(points.labels.size()) +
+                                " entries for " + std::to_string(points.size()) + " points");
+  if (!points.steiner.empty() && points.steiner.size() != points.size())
+    throw std::invalid_argument(file.string() + ": steiner has " + std::to_string(points.steiner.size()) +
+                                " entries for " + std::to_string(points.size()) + " points");
+}
+
 void check_mesh_fields(const std::filesystem::path& file, const MeshData& mesh) {
   if (!mesh.labels.empty() && mesh.labels.size() != mesh.tets.size())
     throw std::invalid_argument(file.string() + ": labels has " + std::to_string(mesh.labels.size()) +
                                 " entries for " + std::to_string(mesh.tets.size()) + " tetrahedra");
-  if (!mesh.steiner.empty() && mesh.steiner.size() != mesh.points.size())
-    throw std::invalid_argument(file.string() + ": steiner has " + std::to_string(mesh.steiner.size()) +
-                                " entries for " + std::to_string(mesh.points.size()) + " points");
+  check_point_fields(file, mesh.points);
   for (const Tet& t : mesh.tets)
     for (Index v : t)
       if (v >= mesh.points.size())
@@ -52,11 +59,21 @@ void write_vtu(std::ostream& os, const MeshData& mesh) {
       .text("\" NumberOfCells=\"")
       .integer(static_cast<std::int64_t>(mesh.tets.size()))
       .text("\">\n");
-  if (!mesh.steiner.empty()) {
-    out.text("      <PointData Scalars=\"steiner\">\n")
-        .text("        <DataArray type=\"UInt8\" Name=\"steiner\" format=\"ascii\">\n");
-    for (std::uint8_t s : mesh.steiner) out.integer(s).ch('\n');
-    out.text("        </DataArray>\n      </PointData>\n");
+  const PointSet& points = mesh.points;
+  if (!points.steiner.empty() || !points.labels.empty()) {
+    out.text(points.steiner.empty() ? "      <PointData Scalars=\"label\">\n"
+                                    : "      <PointData Scalars=\"steiner\">\n");
+    if (!points.steiner.empty()) {
+      out.text("        <DataArray type=\"UInt8\" Name=\"steiner\" format=\"ascii\">\n");
+      for (std::uint8_t s : points.steiner) out.integer(s).ch('\n');
+      out.text("        </DataArray>\n");
+    }
+    if (!points.labels.empty()) {
+      out.text("        <DataArray type=\"Int32\" Name=\"label\" format=\"ascii\">\n");
+      for (std::int32_t l : points.labels) out.integer(l).ch('\n');
+      out.text("        </DataArray>\n");
+    }
+    out.text("      </PointData>\n");
   }
   if (!mesh.labels.empty()) {
     out.text("      <CellData Scalars=\"label\">\n")
@@ -83,20 +100,27 @@ void write_vtu(std::ostream& os, const MeshData& mesh) {
   out.flush();
 }
 
-/// TetGen .node, 0-based (TetGen manual, section 5.2.1).
+/// TetGen .node, 0-based (TetGen manual, section 5.2.1). Point labels and Steiner flags are point
+/// attributes, named on a comment line (TetGen skips '#' lines) so that they read back as what
+/// they are.
 void write_node(std::ostream& os, const PointSet& points) {
   detail::OutBuffer out(os);
-  out.integer(static_cast<std::int64_t>(points.size())).text(" 3 0 0\n");
+  const bool labels = !points.labels.empty(), steiner = !points.steiner.empty();
+  out.integer(static_cast<std::int64_t>(points.size()))
+      .text(" 3 ")
+      .integer(int(labels) + int(steiner))
+      .text(" 0\n");
+  if (labels || steiner)
+    out.text("# molar point attributes:")
+        .text(labels ? " label" : "")
+        .text(steiner ? " steiner" : "")
+        .ch('\n');
   for (std::size_t i = 0; i < points.size(); ++i) {
     const double* p = points[i];
-    out.integer(static_cast<std::int64_t>(i))
-        .ch(' ')
-        .real(p[0])
-        .ch(' ')
-        .real(p[1])
-        .ch(' ')
-        .real(p[2])
-        .ch('\n');
+    out.integer(static_cast<std::int64_t>(i)).ch(' ').real(p[0]).ch(' ').real(p[1]).ch(' ').real(p[2]);
+    if (labels) out.ch(' ').integer(points.labels[i]);
+    if (steiner) out.ch(' ').integer(points.steiner[i]);
+    out.ch('\n');
   }
   out.flush();
 }
@@ -190,6 +214,23 @@ void write_msh(std::ostream& os, const MeshData& mesh) {
     }
   }
   out.text("$EndElements\n");
+  // Per-node attributes as $NodeData views (one string tag, the name; one real tag, the time;
+  // three integer tags: time step, components, node count), which Gmsh and meshio read back.
+  auto node_data = [&](const char* view, auto const& values) {
+    out.text("$NodeData\n1\n\"")
+        .text(view)
+        .text("\"\n1\n0\n3\n0\n1\n")
+        .integer(static_cast<std::int64_t>(n))
+        .ch('\n');
+    for (std::size_t i = 0; i < n; ++i)
+      out.integer(static_cast<std::int64_t>(i + 1))
+          .ch(' ')
+          .integer(static_cast<std::int64_t>(values[i]))
+          .ch('\n');
+    out.text("$EndNodeData\n");
+  };
+  if (!mesh.points.labels.empty()) node_data("label", mesh.points.labels);
+  if (!mesh.points.steiner.empty()) node_data("steiner", mesh.points.steiner);
   out.flush();
 }
 
@@ -202,7 +243,8 @@ void write_medit(std::ostream& os, const MeshData& mesh) {
       .ch('\n');
   for (std::size_t i = 0; i < mesh.points.size(); ++i) {
     const double* p = mesh.points[i];
-    out.real(p[0]).ch(' ').real(p[1]).ch(' ').real(p[2]).text(" 0\n");
+    out.real(p[0]).ch(' ').real(p[1]).ch(' ').real(p[2]).ch(' ');
+    out.integer(mesh.points.labels.empty() ? 0 : mesh.points.labels[i]).ch('\n');
   }
   out.text("\nTetrahedra\n").integer(static_cast<std::int64_t>(mesh.tets.size())).ch('\n');
   for (std::size_t c = 0; c < mesh.tets.size(); ++c) {
@@ -240,11 +282,15 @@ void write_mesh(const std::filesystem::path& file, const MeshData& mesh) {
 }
 
 void write_points(const std::filesystem::path& file, const PointSet& points) {
+  check_point_fields(file, points);
   write_atomically(file, [&](std::ostream& os) {
     detail::OutBuffer out(os);
+    const bool labels = !points.labels.empty();
     for (std::size_t i = 0; i < points.size(); ++i) {
       const double* p = points[i];
-      out.real(p[0]).ch(' ').real(p[1]).ch(' ').real(p[2]).ch('\n');
+      out.real(p[0]).ch(' ').real(p[1]).ch(' ').real(p[2]);
+      if (labels) out.ch(' ').integer(points.labels[i]);
+      out.ch('\n');
     }
     out.flush();
   });

@@ -81,7 +81,7 @@ mt::MeshData cube_mesh() {
   // Positively oriented (TetGen reports volumes, and would silently flip negative ones).
   m.tets = {{1, 2, 4, 7}, {0, 1, 2, 4}, {1, 3, 2, 7}, {1, 4, 5, 7}, {2, 6, 4, 7}};
   m.labels = {7, 7, 9, 3, 7};
-  m.steiner = {0, 0, 1, 0, 0, 0, 0, 1};
+  m.points.steiner = {0, 0, 1, 0, 0, 0, 0, 1};
   return m;
 }
 
@@ -191,7 +191,7 @@ TEST_P(MeshioReads, CountsCoordinatesTetsLabels) {
   ASSERT_TRUE(v.cell_data.count(label_key)) << "no cell data '" << label_key << "'";
   EXPECT_EQ(labelled_set(v.tet_list, v.cell_data[label_key]), labelled_set(m.tets, m.labels));
   if (ext == ".vtu") {
-    std::vector<int> steiner(m.steiner.begin(), m.steiner.end());
+    std::vector<int> steiner(m.points.steiner.begin(), m.points.steiner.end());
     EXPECT_EQ(v.point_data["steiner"], steiner);
   }
 }
@@ -208,7 +208,7 @@ TEST(MeshioReads, UnlabelledMshIsOneEntity) {
   std::ofstream(script) << meshio_script;
   mt::MeshData m = cube_mesh();
   m.labels.clear();
-  m.steiner.clear();
+  m.points.steiner.clear();
   mt::write_mesh(dir / "cube.msh", m);
   std::string log;
   MeshioView v = read_with_meshio(python, script, dir / "cube.msh", log);

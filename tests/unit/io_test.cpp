@@ -97,7 +97,7 @@ mt::MeshData cube_mesh(bool with_labels, bool with_steiner) {
     m.points.push_back(0.1 + (i & 1) / 3.0, -0.7 + ((i >> 1) & 1) * 1.1, 1e-3 + ((i >> 2) & 1) * 2.0 / 7.0);
   m.tets = {{1, 2, 4, 7}, {0, 1, 2, 4}, {3, 1, 2, 7}, {5, 1, 4, 7}, {6, 2, 4, 7}};
   if (with_labels) m.labels = {7, 7, 9, -3, 7};
-  if (with_steiner) m.steiner = {0, 0, 1, 0, 0, 0, 0, 1};
+  if (with_steiner) m.points.steiner = {0, 0, 1, 0, 0, 0, 0, 1};
   return m;
 }
 
@@ -330,11 +330,11 @@ TEST_P(MeshRoundTrip, PointsTetsLabelsSteiner) {
         EXPECT_EQ(r.tets.size(), m.tets.size());
       else
         EXPECT_EQ(r.tets, m.tets);  // these formats keep the order
-      // Only .vtu stores Steiner flags.
-      if (ext == ".vtu")
-        EXPECT_EQ(r.steiner, m.steiner);
+      // Every format but Medit's stores Steiner flags.
+      if (ext != ".mesh")
+        EXPECT_EQ(r.points.steiner, m.points.steiner);
       else
-        EXPECT_TRUE(r.steiner.empty());
+        EXPECT_TRUE(r.points.steiner.empty());
       for (const auto& name : dir.entries()) EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
     }
   }
@@ -612,9 +612,13 @@ TEST(Malformed, Vtu) {
                             line_of(fewer, "\n        </DataArray>\n      </Points>") + 1,
                             "ends after 24 values, expected 27"));
   }
+  // format="binary" is read since binary .vtu is supported: ASCII text there is bad base64, named at
+  // the line of its first non-base64 character (the line after the tag).
   auto [binary, binary_line] =
       replaced("NumberOfComponents=\"3\" format=\"ascii\"", "NumberOfComponents=\"3\" format=\"binary\"");
-  EXPECT_TRUE(input_error([&] { mesh("vtu", binary); }, binary_line, "only format=\"ascii\""));
+  EXPECT_TRUE(input_error([&] { mesh("vtu", binary); }, binary_line + 1, "'.' is not a base64 character"));
+  auto [lz4, lz4_line] = replaced("header_type=\"UInt64\"", "header_type=\"UInt64\" compressor=\"vtkLZ4DataCompressor\"");
+  EXPECT_TRUE(input_error([&] { mesh("vtu", lz4); }, lz4_line, "only vtkZLibDataCompressor"));
   std::string truncated = good.substr(0, good.find("</DataArray>\n      </Cells>") - 3);
   EXPECT_TRUE(input_error([&] { mesh("vtu", truncated); }, line_of(truncated, "Name=\"types\""),
                           "without </DataArray>"));
@@ -642,8 +646,10 @@ TEST(Malformed, Msh) {
     return static_cast<std::size_t>(
         std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n') + 1);
   };
+  // MSH 2.2 is read since molar check supports it; other versions are refused by name.
+  EXPECT_TRUE(input_error([&] { mesh("msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n"); }, 3, "no $Nodes section"));
   EXPECT_TRUE(
-      input_error([&] { mesh("msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n"); }, 2, "version '2.2'"));
+      input_error([&] { mesh("msh", "$MeshFormat\n3.0 0 8\n$EndMeshFormat\n"); }, 2, "version '3.0' is not supported (2.2 and 4.1"));
   EXPECT_TRUE(input_error([&] { mesh("msh", "$MeshFormat\n4.1 1 8\n$EndMeshFormat\n"); }, 2, "binary MSH"));
   EXPECT_TRUE(input_error([&] { mesh("msh", "$Nodes\n"); }, 1, "expected $MeshFormat first"));
   std::string unknown = good;

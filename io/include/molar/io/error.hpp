@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace molar::io {
 
@@ -18,6 +19,18 @@ class InputError : public std::runtime_error {
  private:
   std::string file_;
   std::size_t line_;
+};
+
+/// What a reader accepted but the caller should hear about. Readers take an optional pointer to
+/// one (nullptr: the same reading, the warnings are not kept).
+struct ReadReport {
+  /// Decimals whose magnitude is below the smallest subnormal double (e.g. 1e-330): read as a
+  /// zero of the same sign, as iostream and CGAL do, and counted here.
+  std::size_t underflows = 0;
+  std::string first_underflow;  ///< "FILE:LINE: 'TOKEN'" of the first one
+
+  /// One line per kind of warning, for the command line to print; empty when there are none.
+  std::vector<std::string> warnings() const;
 };
 
 }  // namespace molar::io

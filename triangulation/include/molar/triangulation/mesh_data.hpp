@@ -1,7 +1,7 @@
 #pragma once
 /// \file mesh_data.hpp
 /// The plain data every part exchanges: a point set (flat xyz), tetrahedra as 4 input indices,
-/// and optional per-vertex and per-tetrahedron fields. Indices are the input's (DESIGN.md): vertex i
+/// and optional per-point (in PointSet) and per-tetrahedron fields. Indices are the input's (DESIGN.md): vertex i
 /// is input point i; Steiner points follow the input points.
 #include <array>
 #include <cstddef>
@@ -17,6 +17,13 @@ inline constexpr Index no_index = 0xFFFFFFFFu;
 
 struct PointSet {
   std::vector<double> xyz;  ///< x0 y0 z0 x1 y1 z1 ...
+  /// Per point: an integer label (a material, region or boundary marker read from the input, e.g.
+  /// the 4th column of an .xyz); empty = none, else exactly one per point.
+  std::vector<std::int32_t> labels;
+  /// Per point: 1 for a Steiner point (added by a strategy or by interface repair, not an input
+  /// point), else 0; empty = none, else exactly one per point. Written by every format that can
+  /// carry a flag, so `molar check POINTS MESH` can account for them.
+  std::vector<std::uint8_t> steiner;
 
   std::size_t size() const noexcept { return xyz.size() / 3; }
   bool empty() const noexcept { return xyz.empty(); }
@@ -36,9 +43,6 @@ using Tet = std::array<Index, 4>;
 struct MeshData {
   PointSet points;
   std::vector<Tet> tets;
-  /// Per vertex: 1 for a Steiner point added by a strategy (empty = none). Written to .vtu as
-  /// point data "steiner".
-  std::vector<std::uint8_t> steiner;
   /// Per tetrahedron: a material label (empty = none). Written as cell data / region attribute.
   std::vector<int> labels;
 };
