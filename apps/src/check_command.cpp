@@ -61,19 +61,22 @@ int run_check(const CheckArgs& args) {
   const std::vector<std::filesystem::path> outputs{args.json_file};
   io::require_distinct_files(inputs, outputs);
   tri::MeshData mesh;
-  std::size_t input_points = static_cast<std::size_t>(-1);
+  io::ReadReport read_report;
   if (args.inputs.size() == 1) {
     if (std::filesystem::path(args.inputs[0]).extension() == ".tets")
       throw UsageError("a .tets file holds no points: use `molar check POINTS " + args.inputs[0] + "`");
-    mesh = io::read_mesh(args.inputs[0]);
-    input_points = first_steiner(mesh);
+    mesh = io::read_mesh(args.inputs[0], &read_report);
   } else {
-    mesh.points = io::read_points(args.inputs[0]);
+    mesh.points = io::read_points(args.inputs[0], &read_report);
     mesh.tets = io::read_tets(args.inputs[1], mesh.points.size());
     // Canonical .tets lists each tetrahedron's indices ascending, without orientation: orient each
     // one positively first, so only flat tetrahedra (not inverted ones) can show up from this form.
     tri::orient_positively(mesh.points, mesh.tets);
   }
+
+  // Points flagged as Steiner points (by a writer that can carry the flag) need not be vertices.
+  const std::size_t input_points = first_steiner(mesh);
+  for (const std::string& w : read_report.warnings()) std::cerr << "molar check: warning: " << w << '\n';
 
   tri::CheckOptions options;
   options.require_convex_hull = !args.no_hull;
