@@ -11,15 +11,14 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "commands.hpp"
-#include "molar/triangulation/checker.hpp"
 #include "molar/io/io.hpp"
+#include "molar/triangulation/checker.hpp"
 
 namespace molar::apps {
 namespace {
@@ -44,8 +43,7 @@ void print_summary(std::ostream& out, const tri::CheckReport& report, std::size_
   const tri::CheckCounts& c = report.counts;
   out << "outcome: " << tri::to_string(report.outcome) << '\n';
   out << "  " << points << " points, " << c.vertices << " vertices, " << c.tetrahedra << " tetrahedra, "
-      << c.boundary_faces << " boundary faces (checked in " << std::setprecision(3) << seconds
-      << " s)\n";
+      << c.boundary_faces << " boundary faces (checked in " << std::setprecision(3) << seconds << " s)\n";
   // Every count except the sizes printed above; only the non-zero ones, so a clean mesh prints none.
   const nlohmann::json counts = tri::to_json(c);
   for (const auto& [key, value] : counts.items()) {
@@ -101,9 +99,10 @@ int run_check(const CheckArgs& args) {
 
 void add_check_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<CheckArgs>();
-  auto* cmd = app.add_subcommand("check",
-                                 "Judge a tetrahedral mesh with exact predicates: MESH, or POINTS MESH.tets.\n"
-                                 "Exit code 0 valid (Delaunay or not), 1 invalid, 2 bad input.");
+  auto* cmd =
+      app.add_subcommand("check",
+                         "Judge a tetrahedral mesh with exact predicates: MESH, or POINTS MESH.tets.\n"
+                         "Exit code 0 valid (Delaunay or not), 1 invalid, 2 bad input.");
   cmd->add_option("files", args->inputs, "MESH (.vtu .node .ele .msh .mesh), or POINTS and MESH.tets")
       ->required()
       ->expected(1, 2)

@@ -430,7 +430,8 @@ MeshData read_medit(std::string_view name, std::string_view bytes, ReadReport* r
       s.fail("not a Medit file: expected MeshVersionFormatted");
     if (iequals(kw, "MeshVersionFormatted")) {
       std::int64_t v = s.integer(false, "mesh version");
-      if (v < 1 || v > 4) s.fail("unknown Medit version " + std::to_string(v));
+      if (v < 1 || v > 4)
+        s.fail("unknown Medit version " + std::to_string(v) + " (MeshVersionFormatted 1 to 4)");
       have_version = true;
     } else if (iequals(kw, "Dimension")) {
       std::int64_t d = s.integer(false, "dimension");
@@ -478,7 +479,9 @@ MeshData read_medit(std::string_view name, std::string_view bytes, ReadReport* r
       int per_item = -1;
       for (const auto& [k, p] : skipped)
         if (iequals(kw, k)) per_item = p;
-      if (per_item < 0) s.fail("unknown Medit keyword " + quoted(kw));
+      if (per_item < 0)
+        s.fail("unknown Medit keyword " + quoted(kw) +
+               " (molar reads Vertices and Tetrahedra and skips the other sections of Frey's list)");
       if (per_item == 0) continue;
       std::uint64_t count = s.count(false, "item count", std::uint64_t{1} << 62);
       for (std::uint64_t i = 0; i < count; ++i)

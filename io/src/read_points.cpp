@@ -217,9 +217,11 @@ PointSet read_ply(std::string_view name, std::string_view bytes, ReadReport* rep
       else if (f == "binary_big_endian")
         format = Format::big;
       else
-        s.fail("unknown PLY format " + quoted(f));
+        s.fail("unknown PLY format " + quoted(f) +
+               " (supported: ascii, binary_little_endian, binary_big_endian)");
       std::string_view version = s.require(true, "PLY version");
-      if (version != "1.0" && version != "1") s.fail("unsupported PLY version " + quoted(version));
+      if (version != "1.0" && version != "1")
+        s.fail("unsupported PLY version " + quoted(version) + " (only 1.0)");
     } else if (kw == "comment" || kw == "obj_info") {
       s.next_line();
       continue;
@@ -236,16 +238,21 @@ PointSet read_ply(std::string_view name, std::string_view bytes, ReadReport* rep
       if (t == "list") {
         std::string_view ct = s.require(true, "list count type");
         auto c = ply_type(ct);
-        if (!c || c->kind == PlyKind::real) s.fail("bad list count type " + quoted(ct));
+        if (!c || c->kind == PlyKind::real)
+          s.fail("bad list count type " + quoted(ct) + " (an integer type is needed)");
         std::string_view it = s.require(true, "list item type");
         auto i = ply_type(it);
-        if (!i) s.fail("unknown property type " + quoted(it));
+        if (!i)
+          s.fail("unknown property type " + quoted(it) +
+                 " (supported: char uchar short ushort int uint float double, or int8 ... float64)");
         p.is_list = true;
         p.count_type = *c;
         p.type = *i;
       } else {
         auto ty = ply_type(t);
-        if (!ty) s.fail("unknown property type " + quoted(t));
+        if (!ty)
+          s.fail("unknown property type " + quoted(t) +
+                 " (supported: char uchar short ushort int uint float double, or int8 ... float64)");
         p.type = *ty;
       }
       p.name = std::string(s.require(true, "property name"));
@@ -255,7 +262,8 @@ PointSet read_ply(std::string_view name, std::string_view bytes, ReadReport* rep
       s.next_line();
       break;
     } else {
-      s.fail("unknown PLY header keyword " + quoted(kw));
+      s.fail("unknown PLY header keyword " + quoted(kw) +
+             " (expected format, comment, obj_info, element, property, end_header)");
     }
     if (!s.at_line_end()) s.fail("unexpected " + quoted(s.token_in_line()) + " in the PLY header");
     s.next_line();
