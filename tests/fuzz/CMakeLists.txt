@@ -1,9 +1,10 @@
-# libFuzzer targets, one per point reader. Configured only with -DMOLAR_FUZZ=ON and clang, which
-# scripts/fuzz --target NAME does in its own build directory; the default build never sees them.
+# libFuzzer targets, one per reader (points: xyz node off ply; meshes: vtu msh mesh). Configured
+# only with -DMOLAR_FUZZ=ON and clang, which scripts/fuzz --target NAME does in its own build
+# directory; the default build never sees them.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "MOLAR_FUZZ needs clang (libFuzzer): configure with CXX=clang++-14")
 endif()
-foreach(format xyz node off ply)
+foreach(format xyz node off ply vtu msh mesh)
   add_executable(fuzz_read_${format} read_${format}_fuzz.cpp)
   target_link_libraries(fuzz_read_${format} PRIVATE molar::io)
   target_link_options(fuzz_read_${format} PRIVATE -fsanitize=fuzzer)
