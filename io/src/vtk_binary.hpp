@@ -3,6 +3,7 @@
 /// Internal to read_vtu.cpp: VTK's scalar types, binary values in either byte order, and the
 /// base64 decoder for VTK's separately padded blocks ("VTK File Formats", binary and appended data).
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -125,14 +126,21 @@ inline Value binary_value(const unsigned char* p, const VtkType& t, bool big_end
   return v;
 }
 
-inline int base64_digit(char c) {
-  if (c >= 'A' && c <= 'Z') return c - 'A';
-  if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-  if (c >= '0' && c <= '9') return c - '0' + 52;
-  if (c == '+') return 62;
-  if (c == '/') return 63;
-  return -1;
-}
+/// The value of each base64 digit, -1 for any other byte (a table: the decoder's inner loop).
+inline constexpr std::array<signed char, 256> base64_values = [] {
+  std::array<signed char, 256> t{};
+  t.fill(-1);
+  for (int c = 0; c < 26; ++c) {
+    t[static_cast<std::size_t>('A' + c)] = static_cast<signed char>(c);
+    t[static_cast<std::size_t>('a' + c)] = static_cast<signed char>(26 + c);
+  }
+  for (int c = 0; c < 10; ++c) t[static_cast<std::size_t>('0' + c)] = static_cast<signed char>(52 + c);
+  t[static_cast<std::size_t>('+')] = 62;
+  t[static_cast<std::size_t>('/')] = 63;
+  return t;
+}();
+
+inline int base64_digit(char c) { return base64_values[static_cast<unsigned char>(c)]; }
 
 /// Decodes base64 (RFC 4648) skipping whitespace. VTK writes the header and the data as separately
 /// padded base64 blocks, so padding ends a quantum and decoding goes on after it. Returns the
@@ -145,11 +153,27 @@ struct Base64Result {
 inline Base64Result base64_decode(std::string_view text, std::string& out,
                                   std::size_t max_bytes = std::numeric_limits<std::size_t>::max()) {
   Base64Result r;
+  out.reserve(out.size() + std::min(max_bytes, text.size() / 4 * 3 + 3));
   std::uint32_t acc = 0;
   int have = 0, pad = 0;
   std::size_t produced = 0;
   std::size_t i = 0;
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
   for (; i < text.size() && produced < max_bytes; ++i) {
+    // Four digits in a row (almost all of the data): one quantum at once.
+    if (have == 0 && i + 4 <= text.size()) {
+      const int a = base64_values[p[i]], b = base64_values[p[i + 1]], c = base64_values[p[i + 2]],
+                d = base64_values[p[i + 3]];
+      if ((a | b | c | d) >= 0) {
+        const auto v = static_cast<std::uint32_t>(a << 18 | b << 12 | c << 6 | d);
+        const char bytes[3] = {static_cast<char>(v >> 16), static_cast<char>((v >> 8) & 0xFF),
+                               static_cast<char>(v & 0xFF)};
+        out.append(bytes, 3);
+        produced += 3;
+        i += 3;
+        continue;
+      }
+    }
     char c = text[i];
     if (is_blank(c) || c == '\n') continue;
     if (c == '=') {
