@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -46,6 +47,16 @@ CommandResult run(const std::string& command) {
 }
 
 std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
+
+/// A reader this test needs is missing: skipped on a developer's machine, a failure where the tools
+/// are meant to be installed (MOLAR_REQUIRE_TOOLS=1, e.g. CI after scripts/setup).
+#define MOLAR_NEED_TOOL(present, message)                                        \
+  do {                                                                           \
+    if (!(present)) {                                                            \
+      if (std::getenv("MOLAR_REQUIRE_TOOLS")) FAIL() << message;                 \
+      GTEST_SKIP() << message << " (set MOLAR_REQUIRE_TOOLS=1 to make it fail)"; \
+    }                                                                            \
+  } while (0)
 
 bool have_meshio() { return run("/usr/bin/python3 -c 'import meshio'").status == 0; }
 
@@ -175,11 +186,11 @@ TEST_P(WriterTeeth, MolarReadsBackTheExactOrientedTetrahedra) {
   }
 }
 
-TEST_P(WriterTeeth, MeshioReadsTheExactOrientedTetrahedra) {
+class MeshioWriterTeeth : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MeshioWriterTeeth, MeshioReadsTheExactOrientedTetrahedra) {
   const std::string ext = GetParam();
-  if (ext == ".node")
-    GTEST_SKIP() << "meshio reads TetGen files without their companion order; TetGen checks them";
-  if (!have_meshio()) GTEST_SKIP() << "python3-meshio not installed";
+  MOLAR_NEED_TOOL(have_meshio(), "python3-meshio not installed");
   Dir dir;
   const io::MeshData m = oriented_box();
   io::write_mesh(dir / ("box" + ext), m);
@@ -206,10 +217,11 @@ TEST_P(WriterTeeth, MeshioReadsTheExactOrientedTetrahedra) {
   }
 }
 
-TEST_P(WriterTeeth, GmshFindsNoInvertedElement) {
+class GmshWriterTeeth : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GmshWriterTeeth, GmshFindsNoInvertedElement) {
   const std::string ext = GetParam();
-  if (ext != ".msh" && ext != ".mesh") GTEST_SKIP() << "Gmsh reads .msh and .mesh only";
-  if (!fs::exists("/usr/bin/gmsh")) GTEST_SKIP() << "gmsh not installed (Debian: apt-get install gmsh)";
+  MOLAR_NEED_TOOL(fs::exists("/usr/bin/gmsh"), "gmsh not installed (Debian: apt-get install gmsh)");
   Dir dir;
   io::write_mesh(dir / ("box" + ext), oriented_box());
   // Gmsh's own quality plugin computes each element's Jacobian determinant; "minJ = min, avg, max".
@@ -236,6 +248,11 @@ TEST_P(WriterTeeth, GmshFindsNoInvertedElement) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, WriterTeeth, ::testing::Values(".vtu", ".node", ".msh", ".mesh"),
+                         [](const auto& info) { return info.param.substr(1); });
+// TetGen's pair is checked by TetGen itself below; Gmsh reads .msh and .mesh only.
+INSTANTIATE_TEST_SUITE_P(Formats, MeshioWriterTeeth, ::testing::Values(".vtu", ".msh", ".mesh"),
+                         [](const auto& info) { return info.param.substr(1); });
+INSTANTIATE_TEST_SUITE_P(Formats, GmshWriterTeeth, ::testing::Values(".msh", ".mesh"),
                          [](const auto& info) { return info.param.substr(1); });
 
 /// The tetrahedra of a TetGen .ele, parsed on their own (whitespace separated, '#' lines skipped).
@@ -264,7 +281,7 @@ std::vector<io::Tet> ele_rows(const fs::path& file) {
 TEST(WriterTeeth, TetgenKeepsEveryTetrahedronAsWritten) {
   // TetGen re-orients inverted tetrahedra when it reconstructs a mesh (-r): its output equals our
   // .ele row for row exactly when every tetrahedron we wrote was positively oriented.
-  if (!fs::exists("/usr/bin/tetgen")) GTEST_SKIP() << "tetgen not installed";
+  MOLAR_NEED_TOOL(fs::exists("/usr/bin/tetgen"), "tetgen not installed");
   Dir dir;
   const io::MeshData m = oriented_box();
   io::write_mesh(dir / "box.node", m);
@@ -279,7 +296,7 @@ TEST(WriterTeeth, TetgenKeepsEveryTetrahedronAsWritten) {
 }
 
 TEST(WriterTeeth, XyzReadByNumpyInOrder) {
-  if (!have_meshio()) GTEST_SKIP() << "python3-numpy not installed";
+  MOLAR_NEED_TOOL(have_meshio(), "python3-numpy not installed");
   Dir dir;
   const io::MeshData m = oriented_box();
   io::write_points(dir / "p.xyz", m.points);
@@ -372,7 +389,7 @@ with open(out, "wb") as f:
 TEST(VtuEncodings, EveryLayoutVtkDefines) {
   // molar read ASCII .vtu only ("only format=ascii"): binary, appended and compressed files, which
   // ParaView and VTK write by default, were refused.
-  if (run("/usr/bin/python3 -c 'import zlib, base64, struct'").status != 0) GTEST_SKIP() << "no python3";
+  MOLAR_NEED_TOOL(run("/usr/bin/python3 -c 'import zlib, base64, struct'").status == 0, "no python3");
   Dir dir;
   io::MeshData m = oriented_box();
   // Coordinates exact in Float32 too (the zlib variants write Float32).
@@ -403,7 +420,7 @@ TEST(VtuEncodings, EveryLayoutVtkDefines) {
 }
 
 TEST(VtuEncodings, MeshioBinaryAndCompressed) {
-  if (!have_meshio()) GTEST_SKIP() << "python3-meshio not installed";
+  MOLAR_NEED_TOOL(have_meshio(), "python3-meshio not installed");
   Dir dir;
   const io::MeshData m = oriented_box();
   io::write_mesh(dir / "ascii.vtu", m);
