@@ -217,17 +217,20 @@ TEST(PointAttributesRoundTrip, EveryFormatThatCanCarryThem) {
     io::write_mesh(dir / (std::string("c") + ext), m);
     io::MeshData r = io::read_mesh(dir / (std::string("c") + ext));
     EXPECT_EQ(r.points.labels, m.points.labels);
-    if (std::string(ext) == ".mesh")
+    if (std::string(ext) == ".mesh") {
       EXPECT_TRUE(r.points.steiner.empty());  // Medit has one reference per vertex: the label
-    else
+    } else {
       EXPECT_EQ(r.points.steiner, m.points.steiner);
+    }
     // Only labels, only flags: each comes back alone.
     io::MeshData only_flags = m;
     only_flags.points.labels.clear();
     io::write_mesh(dir / (std::string("f") + ext), only_flags);
     io::MeshData f = io::read_mesh(dir / (std::string("f") + ext));
     EXPECT_TRUE(f.points.labels.empty());
-    if (std::string(ext) != ".mesh") EXPECT_EQ(f.points.steiner, m.points.steiner);
+    if (std::string(ext) != ".mesh") {
+      EXPECT_EQ(f.points.steiner, m.points.steiner);
+    }
   }
   // .xyz carries labels as its 4th column; the point reader of .node reads both.
   io::write_points(dir / "p.xyz", m.points);
