@@ -32,11 +32,24 @@ struct CheckArgs {
   bool quiet = false;
 };
 
-/// The index of the first Steiner vertex: Steiner points follow the input points (DESIGN.md).
-std::size_t first_steiner(const tri::MeshData& mesh) {
-  for (std::size_t i = 0; i < mesh.points.steiner.size(); ++i)
-    if (mesh.points.steiner[i] != 0) return i;
-  return mesh.points.size();
+/// The index of the first Steiner vertex: Steiner points follow the input points (DESIGN.md), so
+/// the checker excuses every point from there on. Flags that are not a suffix would excuse input
+/// points too: that file is refused.
+std::size_t first_steiner(const tri::MeshData& mesh, const std::string& file) {
+  const auto& flags = mesh.points.steiner;
+  std::size_t first = flags.size();
+  for (std::size_t i = 0; i < flags.size(); ++i)
+    if (flags[i] != 0) {
+      first = i;
+      break;
+    }
+  for (std::size_t i = first; i < flags.size(); ++i)
+    if (flags[i] == 0)
+      throw io::InputError(file, 0,
+                           "point " + std::to_string(first) + " is flagged Steiner but point " +
+                               std::to_string(i) +
+                               " after it is not: Steiner points must follow the input points");
+  return first == flags.size() ? mesh.points.size() : first;
 }
 
 void print_summary(std::ostream& out, const tri::CheckReport& report, std::size_t points, double seconds) {
@@ -73,7 +86,7 @@ int run_check(const CheckArgs& args) {
   }
 
   // Points flagged as Steiner points (by a writer that can carry the flag) need not be vertices.
-  const std::size_t input_points = first_steiner(mesh);
+  const std::size_t input_points = first_steiner(mesh, args.inputs[0]);
   for (const std::string& w : read_report.warnings()) std::cerr << "molar check: warning: " << w << '\n';
 
   tri::CheckOptions options;

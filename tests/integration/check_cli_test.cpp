@@ -168,6 +168,14 @@ TEST_F(CheckCli, SteinerFlagsExcuseUnusedSteinerPoints) {
   m.points.steiner[8] = 0;
   molar::io::write_mesh(dir_ / "u.vtu", m);
   EXPECT_EQ(run("check -q " + path("u.vtu")).code, 1);
+  // Flags that do not mark the last points would excuse input points: refused.
+  m.points.steiner.assign(9, 0);
+  m.points.steiner[3] = 1;
+  molar::io::write_mesh(dir_ / "mid.vtu", m);
+  const auto mid = run("check -q " + path("mid.vtu"));
+  EXPECT_EQ(mid.code, 2);
+  EXPECT_NE(mid.err.find("point 3 is flagged Steiner but point 4 after it is not"), std::string::npos)
+      << mid.err;
 }
 
 TEST_F(CheckCli, PrintsUnderflowWarnings) {
