@@ -11,15 +11,14 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "commands.hpp"
+#include "molar/io/io.hpp"
 #include "molar/triangulation/checker.hpp"
-#include "molar/triangulation/io.hpp"
 
 namespace molar::apps {
 namespace {
@@ -33,19 +32,31 @@ struct CheckArgs {
   bool quiet = false;
 };
 
-/// The index of the first Steiner vertex: Steiner points follow the input points (DESIGN.md).
-std::size_t first_steiner(const tri::MeshData& mesh) {
-  for (std::size_t i = 0; i < mesh.steiner.size(); ++i)
-    if (mesh.steiner[i] != 0) return i;
-  return mesh.points.size();
+/// The index of the first Steiner vertex: Steiner points follow the input points (DESIGN.md), so
+/// the checker excuses every point from there on. Flags that are not a suffix would excuse input
+/// points too: that file is refused.
+std::size_t first_steiner(const tri::MeshData& mesh, const std::string& file) {
+  const auto& flags = mesh.points.steiner;
+  std::size_t first = flags.size();
+  for (std::size_t i = 0; i < flags.size(); ++i)
+    if (flags[i] != 0) {
+      first = i;
+      break;
+    }
+  for (std::size_t i = first; i < flags.size(); ++i)
+    if (flags[i] == 0)
+      throw io::InputError(file, 0,
+                           "point " + std::to_string(first) + " is flagged Steiner but point " +
+                               std::to_string(i) +
+                               " after it is not: Steiner points must follow the input points");
+  return first == flags.size() ? mesh.points.size() : first;
 }
 
 void print_summary(std::ostream& out, const tri::CheckReport& report, std::size_t points, double seconds) {
   const tri::CheckCounts& c = report.counts;
   out << "outcome: " << tri::to_string(report.outcome) << '\n';
   out << "  " << points << " points, " << c.vertices << " vertices, " << c.tetrahedra << " tetrahedra, "
-      << c.boundary_faces << " boundary faces (checked in " << std::setprecision(3) << seconds
-      << " s)\n";
+      << c.boundary_faces << " boundary faces (checked in " << std::setprecision(3) << seconds << " s)\n";
   // Every count except the sizes printed above; only the non-zero ones, so a clean mesh prints none.
   const nlohmann::json counts = tri::to_json(c);
   for (const auto& [key, value] : counts.items()) {
@@ -56,20 +67,27 @@ void print_summary(std::ostream& out, const tri::CheckReport& report, std::size_
 }
 
 int run_check(const CheckArgs& args) {
+  // Before any work: the report must not replace a mesh it judges (`check c.vtu --json c.vtu`).
+  const std::vector<std::filesystem::path> inputs(args.inputs.begin(), args.inputs.end());
+  const std::vector<std::filesystem::path> outputs{args.json_file};
+  io::require_distinct_files(inputs, outputs);
   tri::MeshData mesh;
-  std::size_t input_points = static_cast<std::size_t>(-1);
+  io::ReadReport read_report;
   if (args.inputs.size() == 1) {
     if (std::filesystem::path(args.inputs[0]).extension() == ".tets")
       throw UsageError("a .tets file holds no points: use `molar check POINTS " + args.inputs[0] + "`");
-    mesh = tri::read_mesh(args.inputs[0]);
-    input_points = first_steiner(mesh);
+    mesh = io::read_mesh(args.inputs[0], &read_report);
   } else {
-    mesh.points = tri::read_points(args.inputs[0]);
-    mesh.tets = tri::read_tets(args.inputs[1], mesh.points.size());
+    mesh.points = io::read_points(args.inputs[0], &read_report);
+    mesh.tets = io::read_tets(args.inputs[1], mesh.points.size());
     // Canonical .tets lists each tetrahedron's indices ascending, without orientation: orient each
     // one positively first, so only flat tetrahedra (not inverted ones) can show up from this form.
     tri::orient_positively(mesh.points, mesh.tets);
   }
+
+  // Points flagged as Steiner points (by a writer that can carry the flag) need not be vertices.
+  const std::size_t input_points = first_steiner(mesh, args.inputs[0]);
+  for (const std::string& w : read_report.warnings()) std::cerr << "molar check: warning: " << w << '\n';
 
   tri::CheckOptions options;
   options.require_convex_hull = !args.no_hull;
@@ -84,7 +102,7 @@ int run_check(const CheckArgs& args) {
     j["inputs"] = args.inputs;
     j["require_convex_hull"] = options.require_convex_hull;
     j["seconds"] = seconds;
-    tri::write_atomically(args.json_file, [&j](std::ostream& out) { out << j.dump(2) << '\n'; });
+    io::write_atomically(args.json_file, [&j](std::ostream& out) { out << j.dump(2) << '\n'; });
   }
   if (!args.quiet) print_summary(std::cout, report, mesh.points.size(), seconds);
   return tri::is_valid(report.outcome) ? 0 : 1;
@@ -94,9 +112,10 @@ int run_check(const CheckArgs& args) {
 
 void add_check_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<CheckArgs>();
-  auto* cmd = app.add_subcommand("check",
-                                 "Judge a tetrahedral mesh with exact predicates: MESH, or POINTS MESH.tets.\n"
-                                 "Exit code 0 valid (Delaunay or not), 1 invalid, 2 bad input.");
+  auto* cmd =
+      app.add_subcommand("check",
+                         "Judge a tetrahedral mesh with exact predicates: MESH, or POINTS MESH.tets.\n"
+                         "Exit code 0 valid (Delaunay or not), 1 invalid, 2 bad input.");
   cmd->add_option("files", args->inputs, "MESH (.vtu .node .ele .msh .mesh), or POINTS and MESH.tets")
       ->required()
       ->expected(1, 2)

@@ -12,12 +12,13 @@
 #include "molar/experiments/families.hpp"
 #include "molar/experiments/run.hpp"
 #include "molar/triangulation/clock.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace molar::apps {
 namespace {
 
 using namespace molar::triangulation;
+using namespace molar::io;
 
 struct DelaunayArgs {
   std::string input;
@@ -87,6 +88,12 @@ int run_delaunay(DelaunayArgs& a) {
   }
   if (a.run.timeout_seconds < 0 || !std::isfinite(a.run.timeout_seconds))
     throw UsageError("--timeout: expected seconds >= 0");
+  // Outputs never overwrite an input or each other (by file identity), checked before any work.
+  std::vector<std::filesystem::path> inputs, outputs;
+  if (!a.input.empty()) inputs.push_back(a.input);
+  if (!a.run.output.empty()) outputs.push_back(a.run.output);
+  if (!a.stats_file.empty()) outputs.push_back(a.stats_file);
+  require_distinct_files(inputs, outputs);
   a.run.delaunay.seed = a.seed;
   a.run.check = !a.no_check;
   a.run.delaunay.progress = progress_bar(a.quiet);
@@ -97,7 +104,9 @@ int run_delaunay(DelaunayArgs& a) {
     source = (a.family == "uniform" ? std::string("random") : a.family) + ":" + std::to_string(a.random_points) +
              ":seed=" + std::to_string(a.seed);
   } else {
-    points = read_points(a.input);
+    ReadReport report;
+    points = read_points(a.input, &report);
+    for (const std::string& w : report.warnings()) std::cerr << "molar delaunay: warning: " << w << '\n';
     source = a.input;
   }
   const double t_read = clock.seconds();

@@ -13,7 +13,7 @@
 #include "molar/experiments/isolation.hpp"
 #include "molar/experiments/provenance_info.hpp"
 #include "molar/triangulation/clock.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 
 namespace molar::experiments {
@@ -29,6 +29,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Provenance, commit, dirty, compi
 namespace {
 
 using namespace molar::triangulation;
+using io::canonical_tets;
+using io::write_mesh;
 
 nlohmann::json options_json(const RunOptions& o) {
   const DelaunayOptions& d = o.delaunay;
@@ -145,9 +147,11 @@ RunRecord run_here(PointSet points, const std::string& source, const RunOptions&
     mesh.points = std::move(points);
     mesh.tets = std::move(r.tets);
     if (steiner) {
-      mesh.steiner.assign(n + steiner, 0);
-      std::fill(mesh.steiner.begin() + std::ptrdiff_t(n), mesh.steiner.end(), 1);
+      mesh.points.steiner.assign(n + steiner, 0);
+      std::fill(mesh.points.steiner.begin() + std::ptrdiff_t(n), mesh.points.steiner.end(), 1);
     }
+    // Input point labels (an .xyz 4th column) do not cover the Steiner points: label those 0.
+    if (!mesh.points.labels.empty()) mesh.points.labels.resize(mesh.points.size(), 0);
     write_mesh(o.output, mesh);
     rec.seconds.write = clock.seconds();
   }

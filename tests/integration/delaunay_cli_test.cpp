@@ -13,7 +13,7 @@
 #include "box_oracle.hpp"
 #include "cli.hpp"
 #include "molar/experiments/families.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace fs = std::filesystem;
 
@@ -108,7 +108,7 @@ void expect_box_counts(const CliRun& r, const fs::path& stats, const molar::tria
 TEST_F(DelaunayCli, BoxModeCountsOnFixedInputs) {
   // 300 uniform points: the box (scale 10) loses tetrahedra at the hull but no point: exit 0.
   const molar::triangulation::PointSet cube = molar::experiments::uniform_cube(300, 3);
-  molar::triangulation::write_points(dir_ / "cube.xyz", cube);
+  molar::io::write_points(dir_ / "cube.xyz", cube);
   const fs::path stats = dir_ / "cube.json";
   ASSERT_EQ(molar::test_support::box_oracle(cube, 10).lost_points, 0u);  // the input is chosen so
   ASSERT_GT(molar::test_support::box_oracle(cube, 10).lost.size(), 0u);
@@ -123,7 +123,7 @@ TEST_F(DelaunayCli, BoxModeCountsOnFixedInputs) {
   molar::triangulation::PointSet slab;
   for (std::size_t i = 0; i < cube.size() && i < 120; ++i)
     slab.push_back(cube[i][0], cube[i][1], 1e-3 * cube[i][2]);
-  molar::triangulation::write_points(dir_ / "slab.xyz", slab);
+  molar::io::write_points(dir_ / "slab.xyz", slab);
   ASSERT_GT(molar::test_support::box_oracle(slab, 1.5).lost_points, 0u);
   const fs::path slab_stats = dir_ / "slab.json";
   const CliRun r = run("delaunay " + (dir_ / "slab.xyz").string() +

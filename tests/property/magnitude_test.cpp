@@ -12,7 +12,7 @@
 
 #include "cgal_oracle.hpp"
 #include "molar/degeneracy/registry.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace {
 
@@ -44,7 +44,7 @@ TEST_P(DelaunayMagnitude, AdaptiveEqualsExactAndCgal) {
     const auto r = run(points, backend);
     ASSERT_NE(r.outcome, triangulation::Outcome::failed) << backend << " at 1e" << k << ": " << r.failure;
     EXPECT_EQ(r.unresolved.size(), 0u) << backend << " at 1e" << k;
-    EXPECT_TRUE(triangulation::canonical_tets(r.tets) == expected)
+    EXPECT_TRUE(io::canonical_tets(r.tets) == expected)
         << backend << "/symbolic at 1e" << k << ": " << r.tets.size() << " tets, CGAL " << expected.size();
   }
 }

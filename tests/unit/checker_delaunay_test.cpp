@@ -153,7 +153,7 @@ TEST_F(OneFlippedEdge, FlippingBackRestoresDelaunay) {
   const CheckReport r = check_mesh(ps, tets);
   EXPECT_EQ(r.outcome, Outcome::valid_delaunay);
   EXPECT_EQ(r.counts.non_delaunay_faces, 0u);
-  EXPECT_EQ(canonical_tets(tets), cgal_delaunay(ps));
+  EXPECT_EQ(molar::io::canonical_tets(tets), cgal_delaunay(ps));
 }
 
 TEST(CheckerDelaunay, TwoThreeFlipBreaksItsThreeNewFaces) {

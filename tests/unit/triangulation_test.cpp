@@ -11,7 +11,7 @@
 #include "molar/experiments/families.hpp"
 #include "molar/predicates/exact.hpp"
 #include "molar/triangulation/checker.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 #include "molar/triangulation/strategy.hpp"
 
 namespace {
@@ -60,8 +60,8 @@ TEST(TriangulationObject, ExtendingEqualsBuildingAtOnce) {
       const auto at_once = degeneracy::triangulate(all, symbolic(backend));
       EXPECT_EQ(extended.stats.points, n);
       EXPECT_EQ(extended.stats.vertices, at_once.stats.vertices);
-      EXPECT_EQ(triangulation::canonical_tets(extended.tets), triangulation::canonical_tets(at_once.tets)) << backend;
-      EXPECT_EQ(triangulation::canonical_tets(extended.tets), test_support::cgal_delaunay(all)) << backend;
+      EXPECT_EQ(io::canonical_tets(extended.tets), io::canonical_tets(at_once.tets)) << backend;
+      EXPECT_EQ(io::canonical_tets(extended.tets), test_support::cgal_delaunay(all)) << backend;
       const auto report = triangulation::check_mesh(all, extended.tets, {}, extended.neighbours);
       EXPECT_EQ(report.outcome, triangulation::Outcome::valid_delaunay) << backend;
     }
@@ -78,7 +78,7 @@ TEST(TriangulationObject, ExtractLeavesTheTriangulationUsable) {
   EXPECT_EQ(first.tets, again.tets);
   EXPECT_EQ(first.neighbours, again.neighbours);
   ASSERT_TRUE(t->insert(slice(all, 200, 300)));
-  EXPECT_EQ(triangulation::canonical_tets(t->take().tets), test_support::cgal_delaunay(all));
+  EXPECT_EQ(io::canonical_tets(t->take().tets), test_support::cgal_delaunay(all));
 }
 
 // Catches: duplicates of a later batch named by their own index instead of the first occurrence.

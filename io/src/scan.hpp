@@ -1,5 +1,5 @@
 #pragma once
-/// \file io_scan.hpp
+/// \file scan.hpp
 /// Internal to the readers and writers (not installed): a bounds-checked tokenizer over a whole-file
 /// buffer that tracks line numbers, number parsing with std::from_chars, and a chunked output buffer.
 /// Every reader is a function over a std::string_view, so it can be fuzzed without files; nothing
@@ -18,43 +18,114 @@
 #include <string_view>
 #include <system_error>
 #include <type_traits>
+#include <vector>
 
-#include "molar/triangulation/io.hpp"
+#include "molar/io/error.hpp"
+#include "molar/triangulation/mesh_data.hpp"
 
-namespace molar::triangulation::detail {
+namespace molar::io {
+// The plain data types of triangulation/mesh_data.hpp, by their short names inside io.
+using triangulation::Index;
+using triangulation::MeshData;
+using triangulation::no_index;
+using triangulation::PointSet;
+using triangulation::Tet;
+}  // namespace molar::io
+
+namespace molar::io::detail {
 
 /// Blank characters inside a line ('\n' ends a line and is handled separately).
 inline bool is_blank(char c) noexcept { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
-/// Parses the whole of `s` as a double (a leading '+' allowed). Returns false on any leftover
-/// character or an out-of-range value; "nan"/"inf" parse (the caller decides whether they are allowed).
-inline bool parse_double(std::string_view s, double& out) noexcept {
-  if (!s.empty() && s.front() == '+') {
-    s.remove_prefix(1);
-    if (!s.empty() && s.front() == '-') return false;
+/// Why a decimal did not fit a double: its magnitude is above DBL_MAX or below the smallest
+/// subnormal. Decided from the decimal exponent of the leading significant digit, which is >= 308
+/// or <= -325 whenever std::from_chars reports out of range.
+inline bool decimal_underflows(std::string_view s) noexcept {
+  std::size_t i = 0;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::int64_t lead = 0;  // decimal exponent of the first nonzero digit, before the 'e' part
+  bool seen_digit = false, after_point = false;
+  std::int64_t integer_digits = 0, zeros_after_point = 0;
+  for (; i < s.size() && s[i] != 'e' && s[i] != 'E'; ++i) {
+    if (s[i] == '.') {
+      after_point = true;
+    } else if (!seen_digit && s[i] == '0') {
+      if (after_point) ++zeros_after_point;
+    } else {
+      if (!seen_digit) seen_digit = true;
+      if (!after_point) ++integer_digits;
+    }
   }
-  if (s.empty()) return false;
+  if (!seen_digit) return true;
+  lead = integer_digits > 0 ? integer_digits - 1 : -(zeros_after_point + 1);
+  std::int64_t exponent = 0;
+  if (i < s.size()) {
+    ++i;
+    bool negative = false;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) negative = s[i++] == '-';
+    for (; i < s.size() && exponent < (std::int64_t{1} << 40); ++i) exponent = 10 * exponent + (s[i] - '0');
+    if (negative) exponent = -exponent;
+  }
+  return lead + exponent < 0;
+}
+
+/// std::from_chars for a double. libc++ before 17 has none: there strtod in the C locale, which is
+/// also correctly rounded (both standard libraries read the same doubles — the toolchain
+/// reproducibility check depends on it), with from_chars' conventions: no leading blanks, no
+/// hexadecimal, and out of range only for overflow or underflow to zero (glibc also reports ERANGE
+/// for subnormal results).
+inline std::from_chars_result double_from_chars(const char* first, const char* last, double& out) noexcept {
 #if defined(_LIBCPP_VERSION) && _LIBCPP_VERSION < 170000
-  // libc++ before 17 has no floating-point from_chars: strtod in the C locale (also correctly
-  // rounded, so both standard libraries read the same doubles), with from_chars' refusals: no
-  // leading blanks, no hexadecimal, whole token.
-  if (is_blank(s.front()) || (s.size() > 1 && (s[1] == 'x' || s[1] == 'X')) ||
+  const std::string_view s(first, static_cast<std::size_t>(last - first));
+  if (s.empty() || is_blank(s.front()) || s.front() == '+' || (s.size() > 1 && (s[1] == 'x' || s[1] == 'X')) ||
       (s.size() > 2 && s.front() == '-' && (s[2] == 'x' || s[2] == 'X')))
-    return false;
+    return {first, std::errc::invalid_argument};
   static const locale_t c_locale = newlocale(LC_ALL_MASK, "C", locale_t(0));
   const std::string copy(s);
   char* stop = nullptr;
   errno = 0;
-  out = strtod_l(copy.c_str(), &stop, c_locale);
-  // glibc reports ERANGE for subnormal results too; from_chars refuses only overflow and underflow
-  // to zero.
-  const bool out_of_range = errno == ERANGE && (out == 0 || std::isinf(out));
-  return !out_of_range && stop == copy.c_str() + copy.size();
+  const double v = strtod_l(copy.c_str(), &stop, c_locale);
+  const char* end = first + (stop - copy.c_str());
+  if (stop == copy.c_str()) return {first, std::errc::invalid_argument};
+  if (errno == ERANGE && (v == 0 || std::isinf(v))) return {end, std::errc::result_out_of_range};
+  out = v;
+  return {end, std::errc()};
 #else
-  const char* end = s.data() + s.size();
-  auto [p, ec] = std::from_chars(s.data(), end, out);
-  return ec == std::errc() && p == end;
+  return std::from_chars(first, last, out);
 #endif
+}
+
+enum class ParsedReal { ok, bad, underflow, overflow };
+
+/// Parses the whole of `s` as a double (a leading '+' allowed); "nan"/"inf" parse (the caller
+/// decides whether they are allowed). A decimal below the smallest subnormal gives a zero of its
+/// sign and `underflow`; one above DBL_MAX gives `overflow`.
+inline ParsedReal parse_real(std::string_view s, double& out) noexcept {
+  if (!s.empty() && s.front() == '+') {
+    s.remove_prefix(1);
+    if (!s.empty() && s.front() == '-') return ParsedReal::bad;
+  }
+  if (s.empty()) return ParsedReal::bad;
+  const char* end = s.data() + s.size();
+  auto [p, ec] = double_from_chars(s.data(), end, out);
+  if (p != end) return ParsedReal::bad;
+  if (ec == std::errc::result_out_of_range) {
+    if (!decimal_underflows(s)) return ParsedReal::overflow;
+    out = s.front() == '-' ? -0.0 : 0.0;
+    return ParsedReal::underflow;
+  }
+  return ec == std::errc() ? ParsedReal::ok : ParsedReal::bad;
+}
+
+/// Parses the whole of `s` as a double; false on anything parse_real does not call ok.
+inline bool parse_double(std::string_view s, double& out) noexcept {
+  return parse_real(s, out) == ParsedReal::ok;
+}
+
+/// A UTF-8 byte order mark at the start of a text file (some Windows tools write one) is not data.
+inline std::string_view strip_bom(std::string_view bytes) noexcept {
+  if (bytes.size() >= 3 && bytes.substr(0, 3) == "\xEF\xBB\xBF") bytes.remove_prefix(3);
+  return bytes;
 }
 
 /// Parses the whole of `s` as a signed 64-bit integer (a leading '+' allowed).
@@ -82,13 +153,16 @@ inline std::string quoted(std::string_view token) {
 /// formats (.xyz, .node, .off) use to ignore extra columns and detect short lines.
 class Scanner {
  public:
-  Scanner(std::string_view file, std::string_view text, bool hash_comments, std::size_t first_line = 1)
+  /// `report` (may be null) counts decimals read as 0 because they underflow.
+  Scanner(std::string_view file, std::string_view text, bool hash_comments, std::size_t first_line = 1,
+          ReadReport* report = nullptr)
       : file_(file),
         text_(text),
         hash_comments_(hash_comments),
         line_(first_line),
         first_line_(first_line),
-        token_line_(first_line) {}
+        token_line_(first_line),
+        report_(report) {}
 
   std::string_view token() {
     skip_blank(true);
@@ -147,7 +221,20 @@ class Scanner {
   double real(bool in_line, const What& what) {
     std::string_view t = require(in_line, what);
     double v = 0;
-    if (!parse_double(t, v)) fail("cannot parse " + quoted(t) + " as a number (" + describe(what) + ")");
+    switch (parse_real(t, v)) {
+      case ParsedReal::ok:
+        break;
+      case ParsedReal::underflow:
+        if (report_ && report_->underflows++ == 0)
+          report_->first_underflow =
+              std::string(file_) + ":" + std::to_string(token_line_) + ": " + quoted(t);
+        break;
+      case ParsedReal::overflow:
+        fail("cannot parse " + quoted(t) + ": beyond the largest double, 1.7976931348623157e308 (" +
+             describe(what) + ")");
+      case ParsedReal::bad:
+        fail("cannot parse " + quoted(t) + " as a number (" + describe(what) + ")");
+    }
     return v;
   }
   /// A finite coordinate: NaN and infinities are rejected (DESIGN.md, "bad input").
@@ -230,6 +317,7 @@ class Scanner {
   std::size_t line_;
   std::size_t first_line_;
   std::size_t token_line_;
+  ReadReport* report_;
 };
 
 /// Capacity to reserve for `declared` items when each takes at least `min_bytes` of the buffer:
@@ -299,7 +387,10 @@ struct NodeFile {
   PointSet points;
   std::int64_t base = 0;
 };
-NodeFile read_node_buffer(std::string_view name, std::string_view bytes);
+NodeFile read_node_buffer(std::string_view name, std::string_view bytes, ReadReport* report = nullptr);
+
+/// The `.vtu` reader (read_vtu.cpp).
+MeshData read_vtu(std::string_view name, std::string_view bytes, ReadReport* report);
 
 /// Lower-case extension including the dot (".ply"), or the format name given with or without a dot.
 std::string normalized_format(std::string_view format_or_extension);
@@ -307,4 +398,7 @@ std::string normalized_format(std::string_view format_or_extension);
 /// Reads a whole file into memory; InputError (line 0) when it cannot be opened or read.
 std::string read_file_bytes(const std::filesystem::path& file);
 
-}  // namespace molar::triangulation::detail
+/// Writes sorted tetrahedra as `.tets` lines (tets.cpp).
+void write_tets_text(OutBuffer& out, const std::vector<Tet>& sorted);
+
+}  // namespace molar::io::detail
