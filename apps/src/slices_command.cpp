@@ -11,9 +11,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -48,6 +51,8 @@ struct FromStlArgs {
   std::string tooth;
   std::optional<double> cej;
   double min_area = 0.01;
+  std::size_t max_slices = 10000;
+  bool allow_empty = false;
   std::string output;
 };
 
@@ -62,6 +67,51 @@ struct PointsArgs {
 };
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+/// CLI11's Range lets NaN through (every comparison with NaN is false): these reject it, and
+/// infinity, by name.
+CLI::Validator finite_range(double lo, double hi, const std::string& what) {
+  return CLI::Validator(
+      [lo, hi, what](std::string& input) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(input, v)) return "'" + input + "' is not a number";
+        if (!std::isfinite(v)) return "'" + input + "' is not a finite number";
+        if (!(v >= lo && v <= hi)) return "'" + input + "' is not " + what;
+        return {};
+      },
+      what);
+}
+const CLI::Validator finite_positive =
+    finite_range(std::numeric_limits<double>::min(), std::numeric_limits<double>::max(), "a positive number");
+const CLI::Validator finite_non_negative =
+    finite_range(0.0, std::numeric_limits<double>::max(), "a non-negative number");
+const CLI::Validator finite_number =
+    finite_range(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), "a finite number");
+
+/// Refuses, before any work, an output that is one of the inputs (by file identity: another
+/// spelling, a symbolic or hard link of the same file is caught too) and an output whose directory
+/// does not exist. Writing the output first would destroy the input (the STL, the slice file).
+void require_output_not_input(const std::vector<std::string>& inputs, const std::string& output,
+                              const std::string& command) {
+  namespace fs = std::filesystem;
+  const fs::path out(output);
+  std::error_code ec;
+  const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec))
+    throw UsageError(command + ": output directory " + dir.string() + " of " + output + " does not exist");
+  if (fs::is_directory(out, ec)) throw UsageError(command + ": output " + output + " is a directory");
+  for (const auto& in : inputs) {
+    bool same = false;
+    if (fs::exists(out, ec) && fs::exists(in, ec)) {
+      same = fs::equivalent(in, out, ec);
+    } else {
+      same = fs::weakly_canonical(in, ec) == fs::weakly_canonical(out, ec);
+    }
+    if (same)
+      throw UsageError(command + ": output " + output + " is the input " + in +
+                       " (it would be overwritten); choose another output file");
+  }
+}
 
 /// One line per slice: its height and contours per boundary.
 void summarise(const tooth::SliceSet& set, const std::string& output) {
@@ -83,15 +133,17 @@ void add_phantom(CLI::App& cmd, int& exit_code) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   sub->add_option("--spacing", a->spacing, "distance between cuts (mm)")
-      ->check(CLI::PositiveNumber)
+      ->check(finite_positive)
       ->capture_default_str();
   sub->add_option("--start", a->start,
-                  "height of the lowest cut above the cemento-enamel junction (mm) [-4.5]");
+                  "height of the lowest cut above the cemento-enamel junction (mm) [-4.5]")
+      ->check(finite_number);
   sub->add_option("--grid", a->grid, "contour tracing grid step (mm)")
-      ->check(CLI::Range(1e-3, 1.0))
+      ->check(finite_range(1e-3, 1.0, "in [0.001, 1]"))
       ->capture_default_str();
   sub->add_option("-o,--output", a->output, "slice file to write (.json)")->required();
   sub->callback([a, &exit_code] {
+    require_output_not_input({}, a->output, "phantom");
     tooth::TraceOptions trace;
     trace.grid_step = a->grid;
     const auto heights = tooth::phantom_heights(a->slices, a->spacing, a->start);
@@ -115,16 +167,24 @@ void add_from_stl(CLI::App& cmd, int& exit_code) {
                   "[enamel for a single surface]")
       ->check(CLI::IsMember({"enamel", "dentine", "pulp"}));
   sub->add_option("--spacing", a->spacing, "distance between cuts (mm)")
-      ->check(CLI::PositiveNumber)
+      ->check(finite_positive)
       ->capture_default_str();
   sub->add_option("--start", a->start,
-                  "height of the first cut (default: cuts centred on the surfaces' extent)");
+                  "height of the first cut (default: cuts centred on the surfaces' extent)")
+      ->check(finite_number);
   sub->add_option("--slices", a->count, "at most this many cuts")->check(CLI::PositiveNumber);
+  sub->add_option("--max-slices", a->max_slices,
+                  "refuse to cut more planes than this (the count is checked before any work)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_flag("--allow-empty", a->allow_empty,
+                "write the slice file even when no cut finds a contour above --min-area");
   auto* axis =
       sub->add_option("--axis", a->axis,
                       "slicing direction X,Y,Z (default 0,0,1); origin: the first surface's box centre")
           ->delimiter(',')
-          ->expected(3);
+          ->expected(3)
+          ->check(finite_number);
   auto* axes =
       sub->add_option("--axes", a->axes_file,
                       "teeth axes JSON (Open-Full-Jaw teeth_axes_*.json): cut across the tooth's long axis")
@@ -135,9 +195,10 @@ void add_from_stl(CLI::App& cmd, int& exit_code) {
   axis->excludes(axes);
   sub->add_option("--cej", a->cej,
                   "height of the cemento-enamel junction: enamel contours below it become dentine "
-                  "(whole-tooth surfaces)");
+                  "(whole-tooth surfaces)")
+      ->check(finite_number);
   sub->add_option("--min-area", a->min_area, "drop contours smaller than this (mm²)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finite_non_negative)
       ->capture_default_str();
   sub->add_option("-o,--output", a->output, "slice file to write (.json)")->required();
   sub->callback([a, &exit_code] {
@@ -146,6 +207,9 @@ void add_from_stl(CLI::App& cmd, int& exit_code) {
                        " surfaces, " + std::to_string(a->materials.size()) + " materials)");
     if (a->materials.empty() && a->surfaces.size() > 1)
       throw UsageError("from-stl: several surfaces need one --material each");
+    std::vector<std::string> inputs = a->surfaces;
+    if (!a->axes_file.empty()) inputs.push_back(a->axes_file);
+    require_output_not_input(inputs, a->output, "from-stl");
     std::vector<tooth::Surface> surfaces;
     std::vector<tooth::Boundary> boundaries;
     for (std::size_t i = 0; i < a->surfaces.size(); ++i) {
@@ -173,6 +237,8 @@ void add_from_stl(CLI::App& cmd, int& exit_code) {
     o.count = a->count;
     o.cej = a->cej;
     o.min_area = a->min_area;
+    o.max_slices = a->max_slices;
+    o.allow_empty = a->allow_empty;
     const auto set = tooth::slice_surfaces(surfaces, boundaries, frame, o);
     tooth::write_slices(a->output, set);
     summarise(set, a->output);
@@ -202,6 +268,7 @@ void add_points(CLI::App& cmd, int& exit_code) {
                   "labelled point file to write (.xyz: x y z slice boundary contour)")
       ->required();
   sub->callback([a, &exit_code] {
+    require_output_not_input({a->input}, a->output, "points");
     const auto set = tooth::read_slices(a->input);
     tooth::PointCloudOptions o;
     o.point_spacing = a->point_spacing;

@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +23,7 @@ namespace fs = std::filesystem;
 using namespace molar::tooth;
 
 using molar::test_support::CliRun;
+using molar::test_support::slurp;
 using SlicesCli = molar::test_support::CliTest;
 
 const fs::path shared = fs::path(MOLAR_SHARED_DATA_DIR) / "open-full-jaw";
@@ -139,6 +142,221 @@ TEST_F(SlicesCli, UsageErrorsExitTwo) {
       2)
       << "--axes needs --tooth";
   EXPECT_EQ(run("slices from-stl " + path("missing.stl") + " -o " + path("x.json")).code, 2);
+  EXPECT_FALSE(fs::exists(path("x.json")));
+}
+
+/// A closed UV sphere as OFF text (radius r, centre (0, 0, cz)), for inputs made in the test.
+std::string sphere_off(double r, double cz = 0.0, std::size_t nu = 16, std::size_t nv = 8) {
+  std::vector<std::array<double, 3>> p;
+  std::vector<std::array<std::size_t, 3>> t;
+  p.push_back({0, 0, cz - r});
+  for (std::size_t j = 1; j < nv; ++j) {
+    const double phi = M_PI * (static_cast<double>(j) / static_cast<double>(nv) - 0.5);
+    for (std::size_t i = 0; i < nu; ++i) {
+      const double th = 2 * M_PI * static_cast<double>(i) / static_cast<double>(nu);
+      p.push_back(
+          {r * std::cos(phi) * std::cos(th), r * std::cos(phi) * std::sin(th), cz + r * std::sin(phi)});
+    }
+  }
+  p.push_back({0, 0, cz + r});
+  auto id = [&](std::size_t j, std::size_t i) { return 1 + (j - 1) * nu + (i % nu); };
+  for (std::size_t i = 0; i < nu; ++i) t.push_back({0, id(1, i + 1), id(1, i)});
+  for (std::size_t j = 1; j + 1 < nv; ++j)
+    for (std::size_t i = 0; i < nu; ++i) {
+      t.push_back({id(j, i), id(j, i + 1), id(j + 1, i + 1)});
+      t.push_back({id(j, i), id(j + 1, i + 1), id(j + 1, i)});
+    }
+  for (std::size_t i = 0; i < nu; ++i) t.push_back({p.size() - 1, id(nv - 1, i), id(nv - 1, i + 1)});
+  std::ostringstream os;
+  os.precision(17);
+  os << "OFF\n" << p.size() << ' ' << t.size() << " 0\n";
+  for (const auto& v : p) os << v[0] << ' ' << v[1] << ' ' << v[2] << '\n';
+  for (const auto& f : t) os << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
+  return os.str();
+}
+
+/// Two OFF bodies in one file (vertex indices of the second shifted).
+std::string two_bodies_off(const std::string& a, const std::string& b) {
+  auto parse = [](const std::string& text, std::vector<std::string>& verts, std::vector<std::string>& faces) {
+    std::istringstream is(text);
+    std::string line;
+    std::getline(is, line);  // OFF
+    std::size_t nv = 0, nf = 0, ne = 0;
+    is >> nv >> nf >> ne;
+    std::getline(is, line);
+    for (std::size_t i = 0; i < nv; ++i) {
+      std::getline(is, line);
+      verts.push_back(line);
+    }
+    for (std::size_t i = 0; i < nf; ++i) {
+      std::getline(is, line);
+      faces.push_back(line);
+    }
+  };
+  std::vector<std::string> va, fa, vb, fb;
+  parse(a, va, fa);
+  parse(b, vb, fb);
+  std::ostringstream os;
+  os << "OFF\n" << va.size() + vb.size() << ' ' << fa.size() + fb.size() << " 0\n";
+  for (const auto& v : va) os << v << '\n';
+  for (const auto& v : vb) os << v << '\n';
+  for (const auto& f : fa) os << f << '\n';
+  for (const auto& f : fb) {
+    std::istringstream is(f);
+    std::size_t k = 0, i0 = 0, i1 = 0, i2 = 0;
+    is >> k >> i0 >> i1 >> i2;
+    os << "3 " << i0 + va.size() << ' ' << i1 + va.size() << ' ' << i2 + va.size() << '\n';
+  }
+  return os.str();
+}
+
+/// `molar <args>` under a 60 s time limit and a 4 GB address-space limit, so that a command that
+/// loops or explodes fails the test (exit 124 or a bad_alloc) instead of hanging the suite.
+CliRun run_bounded(const std::string& args, const fs::path& scratch) {
+  const auto out = scratch / ".bounded_stdout", err = scratch / ".bounded_stderr";
+  const std::string cmd = std::string("ulimit -v 4000000; timeout 60 '") + MOLAR_BINARY + "' " + args +
+                          " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+// `slices from-stl` used to spin for ever on a sphere of radius 5e300 (first + spacing·i stopped
+// changing), end in a bad_alloc naming no file at --spacing 1e-20, ask for 10^8 cuts at 1e-7, and
+// write 1 000 006 slices (42 MB, exit 0) for a stray shell 10^6 mm away. Each is now exit 2 before
+// any cut, naming the file and the numbers; --max-slices raises the limit.
+TEST_F(SlicesCli, FromStlRefusesTooManyCutsNamingFileAndNumbers) {
+  write("huge.off", sphere_off(5e300));
+  write("ball.off", sphere_off(1.0));
+  write("stray.off", two_bodies_off(sphere_off(1.0), sphere_off(1.0, 1e6)));
+  struct Case {
+    std::string args;
+    std::string message;
+  } cases[] = {
+      {path("huge.off"),
+       "molar: " + path("huge.off") +
+           ": extent -5e+300 to 5e+300 mm along the axis at spacing 1 mm needs 1e+301 cuts, more than the "
+           "limit of 10000 (--max-slices raises it; a stray part far from the tooth also stretches the "
+           "extent)\n"},
+      {path("ball.off") + " --spacing 1e-20",
+       "molar: " + path("ball.off") +
+           ": extent -1 to 1 mm along the axis at spacing 1e-20 mm needs 2e+20 cuts, more than the limit "
+           "of 10000 (--max-slices raises it; a stray part far from the tooth also stretches the extent)\n"},
+      {path("ball.off") + " --spacing 1e-7",
+       "molar: " + path("ball.off") +
+           ": extent -1 to 1 mm along the axis at spacing 1e-07 mm needs 2e+07 cuts, more than the limit "
+           "of 10000 (--max-slices raises it; a stray part far from the tooth also stretches the extent)\n"},
+      {path("stray.off") + " --axis 0,0,1",
+       "molar: " + path("stray.off") +
+           ": extent -500001 to 500001 mm along the axis at spacing 1 mm needs 1e+06 cuts, more than the "
+           "limit of "
+           "10000 (--max-slices raises it; a stray part far from the tooth also stretches the extent)\n"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run_bounded("slices from-stl " + c.args + " -o " + path("out.json"), dir_);
+    EXPECT_EQ(r.code, 2) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err, c.message) << c.args;
+    EXPECT_FALSE(fs::exists(path("out.json"))) << c.args;
+  }
+  // The limit is an option: 400 cuts of the unit ball pass at --max-slices 400, not at 399.
+  const std::string fine =
+      "slices from-stl " + path("ball.off") + " --spacing 0.005 --min-area 0 -o " + path("fine.json");
+  EXPECT_EQ(run_bounded(fine + " --max-slices 399", dir_).code, 2);
+  const CliRun ok = run_bounded(fine + " --max-slices 400", dir_);
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  EXPECT_EQ(read_slices(path("fine.json")).slices.size(), 400u);
+}
+
+// A cut that finds no contour above --min-area wrote an empty slice file with exit 0.
+TEST_F(SlicesCli, FromStlWithNoContourExitsTwoUnlessAllowed) {
+  write("ball.off", sphere_off(1.0));
+  const std::string args = "slices from-stl " + path("ball.off") + " --spacing 0.5 --min-area 10 -o ";
+  const CliRun r = run(args + path("empty.json"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err,
+            "molar: " + path("ball.off") +
+                ": no contour of area at least 10 mm² in any of the 4 cuts (heights -0.75 to 0.75 mm); "
+                "an empty slice file is written only when asked for (--allow-empty)\n");
+  EXPECT_FALSE(fs::exists(path("empty.json")));
+  const CliRun ok = run(args + path("empty.json") + " --allow-empty");
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  EXPECT_EQ(read_slices(path("empty.json")).contour_count(), 0u);
+}
+
+// Quad-faced closed surfaces were refused ("not a triangle surface"): they are split and cut.
+TEST_F(SlicesCli, FromStlSplitsQuadFaces) {
+  write("cube.off",
+        "OFF\n8 6 0\n0 0 0\n2 0 0\n2 2 0\n0 2 0\n0 0 2\n2 0 2\n2 2 2\n0 2 2\n"
+        "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 1 2 6 5\n4 2 3 7 6\n4 3 0 4 7\n");
+  const CliRun r = run("slices from-stl " + path("cube.off") + " --spacing 0.5 -o " + path("cube.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const SliceSet set = read_slices(path("cube.json"));
+  ASSERT_EQ(set.slices.size(), 4u);
+  for (const auto& s : set.slices) {
+    ASSERT_EQ(s.contours.size(), 1u);
+    EXPECT_NEAR(signed_area(s.contours[0].points), 4.0, 1e-12);
+  }
+}
+
+// Outputs silently overwrote inputs: `slices points g.json -o g.json` replaced the slice file by
+// points, `slices from-stl s.stl -o s.stl` destroyed the STL; both exited 0. Now exit 2 before any
+// work, by file identity (another spelling or a hard link is the same file), and a missing output
+// directory is refused before the work too.
+TEST_F(SlicesCli, OutputsNeverOverwriteInputs) {
+  write("ball.off", sphere_off(1.0));
+  const std::string ball = slurp(path("ball.off"));
+  ASSERT_EQ(run("slices from-stl " + path("ball.off") + " --spacing 0.5 -o " + path("g.json")).code, 0);
+  const std::string slices = slurp(path("g.json"));
+  fs::create_hard_link(path("g.json"), path("link.json"));
+  const std::string spelled = (dir_ / "." / "g.json").string();
+  struct Case {
+    std::string args;
+    std::string message;
+  } cases[] = {
+      {"slices from-stl " + path("ball.off") + " -o " + path("ball.off"),
+       "molar: from-stl: output " + path("ball.off") + " is the input " + path("ball.off") +
+           " (it would be overwritten); choose another output file\n"},
+      {"slices points " + path("g.json") + " -o " + path("g.json"),
+       "molar: points: output " + path("g.json") + " is the input " + path("g.json") +
+           " (it would be overwritten); choose another output file\n"},
+      {"slices points " + path("g.json") + " -o " + spelled,
+       "molar: points: output " + spelled + " is the input " + path("g.json") +
+           " (it would be overwritten); choose another output file\n"},
+      {"slices points " + path("g.json") + " -o " + path("link.json"),
+       "molar: points: output " + path("link.json") + " is the input " + path("g.json") +
+           " (it would be overwritten); choose another output file\n"},
+      {"slices points " + path("g.json") + " -o " + path("nodir/g.xyz"),
+       "molar: points: output directory " + path("nodir") + " of " + path("nodir/g.xyz") +
+           " does not exist\n"},
+      {"slices phantom -o " + path("nodir/p.json"), "molar: phantom: output directory " + path("nodir") +
+                                                        " of " + path("nodir/p.json") + " does not exist\n"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args;
+    EXPECT_EQ(r.err, c.message) << c.args;
+  }
+  EXPECT_EQ(slurp(path("ball.off")), ball) << "the surface was overwritten";
+  EXPECT_EQ(slurp(path("g.json")), slices) << "the slice file was overwritten";
+  EXPECT_FALSE(fs::exists(path("nodir")));
+}
+
+// NaN passed CLI11's range checks (every comparison with NaN is false) and was blamed on the input.
+TEST_F(SlicesCli, NonFiniteOptionsAreUsageErrors) {
+  write("ball.off", sphere_off(1.0));
+  for (const std::string opt :
+       {"--spacing nan", "--spacing inf", "--start nan", "--min-area nan", "--cej nan", "--axis 0,nan,1"}) {
+    const CliRun r = run("slices from-stl " + path("ball.off") + " " + opt + " -o " + path("x.json"));
+    EXPECT_EQ(r.code, 2) << opt;
+    EXPECT_NE(r.err.find("is not a finite number"), std::string::npos) << opt << ": " << r.err;
+  }
+  for (const std::string opt : {"--spacing nan", "--grid nan", "--start inf"}) {
+    const CliRun r = run("slices phantom " + opt + " -o " + path("x.json"));
+    EXPECT_EQ(r.code, 2) << opt;
+    EXPECT_NE(r.err.find("is not a finite number"), std::string::npos) << opt << ": " << r.err;
+  }
   EXPECT_FALSE(fs::exists(path("x.json")));
 }
 

@@ -216,6 +216,106 @@ void expect_input_error(const std::function<void()>& f, const std::string& needl
   }
 }
 
+// Cut heights are first + i·spacing (integer i, one fixed origin): with repeated addition a height
+// of 5e300 plus a spacing of 1 never changes and the loop spun for ever; a tiny spacing asked for
+// 10^20 heights (bad_alloc) and a stray part far away for 10^6. Each is now a SlicingError, thrown
+// before anything is allocated.
+TEST(ToothSurfaceSlicer, CutHeightsAreIndexTimesSpacingAndBounded) {
+  SlicingOptions o;
+  o.spacing = 0.1;
+  o.start = 0.05;
+  const auto h = cut_heights(0.0, 1000.0, o);
+  ASSERT_EQ(h.size(), 10000u);  // 0.05, 0.15, …, 999.95: exactly the limit
+  for (std::size_t i = 0; i < h.size(); ++i)
+    ASSERT_EQ(h[i], 0.05 + static_cast<double>(i) * 0.1) << "height " << i << " is not start + i·spacing";
+  auto expect_refused = [](double lo, double hi, const SlicingOptions& opt, const std::string& needle) {
+    try {
+      const auto g = cut_heights(lo, hi, opt);
+      ADD_FAILURE() << "accepted " << g.size() << " cuts over " << lo << " … " << hi;
+    } catch (const SlicingError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  o.start.reset();
+  o.spacing = 1.0;
+  expect_refused(-5e300, 5e300, o, "needs 1e+301 cuts, more than the limit of 10000");
+  o.spacing = 1e-20;
+  expect_refused(-1.0, 1.0, o, "needs 2e+20 cuts, more than the limit of 10000");
+  o.spacing = 1e-7;
+  expect_refused(-1.0, 1.0, o, "needs 2e+07 cuts");
+  o.spacing = 1.0;
+  expect_refused(-5.0, 1e6, o, "needs 1e+06 cuts");
+  o.max_slices = 2000000;                                 // raised: the same extent is cut
+  EXPECT_EQ(cut_heights(-5.0, 1e6, o).size(), 1000005u);  // −4.5, −3.5, …, 999999.5
+  o.max_slices = 10000;
+  // A spacing below one ulp of the heights (one ulp of 1e20 is 16384: 1e20 + 10 == 1e20), within
+  // the limit (9830 cuts): refused, not an endless loop or a file of equal heights.
+  o.spacing = 10.0;
+  expect_refused(1e20 - 49152, 1e20 + 49152, o, "below the resolution of doubles");
+  o.start = 0.0;
+  expect_refused(-1e308, 1e308, o, "not finite");
+  // A start far below the extent does not walk up to it one cut at a time.
+  o.start = -1e12;
+  o.spacing = 0.5;
+  const auto far = cut_heights(0.0, 2.0, o);
+  ASSERT_EQ(far.size(), 3u);
+  EXPECT_EQ(far[0], -1e12 + 2000000000001.0 * 0.5);
+}
+
+TEST(ToothSurfaceSlicer, HugeSphereIsRefusedNamingTheFile) {
+  Points p;
+  Triangles t;
+  sphere(5e300, 24, 12, p, t);
+  try {
+    std::vector<Surface> v;
+    v.push_back(Surface::from_triangles(p, t, "huge.off"));
+    slice_surfaces(v, {Boundary::enamel}, SliceFrame{});
+    ADD_FAILURE() << "a sphere of radius 5e300 was cut at 1 mm";
+  } catch (const triangulation::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("huge.off: extent -5e+300 to 5e+300 mm along the axis", 0), 0u)
+        << e.what();
+  }
+}
+
+// Closed surfaces with quad faces (OFF and PLY files often have them) were refused as "not a
+// triangle surface"; they are split into triangles and cut like any other.
+TEST(ToothSurfaceSlicer, QuadFacedCubeIsSplitAndCut) {
+  const fs::path f = temp_path("cube.off");
+  {
+    std::ofstream os(f);
+    os << "OFF\n8 6 0\n0 0 0\n2 0 0\n2 2 0\n0 2 0\n0 0 2\n2 0 2\n2 2 2\n0 2 2\n"
+          "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 1 2 6 5\n4 2 3 7 6\n4 3 0 4 7\n";
+  }
+  std::vector<Surface> v;
+  v.push_back(Surface::load(f));
+  EXPECT_EQ(v[0].face_count(), 12u);
+  SlicingOptions o;
+  o.spacing = 0.5;
+  const SliceSet set = slice_surfaces(v, {Boundary::enamel}, SliceFrame{}, o);
+  ASSERT_EQ(set.slices.size(), 4u);
+  for (const auto& sl : set.slices) {
+    ASSERT_EQ(sl.contours.size(), 1u);
+    EXPECT_NEAR(signed_area(sl.contours[0].points), 4.0, 1e-12) << "height " << sl.height;
+  }
+  fs::remove(f);
+}
+
+// A cut that finds nothing above min_area used to give an empty slice file (and exit 0).
+TEST(ToothSurfaceSlicer, NoContourIsAnErrorUnlessAllowed) {
+  Points p;
+  Triangles t;
+  sphere(1.0, 24, 12, p, t);
+  std::vector<Surface> v;
+  v.push_back(Surface::from_triangles(p, t, "ball.off"));
+  SlicingOptions o;
+  o.spacing = 0.5;
+  o.min_area = 10.0;
+  expect_input_error([&] { slice_surfaces(v, {Boundary::enamel}, SliceFrame{}, o); },
+                     "ball.off: no contour of area at least 10 mm² in any of the 4 cuts");
+  o.allow_empty = true;
+  EXPECT_EQ(slice_surfaces(v, {Boundary::enamel}, SliceFrame{}, o).contour_count(), 0u);
+}
+
 TEST(ToothSurfaceSlicer, OpenSurfaceIsAnError) {
   Points p;
   Triangles t;

@@ -11,6 +11,7 @@
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Polygon_mesh_slicer.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
@@ -18,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -91,6 +93,11 @@ Mesh mesh_from_soup(std::vector<Point3>& points, std::vector<std::vector<std::si
   PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
   if (!mesh.is_valid(false) || mesh.is_empty())
     throw InputError(name, 0, "faces do not form a valid surface");
+  // Quad (and other polygon) faces are split into triangles: OFF and PLY files of closed surfaces
+  // often hold quads, and the slicer needs triangles. CGAL triangulates each face in its own plane
+  // (a quad along its better diagonal); a face it cannot split is refused.
+  if (!CGAL::is_triangle_mesh(mesh) && !PMP::triangulate_faces(mesh))
+    throw InputError(name, 0, "a polygon face could not be split into triangles");
   if (!CGAL::is_triangle_mesh(mesh)) throw InputError(name, 0, "not a triangle surface");
   std::size_t border = 0;
   for (auto h : mesh.halfedges())
@@ -247,19 +254,58 @@ SliceFrame frame_from_teeth_axes(const std::filesystem::path& file, const std::s
 }
 
 std::vector<double> cut_heights(double lo, double hi, const SlicingOptions& o) {
-  if (!(o.spacing > 0.0) || !std::isfinite(o.spacing)) throw std::invalid_argument("spacing must be > 0");
-  std::vector<double> h;
-  double first;
+  auto fail = [](const std::string& why) { throw SlicingError(why); };
+  auto num = [](double x) {
+    std::ostringstream os;
+    os << std::setprecision(6) << x;
+    return os.str();
+  };
+  if (!(o.spacing > 0.0) || !std::isfinite(o.spacing)) fail("spacing must be a positive finite number");
+  if (o.start && !std::isfinite(*o.start)) fail("start height must be finite");
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !std::isfinite(hi - lo))
+    fail("the surfaces' extent along the axis is not finite (" + num(lo) + " to " + num(hi) +
+         " mm): coordinates too large");
+  // Every height is first + i·spacing with an integer i, from one fixed origin; never by repeated
+  // addition, which stops changing once spacing is below one ulp of the height (an endless loop).
+  // The number of cuts is known, and bounded, before anything is allocated.
+  double first = 0.0, i_lo = 0.0, i_hi = 0.0;  // cut indices i_lo ≤ i < i_hi (as doubles: may be huge)
   if (o.start) {
     first = *o.start;
+    // Cuts strictly inside (lo, hi): i > (lo − first)/spacing and i < (hi − first)/spacing.
+    i_lo = std::max(0.0, std::floor((lo - first) / o.spacing) + 1.0);
+    i_hi = std::ceil((hi - first) / o.spacing);
+    if (!std::isfinite(i_lo) || !std::isfinite(i_hi))
+      fail("start " + num(first) + " mm is too far from the surfaces' extent (" + num(lo) + " to " + num(hi) +
+           " mm) for spacing " + num(o.spacing) + " mm");
+    // Rounding in the divisions may put the end indices one off: fix them on the heights themselves.
+    // (A bounded number of steps: where spacing is below one ulp nothing changes, and the check on
+    // strictly increasing heights below reports it.)
+    for (int step = 0; step < 2 && i_lo > 0.0 && first + (i_lo - 1.0) * o.spacing > lo; ++step) i_lo -= 1.0;
+    for (int step = 0; step < 2 && i_lo < i_hi && first + i_lo * o.spacing <= lo; ++step) i_lo += 1.0;
+    for (int step = 0; step < 2 && i_hi > i_lo && first + (i_hi - 1.0) * o.spacing >= hi; ++step) i_hi -= 1.0;
+    i_hi = std::max(i_hi, i_lo);
   } else {
     const double n = std::floor((hi - lo) / o.spacing);
-    first = lo + 0.5 * ((hi - lo) - (n - 1) * o.spacing);
+    first = lo + 0.5 * ((hi - lo) - (n - 1.0) * o.spacing);
+    i_lo = 0.0;
+    i_hi = std::max(n, 0.0);
   }
-  for (std::size_t i = 0;; ++i) {
-    const double z = first + o.spacing * static_cast<double>(i);
-    if (z >= hi || (o.count && h.size() >= *o.count)) break;
-    if (z > lo) h.push_back(z);
+  double count = i_hi - i_lo;
+  if (o.count) count = std::min(count, static_cast<double>(*o.count));
+  if (!(count <= static_cast<double>(o.max_slices))) {
+    fail("extent " + num(lo) + " to " + num(hi) + " mm along the axis at spacing " + num(o.spacing) +
+         " mm needs " + num(count) + " cuts, more than the limit of " + std::to_string(o.max_slices) +
+         " (--max-slices raises it; a stray part far from the tooth also stretches the extent)");
+  }
+  std::vector<double> h;
+  h.reserve(static_cast<std::size_t>(count));
+  for (std::size_t k = 0; k < static_cast<std::size_t>(count); ++k) {
+    const double z = first + (i_lo + static_cast<double>(k)) * o.spacing;
+    if (!(z > lo && z < hi)) continue;  // rounding at the ends (the cut would only graze the surface)
+    if (!h.empty() && !(z > h.back()))
+      fail("spacing " + num(o.spacing) + " mm is below the resolution of doubles at height " + num(z) +
+           " mm (consecutive cuts coincide)");
+    h.push_back(z);
   }
   return h;
 }
@@ -298,13 +344,19 @@ SliceSet slice_surfaces(const std::vector<Surface>& surfaces, const std::vector<
     lo = std::min(lo, r[0]);
     hi = std::max(hi, r[1]);
   }
-  const auto heights = cut_heights(lo, hi, options);
   SliceSet set;
   set.frame = frame;
   for (std::size_t i = 0; i < surfaces.size(); ++i)
     set.source += (i ? ", " : "") + std::filesystem::path(surfaces[i].name()).filename().string();
-  if (heights.empty())
-    throw InputError(set.source, 0, "no cut falls inside the surface's extent along the axis");
+  std::string names;  // full paths, for messages
+  for (std::size_t i = 0; i < surfaces.size(); ++i) names += (i ? ", " : "") + surfaces[i].name();
+  std::vector<double> heights;
+  try {
+    heights = cut_heights(lo, hi, options);
+  } catch (const SlicingError& e) {
+    throw InputError(names, 0, e.what());
+  }
+  if (heights.empty()) throw InputError(names, 0, "no cut falls inside the surface's extent along the axis");
   for (double z : heights) {
     Slice slice;
     slice.height = z;
@@ -317,7 +369,14 @@ SliceSet slice_surfaces(const std::vector<Surface>& surfaces, const std::vector<
     orient_by_depth(slice.contours);
     set.slices.push_back(std::move(slice));
   }
-  validate_slices(set, set.source);
+  if (set.contour_count() == 0 && !options.allow_empty) {
+    std::ostringstream os;
+    os << "no contour of area at least " << options.min_area << " mm² in any of the " << heights.size()
+       << " cuts (heights " << heights.front() << " to " << heights.back()
+       << " mm); an empty slice file is written only when asked for (--allow-empty)";
+    throw InputError(names, 0, os.str());
+  }
+  validate_slices(set, names);
   return set;
 }
 

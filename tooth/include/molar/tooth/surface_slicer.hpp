@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -68,14 +69,27 @@ struct SlicingOptions {
   double spacing = 1.0;              ///< distance between cuts (mm)
   std::optional<double> start;       ///< first height; default: cuts centred on the surfaces' extent
   std::optional<std::size_t> count;  ///< at most this many cuts
-  double min_area = 0.01;            ///< see Surface::cut (mm²; the phantom uses the same)
+  /// Refuse to cut more than this many planes (a surface far larger than a tooth, a tiny spacing, a
+  /// stray shell far from the rest): the number is computed before any allocation.
+  std::size_t max_slices = 10000;
+  double min_area = 0.01;  ///< see Surface::cut (mm²; the phantom uses the same)
   /// Contours of an `enamel` surface below this height are retagged `dentine`: a whole-tooth surface
   /// is enamel on the crown and root dentine below the cemento-enamel junction.
   std::optional<double> cej;
+  /// Without it, cuts that find no contour at all (every loop under `min_area`) are an InputError.
+  bool allow_empty = false;
 };
 
-/// Heights of parallel cuts over [lo, hi]: `spacing` apart, from `start` or, by default, centred so
-/// that both ends keep a margin of at least spacing / 2; strictly inside (lo, hi).
+/// Why cut_heights refused: more cuts than `max_slices`, a non-finite extent, or a spacing below the
+/// resolution of doubles at the heights. slice_surfaces turns it into an InputError naming the files.
+class SlicingError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Heights of parallel cuts over [lo, hi]: `first + i·spacing` for integers i (never accumulated),
+/// from `start` or, by default, centred so that both ends keep a margin of at least spacing / 2;
+/// strictly inside (lo, hi), strictly increasing. Throws SlicingError (see above).
 std::vector<double> cut_heights(double lo, double hi, const SlicingOptions& options);
 
 /// Cuts every surface at common heights (over the union of their extents) into a validated slice set.
