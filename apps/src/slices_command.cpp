@@ -63,6 +63,11 @@ struct PointsArgs {
   std::size_t min_points = 32;
   bool raw = false;
   bool world = false;
+  double tolerance = 0.05;
+  double corner_angle = 60.0;
+  bool no_validate_fit = false;
+  bool allow_empty = false;
+  std::size_t max_points = 20'000'000;
   std::string output;
 };
 
@@ -252,10 +257,25 @@ void add_points(CLI::App& cmd, int& exit_code) {
       "points", "Fit closed B-splines to the contours, resample them, write a labelled .xyz cloud");
   sub->add_option("slices", a->input, "slice file (.json)")->required()->check(CLI::ExistingFile);
   sub->add_option("--point-spacing", a->point_spacing, "arc length between resampled points (mm)")
-      ->check(CLI::PositiveNumber)
+      ->check(finite_positive)
       ->capture_default_str();
   sub->add_option("--knot-spacing", a->knot_spacing,
-                  "arc length between B-spline knots (mm); smaller follows corners closer")
+                  "arc length between B-spline knots (mm); refined where the fit misses --tolerance")
+      ->check(finite_positive)
+      ->capture_default_str();
+  sub->add_option("--tolerance", a->tolerance,
+                  "largest distance between the fitted curve and the digitised contour, anywhere (mm); "
+                  "where no smooth fit meets it the contour's own edges are kept")
+      ->check(finite_positive)
+      ->capture_default_str();
+  sub->add_option("--corner-angle", a->corner_angle,
+                  "a vertex where the contour turns by more than this (degrees) is kept as a corner")
+      ->check(finite_range(0.0, 180.0, "in [0, 180]"))
+      ->capture_default_str();
+  sub->add_flag("--no-validate-fit", a->no_validate_fit,
+                "write the cloud even when the resampled contours cross, touch or leave their nesting");
+  sub->add_flag("--allow-empty", a->allow_empty, "write an empty cloud when the slice file has no contour");
+  sub->add_option("--max-points", a->max_points, "refuse to write more points than this")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("--min-points", a->min_points, "at least this many points per contour")
@@ -276,7 +296,12 @@ void add_points(CLI::App& cmd, int& exit_code) {
     o.min_points = a->min_points;
     o.raw = a->raw;
     o.world = a->world;
-    const auto cloud = tooth::contours_to_points(set, o);
+    o.fit.tolerance = a->tolerance;
+    o.fit.corner_angle = a->corner_angle;
+    o.validate = !a->no_validate_fit;
+    o.allow_empty = a->allow_empty;
+    o.max_points = a->max_points;
+    const auto cloud = tooth::contours_to_points(set, o, a->input);
     tooth::write_labelled_xyz(a->output, cloud, a->input);
     const auto n = cloud.counts();
     std::cout << "wrote " << a->output << ": " << cloud.points.size() << " points (enamel " << n[1]
@@ -284,8 +309,11 @@ void add_points(CLI::App& cmd, int& exit_code) {
               << set.contour_count() << " contours\n";
     if (!a->raw)
       std::cout << "B-spline fit: max deviation " << std::setprecision(3) << cloud.max_deviation
-                << " mm (slice " << cloud.worst_slice << ", contour " << cloud.worst_contour
-                << "), max area change " << 100.0 * cloud.max_area_change << " %\n";
+                << " mm along the whole curve (slice " << cloud.worst_slice << ", contour "
+                << cloud.worst_contour << "; tolerance " << a->tolerance << " mm), max area change "
+                << 100.0 * cloud.max_area_change << " %, " << cloud.corners << " corners kept, "
+                << cloud.kept_segments << " digitised edges kept in " << cloud.polyline_contours
+                << " contours\n";
     exit_code = 0;
   });
 }

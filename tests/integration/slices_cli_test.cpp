@@ -360,8 +360,114 @@ TEST_F(SlicesCli, NonFiniteOptionsAreUsageErrors) {
   EXPECT_FALSE(fs::exists(path("x.json")));
 }
 
+const std::string slice_head = R"({"format": "molar-slices", "version": 1, )";
+
+// `slices points --raw --world` wrote inf coordinates with exit 0 (a frame origin near the largest
+// double plus a height); a slice file without contours gave 0 points with exit 0; a contour at
+// 1e308 ended in "fit_closed_bspline: singular fit" naming nothing; `"format": 7` gave a raw json
+// type_error. All exit 2 now, naming the file (and slice and contour).
+TEST_F(SlicesCli, PointsRefusesOverflowEmptyAndHugeContours) {
+  const std::string square = R"([[0,0],[1,0],[1,1],[0,1],[0,0]])";
+  write("far.json",
+        slice_head +
+            R"("frame": {"origin": [1.7976931348623157e308, 0, 0], "u": [0, 1, 0], "v": [0, 0, 1], )"
+            R"("axis": [1, 0, 0]}, "slices": [{"height": 1e300, "contours": [{"boundary": "enamel", )"
+            R"("points": )" +
+            square + "}]}]}");
+  for (const char* raw : {"--raw ", ""}) {
+    const CliRun r =
+        run("slices points " + std::string(raw) + "--world " + path("far.json") + " -o " + path("far.xyz"));
+    EXPECT_EQ(r.code, 2) << raw;
+    EXPECT_EQ(r.err,
+              "molar: " + path("far.json") +
+                  ": slice 0 (height 1e+300), contour 0 (enamel): a point overflows in world coordinates "
+                  "(frame origin + x·u + y·v + height·axis is not finite)\n")
+        << raw;
+    EXPECT_FALSE(fs::exists(path("far.xyz")));
+  }
+  EXPECT_EQ(run("slices points --raw " + path("far.json") + " -o " + path("far.xyz")).code, 0)
+      << "the slice frame itself is finite";
+
+  write("empty.json", slice_head + R"("slices": [{"height": 0, "contours": []}]})");
+  const CliRun e = run("slices points " + path("empty.json") + " -o " + path("e.xyz"));
+  EXPECT_EQ(e.code, 2);
+  EXPECT_EQ(e.err,
+            "molar: " + path("empty.json") +
+                ": no points: the slice file holds no contour (an empty cloud is written only when asked "
+                "for, --allow-empty)\n");
+  EXPECT_FALSE(fs::exists(path("e.xyz")));
+  EXPECT_EQ(run("slices points --allow-empty " + path("empty.json") + " -o " + path("e.xyz")).code, 0);
+  EXPECT_EQ(read_labelled_xyz(path("e.xyz")).points.size(), 0u);
+
+  write("huge.json", slice_head +
+                         R"("slices": [{"height": 0, "contours": [{"boundary": "enamel", "points": )"
+                         R"([[1e308,1e308],[1.0000001e308,1e308],[1e308,1.0000001e308],[1e308,1e308]]}]}]})");
+  for (const char* sub : {"check ", "points "}) {
+    const CliRun h =
+        run("slices " + std::string(sub) + path("huge.json") + (sub[0] == 'p' ? " -o " + path("h.xyz") : ""));
+    EXPECT_EQ(h.code, 2) << sub;
+    EXPECT_EQ(
+        h.err,
+        "molar: " + path("huge.json") +
+            ": slice 0 (height 0), contour 0 (enamel): area or perimeter is not finite (coordinates too "
+            "large for double arithmetic)\n")
+        << sub;
+  }
+
+  write("format.json", R"({"format": 7, "version": 1, "slices": []})");
+  const CliRun f = run("slices check " + path("format.json"));
+  EXPECT_EQ(f.code, 2);
+  EXPECT_EQ(f.err, "molar: " + path("format.json") +
+                       ": field \"format\" must be the string \"molar-slices\", not 7\n");
+  write("version.json", R"({"format": "molar-slices", "version": 4294967297, "slices": []})");
+  const CliRun v = run("slices check " + path("version.json"));
+  EXPECT_EQ(v.code, 2);
+  EXPECT_EQ(v.err, "molar: " + path("version.json") +
+                       ": unsupported version 4294967297 (this molar reads version 1)\n");
+}
+
+// The sparse 10 × 2 rectangle (6 vertices) came back with area 69.6 and the command printed a
+// deviation of 0.003 mm measured at the vertices only; sparse pulp inside sparse dentine came out
+// crossing it. Now the area stays within the tolerance's bound, the deviation printed is measured
+// along the whole curve, and a fit allowed to stray is refused naming slice and contour.
+TEST_F(SlicesCli, PointsKeepSparseContoursAndValidateTheFit) {
+  write(
+      "sparse.json",
+      slice_head +
+          R"("slices": [{"height": 0, "contours": [)"
+          R"({"boundary": "dentine", "points": [[0,0],[5,0],[10,0],[10,2],[5,2],[0,2],[0,0]]},)"
+          R"({"boundary": "pulp", "points": [[1,0.5],[5,0.5],[9,0.5],[9,1.5],[5,1.5],[1,1.5],[1,0.5]]}]}]})");
+  const CliRun r = run("slices points " + path("sparse.json") + " -o " + path("s.xyz"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("max deviation 0 mm along the whole curve"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("max area change 0 %"), std::string::npos) << r.out;
+  const PointCloud cloud = read_labelled_xyz(path("s.xyz"));
+  for (const auto& p : cloud.points)
+    if (p.boundary == Boundary::pulp) {
+      EXPECT_TRUE(p.xyz[0] > 0 && p.xyz[0] < 10 && p.xyz[1] > 0 && p.xyz[1] < 2);
+    }
+  const CliRun loose =
+      run("slices points --tolerance 10 --corner-angle 180 " + path("sparse.json") + " -o " + path("l.xyz"));
+  EXPECT_EQ(loose.code, 2);
+  EXPECT_EQ(loose.err,
+            "molar: " + path("sparse.json") +
+                ": after B-spline resampling, slice 0 (height 0), contour 1 (pulp): crosses or touches "
+                "contour 0 (dentine) (a smaller --tolerance or --knot-spacing follows the digitised "
+                "contours closer; --no-validate-fit writes the cloud anyway)\n");
+  EXPECT_FALSE(fs::exists(path("l.xyz")));
+  EXPECT_EQ(run("slices points --tolerance 10 --corner-angle 180 --no-validate-fit " + path("sparse.json") +
+                " -o " + path("l.xyz"))
+                .code,
+            0);
+  EXPECT_EQ(run("slices points --tolerance nan " + path("sparse.json") + " -o " + path("n.xyz")).code, 2);
+}
+
 TEST_F(SlicesCli, Tooth19SlicesAtOneAndHalfMillimetre) {
-  if (!fs::exists(shared / "tooth_19.stl")) GTEST_SKIP() << "tooth_19.stl not in " << shared;
+  if (!fs::exists(shared / "tooth_19.stl")) {
+    // Under CI (CI=true) the shared data is part of the checkout: missing is a failure, not a skip.
+    if (std::getenv("CI") != nullptr) FAIL() << "CI is set but tooth_19.stl is not in " << shared;
+    GTEST_SKIP() << "tooth_19.stl not in " << shared;
+  }
   for (const char* spacing : {"1.0", "0.5"}) {
     const std::string out = path(std::string("t19_") + spacing + ".json");
     const CliRun r = run("slices from-stl " + (shared / "tooth_19.stl").string() + " --axes " +

@@ -21,6 +21,18 @@ std::vector<std::vector<Point2>> cut(Boundary b, double z) {
   return trace_zero_set([&](double x, double y) { return phantom().field(b, x, y, z); }, -8, -8, 8, 8);
 }
 
+/// Crossing-number point-in-polygon test (the point is never on the boundary here).
+bool inside(const Point2& p, const std::vector<Point2>& poly) {
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Point2& a = poly[i];
+    const Point2& b = poly[j];
+    if ((a[1] > p[1]) != (b[1] > p[1]) && p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0])
+      in = !in;
+  }
+  return in;
+}
+
 /// The parameter t in [lo, hi] where f changes sign (f(lo) < 0 ≤ f(hi) or the reverse), by bisection.
 double crossing(const std::function<double(double)>& f, double lo, double hi) {
   const bool lo_inside = f(lo) < 0;
@@ -115,20 +127,37 @@ TEST(ToothPhantom, DefaultCutsArePaperLike) {
   for (std::size_t i = 1; i < heights.size(); ++i) EXPECT_NEAR(heights[i] - heights[i - 1], 1.0, 1e-12);
   const SliceSet set = phantom_slices(phantom(), heights);  // validates nesting, closure, simplicity
   ASSERT_EQ(set.slices.size(), 12u);
-  std::size_t with_enamel = 0, with_pulp = 0;
+  std::size_t with_enamel = 0, with_pulp = 0, holes = 0;
   for (const auto& s : set.slices) {
     EXPECT_FALSE(s.contours.empty()) << "height " << s.height;
     bool e = false, p = false;
     for (const auto& c : s.contours) {
       e |= c.boundary == Boundary::enamel;
       p |= c.boundary == Boundary::pulp;
-      // Outer boundaries come out counter-clockwise.
+    }
+    // Outer boundaries come out counter-clockwise and holes clockwise (tooth/README.md): a contour
+    // inside an even number of contours of its own boundary has positive area, inside an odd
+    // number negative. (Nothing asserted this before; a tracer emitting clockwise loops passed.)
+    for (std::size_t i = 0; i < s.contours.size(); ++i) {
+      std::size_t depth = 0;
+      for (std::size_t j = 0; j < s.contours.size(); ++j)
+        if (j != i && s.contours[j].boundary == s.contours[i].boundary &&
+            inside(s.contours[i].points.front(), s.contours[j].points))
+          ++depth;
+      const double area = signed_area(s.contours[i].points);
+      if (depth % 2 == 0) {
+        EXPECT_GT(area, 0.0) << "height " << s.height << " contour " << i << ": outer loop clockwise";
+      } else {
+        EXPECT_LT(area, 0.0) << "height " << s.height << " contour " << i << ": hole counter-clockwise";
+      }
+      holes += depth % 2;
     }
     with_enamel += e;
     with_pulp += p;
   }
   EXPECT_GE(with_enamel, 5u);
   EXPECT_GE(with_pulp, 6u);
+  EXPECT_GE(holes, 1u) << "the fossa at 5.5 mm is a hole: the clockwise rule was exercised";
 }
 
 TEST(ToothPhantom, TraceOfACircleIsACircle) {

@@ -1,7 +1,9 @@
 // The real lower first molar (Open-Full-Jaw patient 26, tooth 19; ../shared/data/open-full-jaw,
-// see PROVENANCE.md there) cut across its long axis at 1 mm and 0.5 mm. Skipped when absent.
+// see PROVENANCE.md there) cut across its long axis at 1 mm and 0.5 mm. Skipped when absent, except
+// under CI (the environment variable CI set), where missing data is a failure.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "molar/tooth/points.hpp"
@@ -17,8 +19,13 @@ const fs::path data_dir = fs::path(MOLAR_SHARED_DATA_DIR) / "open-full-jaw";
 class Tooth19 : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!fs::exists(data_dir / "tooth_19.stl") || !fs::exists(data_dir / "teeth_axes_mandible.json"))
+    if (!fs::exists(data_dir / "tooth_19.stl") || !fs::exists(data_dir / "teeth_axes_mandible.json")) {
+      // CI checks out ../shared beside the tree and sets CI (CI=true): there the data must be
+      // present, and a missing copy fails instead of silently turning these tests into skips.
+      if (std::getenv("CI") != nullptr)
+        FAIL() << "CI is set but tooth_19.stl or teeth_axes_mandible.json is not in " << data_dir;
       GTEST_SKIP() << "tooth_19.stl or teeth_axes_mandible.json not found in " << data_dir;
+    }
   }
   static const std::vector<Surface>& surfaces() {
     static const std::vector<Surface> s = [] {
@@ -39,6 +46,7 @@ TEST_F(Tooth19, SurfaceIsClosedAndLongAlongItsZAxis) {
 
 void expect_clean_cuts(const SliceSet& set, double spacing, double length) {
   // Every cut holds at least one closed contour; reading validated closure, simplicity and nesting.
+  ASSERT_FALSE(set.slices.empty()) << "no slice came out";
   EXPECT_GE(set.slices.size(), static_cast<std::size_t>(length / spacing) - 1);
   for (std::size_t s = 0; s < set.slices.size(); ++s) {
     EXPECT_FALSE(set.slices[s].contours.empty()) << "slice " << s;
@@ -55,6 +63,7 @@ TEST_F(Tooth19, CutsAtOneMillimetreAreClosedAndNested) {
   o.spacing = 1.0;
   const SliceSet set = slice_surfaces(surfaces(), {Boundary::enamel}, frame(), o);
   expect_clean_cuts(set, 1.0, 19.4);
+  ASSERT_FALSE(set.slices.empty());
   // Two roots near the apex, one section through the crown.
   EXPECT_EQ(set.slices.front().contours.size(), 2u);
   std::size_t single = 0;
@@ -74,9 +83,15 @@ TEST_F(Tooth19, CejRetagsTheRootAsDentine) {
   SlicingOptions o;
   o.cej = -1.0;
   const SliceSet set = slice_surfaces(surfaces(), {Boundary::enamel}, frame(), o);
+  // Not vacuous: cuts on both sides of the junction, so both tags are checked.
+  std::size_t dentine = 0, enamel = 0;
   for (const auto& s : set.slices)
-    for (const auto& c : s.contours)
+    for (const auto& c : s.contours) {
       EXPECT_EQ(c.boundary, s.height < -1.0 ? Boundary::dentine : Boundary::enamel);
+      (c.boundary == Boundary::dentine ? dentine : enamel) += 1;
+    }
+  EXPECT_GE(dentine, 10u);
+  EXPECT_GE(enamel, 5u);
 }
 
 TEST_F(Tooth19, BSplineCloudKeepsAreas) {
@@ -84,6 +99,7 @@ TEST_F(Tooth19, BSplineCloudKeepsAreas) {
   const PointCloud cloud = contours_to_points(set);
   EXPECT_LT(cloud.max_area_change, 0.01);
   EXPECT_LT(cloud.max_deviation, 0.2);
+  EXPECT_LE(cloud.max_deviation, PointCloudOptions{}.fit.tolerance) << "measured along the whole curve";
   EXPECT_GT(cloud.points.size(), 1000u);
 }
 

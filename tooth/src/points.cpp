@@ -24,8 +24,27 @@ std::array<std::size_t, 4> PointCloud::counts() const {
   return n;
 }
 
-PointCloud contours_to_points(const SliceSet& set, const PointCloudOptions& options) {
+PointCloud contours_to_points(const SliceSet& set, const PointCloudOptions& options,
+                              const std::string& file) {
+  using triangulation::InputError;
   PointCloud cloud;
+  // Estimated size first, so that a huge contour is refused before anything is allocated.
+  const auto min_points = static_cast<double>(std::max<std::size_t>(options.min_points, 3));
+  double estimate = 0.0;
+  for (const auto& slice : set.slices)
+    for (const auto& contour : slice.contours) {
+      const double length = perimeter(contour.points);
+      estimate += options.raw ? static_cast<double>(contour.points.size())
+                              : std::max(length / options.point_spacing, min_points) + 1.0;
+    }
+  if (!(estimate <= static_cast<double>(options.max_points))) {
+    std::ostringstream os;
+    os << "the contours would give about " << std::setprecision(3) << estimate
+       << " points, more than the limit of " << options.max_points
+       << " (--max-points raises it, a larger --point-spacing lowers the count)";
+    throw InputError(file, 0, os.str());
+  }
+  SliceSet resampled = set;  // the output contours, validated like the input
   for (std::size_t s = 0; s < set.slices.size(); ++s) {
     const Slice& slice = set.slices[s];
     for (std::size_t c = 0; c < slice.contours.size(); ++c) {
@@ -34,17 +53,24 @@ PointCloud contours_to_points(const SliceSet& set, const PointCloudOptions& opti
       if (options.raw) {
         pts = contour.points;
       } else {
-        const BSplineFit fit = fit_closed_bspline(contour.points, options.fit);
-        if (fit.max_deviation > cloud.max_deviation) {
-          cloud.max_deviation = fit.max_deviation;
+        ContourFit fit;
+        try {
+          fit = fit_contour(contour.points, options.fit);
+          const double length = fit.length();
+          const double spacing = std::min(options.point_spacing, length / min_points);
+          pts = resample_contour(fit, spacing);
+        } catch (const std::exception& e) {
+          throw InputError(file, 0,
+                           contour_location(set, s, c) + ": cannot fit the contour (" + e.what() + ")");
+        }
+        if (fit.deviation > cloud.max_deviation) {
+          cloud.max_deviation = fit.deviation;
           cloud.worst_slice = s;
           cloud.worst_contour = c;
         }
-        const double length = fit.curve.length();
-        const double spacing =
-            std::min(options.point_spacing,
-                     length / static_cast<double>(std::max<std::size_t>(options.min_points, 3)));
-        pts = resample_by_arc_length(fit.curve, spacing);
+        cloud.corners += fit.corners;
+        cloud.kept_segments += fit.kept_segments;
+        cloud.polyline_contours += fit.kept_segments > 0;
         const double a0 = std::abs(signed_area(contour.points));
         cloud.max_area_change =
             std::max(cloud.max_area_change, std::abs(std::abs(signed_area(pts)) - a0) / a0);
@@ -52,9 +78,34 @@ PointCloud contours_to_points(const SliceSet& set, const PointCloudOptions& opti
       for (const auto& p : pts) {
         const std::array<double, 3> xyz = options.world ? set.frame.to_world(p[0], p[1], slice.height)
                                                         : std::array<double, 3>{p[0], p[1], slice.height};
+        if (!std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2]))
+          throw InputError(file, 0,
+                           contour_location(set, s, c) +
+                               (options.world ? ": a point overflows in world coordinates (frame origin + "
+                                                "x·u + y·v + height·axis is not finite)"
+                                              : ": a resampled point is not finite"));
         cloud.points.push_back(
             {xyz, static_cast<std::uint32_t>(s), contour.boundary, static_cast<std::uint32_t>(c)});
       }
+      resampled.slices[s].contours[c].points = std::move(pts);
+    }
+  }
+  if (cloud.points.empty() && !options.allow_empty)
+    throw InputError(file, 0,
+                     "no points: the slice file holds no contour (an empty cloud is written only when "
+                     "asked for, --allow-empty)");
+  if (!options.raw && options.validate) {
+    try {
+      validate_slices(resampled, file);
+    } catch (const InputError& e) {
+      // e.what() is "FILE: slice …, contour …: reason"; keep the part after the file name.
+      std::string what = e.what();
+      const std::string prefix = file + ": ";
+      if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
+      throw InputError(file, 0,
+                       "after B-spline resampling, " + what +
+                           " (a smaller --tolerance or --knot-spacing follows the digitised contours "
+                           "closer; --no-validate-fit writes the cloud anyway)");
     }
   }
   return cloud;

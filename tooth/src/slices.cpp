@@ -7,11 +7,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <iomanip>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
 #include <sstream>
+#include <utility>
 
 #include "molar/triangulation/io.hpp"
 
@@ -46,47 +50,59 @@ std::vector<CgalPoint> to_cgal(const std::vector<Point2>& pts) {
   return out;
 }
 
-struct Box {
-  double x0, y0, x1, y1;
-  bool overlaps(const Box& o) const noexcept { return x0 <= o.x1 && o.x0 <= x1 && y0 <= o.y1 && o.y0 <= y1; }
-};
-
-Box box_of(const std::vector<CgalPoint>& pts) {
-  Box b{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-        -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-  for (const auto& p : pts) {
-    b.x0 = std::min(b.x0, p.x());
-    b.y0 = std::min(b.y0, p.y());
-    b.x1 = std::max(b.x1, p.x());
-    b.y1 = std::max(b.y1, p.y());
-  }
-  return b;
-}
-
-/// True when two closed polygons share any point of their boundaries (crossing or touching).
-/// Brute force over edge pairs with a box filter: contours hold hundreds of vertices, so the
-/// quadratic cost is milliseconds; the intersection test itself is CGAL's exact predicate.
-bool boundaries_meet(const std::vector<CgalPoint>& a, const std::vector<CgalPoint>& b) {
-  if (!box_of(a).overlaps(box_of(b))) return false;
-  const std::size_t na = a.size(), nb = b.size();
-  std::vector<Box> bb(nb);
-  for (std::size_t j = 0; j < nb; ++j) {
-    const auto& q0 = b[j];
-    const auto& q1 = b[(j + 1) % nb];
-    bb[j] = {std::min(q0.x(), q1.x()), std::min(q0.y(), q1.y()), std::max(q0.x(), q1.x()),
-             std::max(q0.y(), q1.y())};
-  }
-  for (std::size_t i = 0; i < na; ++i) {
-    const auto& p0 = a[i];
-    const auto& p1 = a[(i + 1) % na];
-    const Box ba{std::min(p0.x(), p1.x()), std::min(p0.y(), p1.y()), std::max(p0.x(), p1.x()),
-                 std::max(p0.y(), p1.y())};
-    for (std::size_t j = 0; j < nb; ++j) {
-      if (!ba.overlaps(bb[j])) continue;
-      if (CGAL::do_intersect(CgalSegment(p0, p1), CgalSegment(b[j], b[(j + 1) % nb]))) return true;
+/// The first pair (a, b), a < b in lexicographic order, of contours whose boundaries share a point
+/// (crossing or touching), or nullopt. One sweep over all edges of the slice along x: edges sorted
+/// by the left end of their x-interval, an active list of the edges whose interval still reaches
+/// the sweep position, and CGAL's exact segment test on active pairs of different contours whose
+/// y-intervals overlap. Boxes are min/max of the coordinates (exact), the test uses exact
+/// predicates, so touching contours are found exactly. The active list holds the edges a vertical
+/// line meets — a few per contour for digitised contours — so the cost is O(n log n) for the sort
+/// plus O(n · active); the pairwise test it replaces took 29.5 s for two concentric 200k-vertex
+/// contours.
+std::optional<std::pair<std::size_t, std::size_t>> first_meeting_pair(
+    const std::vector<std::vector<CgalPoint>>& polys) {
+  struct Edge {
+    double x0, x1, y0, y1;
+    std::uint32_t contour, index;
+  };
+  std::vector<Edge> edges;
+  std::size_t total = 0;
+  for (const auto& p : polys) total += p.size();
+  edges.reserve(total);
+  for (std::size_t c = 0; c < polys.size(); ++c) {
+    const auto& p = polys[c];
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const auto& a = p[i];
+      const auto& b = p[(i + 1) % p.size()];
+      edges.push_back({std::min(a.x(), b.x()), std::max(a.x(), b.x()), std::min(a.y(), b.y()),
+                       std::max(a.y(), b.y()), static_cast<std::uint32_t>(c), static_cast<std::uint32_t>(i)});
     }
   }
-  return false;
+  std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) { return a.x0 < b.x0; });
+  auto segment = [&](const Edge& e) {
+    const auto& p = polys[e.contour];
+    return CgalSegment(p[e.index], p[(e.index + 1) % p.size()]);
+  };
+  std::set<std::pair<std::size_t, std::size_t>> met;
+  std::vector<std::size_t> active;
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const Edge& e = edges[k];
+    std::size_t kept = 0;
+    for (std::size_t a : active) {
+      const Edge& f = edges[a];
+      if (f.x1 < e.x0) continue;  // left behind by the sweep: drop
+      active[kept++] = a;
+      if (f.contour == e.contour || f.y1 < e.y0 || e.y1 < f.y0) continue;
+      const std::pair<std::size_t, std::size_t> pair{std::min(f.contour, e.contour),
+                                                     std::max(f.contour, e.contour)};
+      if (met.count(pair)) continue;
+      if (CGAL::do_intersect(segment(f), segment(e))) met.insert(pair);
+    }
+    active.resize(kept);
+    active.push_back(k);
+  }
+  if (met.empty()) return std::nullopt;
+  return *met.begin();
 }
 
 /// Even–odd membership of point p in the region bounded by the given contours.
@@ -155,12 +171,16 @@ std::size_t SliceSet::point_count() const noexcept {
 }
 
 double signed_area(const std::vector<Point2>& polygon) noexcept {
+  // Relative to the first vertex: the shoelace products then scale with the contour's extent, not
+  // with its distance from the origin (a 1 mm contour at 1e200 would overflow otherwise).
   double twice = 0.0;
   const std::size_t n = polygon.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& p = polygon[i];
-    const auto& q = polygon[(i + 1) % n];
-    twice += p[0] * q[1] - q[0] * p[1];
+  if (n == 0) return 0.0;
+  const auto& o = polygon[0];
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const double px = polygon[i][0] - o[0], py = polygon[i][1] - o[1];
+    const double qx = polygon[i + 1][0] - o[0], qy = polygon[i + 1][1] - o[1];
+    twice += px * qy - qx * py;
   }
   return 0.5 * twice;
 }
@@ -176,6 +196,11 @@ double perimeter(const std::vector<Point2>& polygon) noexcept {
   return len;
 }
 
+std::string contour_location(const SliceSet& set, std::size_t slice, std::size_t contour) {
+  const Slice& s = set.slices.at(slice);
+  return where(slice, s.height, contour, s.contours.at(contour).boundary);
+}
+
 void validate_slices(const SliceSet& set, const std::string& file) {
   if (set.slices.empty()) throw InputError(file, 0, "no slices");
   for (std::size_t s = 0; s < set.slices.size(); ++s) {
@@ -184,8 +209,8 @@ void validate_slices(const SliceSet& set, const std::string& file) {
       throw InputError(file, 0, where(s, slice.height) + ": height is not finite");
     if (s > 0 && !(slice.height > set.slices[s - 1].height))
       throw InputError(file, 0,
-                       where(s, slice.height) + ": heights must strictly increase (previous slice at " +
-                           std::to_string(set.slices[s - 1].height) + ")");
+                       where(s, slice.height) + ": heights must strictly increase (previous " +
+                           where(s - 1, set.slices[s - 1].height) + ")");
     std::vector<std::vector<CgalPoint>> polys;
     polys.reserve(slice.contours.size());
     for (std::size_t c = 0; c < slice.contours.size(); ++c) {
@@ -203,15 +228,19 @@ void validate_slices(const SliceSet& set, const std::string& file) {
       polys.push_back(to_cgal(contour.points));
       if (!CGAL::is_simple_2(polys.back().begin(), polys.back().end(), Kernel()))
         throw InputError(file, 0, at + ": self-intersecting");
-      if (signed_area(contour.points) == 0.0) throw InputError(file, 0, at + ": zero area");
+      const double area = signed_area(contour.points);
+      if (!std::isfinite(area) || !std::isfinite(perimeter(contour.points)))
+        throw InputError(
+            file, 0, at + ": area or perimeter is not finite (coordinates too large for double arithmetic)");
+      if (area == 0.0) throw InputError(file, 0, at + ": zero area");
     }
-    for (std::size_t a = 0; a < polys.size(); ++a)
-      for (std::size_t b = a + 1; b < polys.size(); ++b)
-        if (boundaries_meet(polys[a], polys[b]))
-          throw InputError(file, 0,
-                           where(s, slice.height, b, slice.contours[b].boundary) +
-                               ": crosses or touches contour " + std::to_string(a) + " (" +
-                               std::string(boundary_name(slice.contours[a].boundary)) + ")");
+    if (const auto meet = first_meeting_pair(polys)) {
+      const auto [a, b] = *meet;
+      throw InputError(file, 0,
+                       where(s, slice.height, b, slice.contours[b].boundary) +
+                           ": crosses or touches contour " + std::to_string(a) + " (" +
+                           std::string(boundary_name(slice.contours[a].boundary)) + ")");
+    }
     // Nesting: pulp inside dentine inside enamel, wherever the slice holds both boundaries.
     auto of = [&](Boundary b) {
       std::vector<const std::vector<CgalPoint>*> out;
@@ -244,18 +273,30 @@ SliceSet parse_slices(const std::string& text, const std::string& file) {
   } catch (const json::exception& e) {  // e.g. a number out of range
     throw InputError(file, 0, "malformed JSON: " + std::string(e.what()));
   }
-  if (!j.is_object() || j.value("format", std::string()) != "molar-slices")
+  // Field types are checked before any get<>(): a wrong type would otherwise surface as a raw
+  // nlohmann type_error naming neither the file nor the field.
+  if (!j.is_object() || !j.contains("format"))
+    throw InputError(file, 1, "not a molar slice file (expected \"format\": \"molar-slices\")");
+  if (!j["format"].is_string())
+    throw InputError(file, 0,
+                     "field \"format\" must be the string \"molar-slices\", not " + j["format"].dump());
+  if (j["format"].get<std::string>() != "molar-slices")
     throw InputError(file, 1, "not a molar slice file (expected \"format\": \"molar-slices\")");
   if (!j.contains("version") || !j["version"].is_number_integer())
     throw InputError(file, 0, "missing integer \"version\"");
-  if (j["version"].get<int>() != format_version)
+  // Compared as JSON numbers, not through get<int>(), which truncates 4294967297 to 1.
+  if (j["version"] != format_version)
     throw InputError(file, 0,
-                     "unsupported version " + std::to_string(j["version"].get<int>()) +
-                         " (this molar reads version " + std::to_string(format_version) + ")");
+                     "unsupported version " + j["version"].dump() + " (this molar reads version " +
+                         std::to_string(format_version) + ")");
   SliceSet set;
   try {
+    if (j.contains("units") && !j["units"].is_string())
+      throw InputError(file, 0, "field \"units\" must be a string, not " + j["units"].dump());
     set.units = j.value("units", std::string("mm"));
     if (set.units != "mm") throw InputError(file, 0, "units must be \"mm\", not \"" + set.units + "\"");
+    if (j.contains("source") && !j["source"].is_string())
+      throw InputError(file, 0, "field \"source\" must be a string, not " + j["source"].dump());
     set.source = j.value("source", std::string());
     if (j.contains("frame")) {
       const json& f = j.at("frame");

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "molar/tooth/bspline.hpp"
@@ -28,6 +29,15 @@ struct PointCloudOptions {
   bool raw = false;    ///< keep the digitised vertices instead of fitting and resampling
   bool world = false;  ///< write source (world) coordinates instead of the slice frame
   BSplineFitOptions fit;
+  /// The resampled contours must pass the slice file's own validation (closed, simple, no crossing
+  /// or touching, nesting): a fit that breaks it is an InputError naming slice and contour. Off:
+  /// the cloud is written anyway (the user takes responsibility).
+  bool validate = true;
+  /// An empty cloud (the slice file holds no contour) is an InputError unless this is set.
+  bool allow_empty = false;
+  /// Refuse to produce more points than this (estimated from the contours' lengths before any
+  /// resampling): a contour of 1e10 mm at 0.25 mm would otherwise exhaust memory.
+  std::size_t max_points = 20'000'000;
 };
 
 struct LabelledPoint {
@@ -37,13 +47,17 @@ struct LabelledPoint {
   std::uint32_t contour;
 };
 
-/// The cloud and the fit's report.
+/// The cloud and the fit's report. Deviations are the two-sided curve–polygon distance measured
+/// along the whole curve (fit_contour).
 struct PointCloud {
   std::vector<LabelledPoint> points;
-  double max_deviation = 0.0;   ///< largest distance of a digitised vertex to its fitted B-spline
+  double max_deviation = 0.0;   ///< largest curve–polygon distance of any contour (fit_contour)
   std::size_t worst_slice = 0;  ///< where max_deviation occurred
   std::size_t worst_contour = 0;
-  double max_area_change = 0.0;  ///< largest |area(resampled) − area(digitised)| / area(digitised)
+  double max_area_change = 0.0;       ///< largest |area(resampled) − area(digitised)| / area(digitised)
+  std::size_t corners = 0;            ///< digitised vertices kept as corners
+  std::size_t kept_segments = 0;      ///< polygon edges kept where no smooth fit met the tolerance
+  std::size_t polyline_contours = 0;  ///< contours with at least one kept edge
 
   /// Only the coordinates, for the Delaunay stage.
   triangulation::PointSet point_set() const;
@@ -51,7 +65,11 @@ struct PointCloud {
   std::array<std::size_t, 4> counts() const;
 };
 
-PointCloud contours_to_points(const SliceSet& set, const PointCloudOptions& options = {});
+/// The labelled cloud of a slice set. `file` names the slice file in errors (InputError naming the
+/// slice and the contour): a fit that fails, a resampled set that breaks validation, coordinates
+/// that overflow with `world`, an empty cloud, more than `max_points`.
+PointCloud contours_to_points(const SliceSet& set, const PointCloudOptions& options = {},
+                              const std::string& file = "slices");
 
 /// Writes the labelled `.xyz` atomically, with a header comment naming the columns and codes.
 void write_labelled_xyz(const std::filesystem::path& file, const PointCloud& cloud,

@@ -74,6 +74,9 @@ struct SliceSet {
 /// (pulp): reason"); `file` names the input in messages.
 void validate_slices(const SliceSet& set, const std::string& file);
 
+/// "slice I (height H), contour J (boundary)", as validation messages name a contour.
+std::string contour_location(const SliceSet& set, std::size_t slice, std::size_t contour);
+
 /// Reads and validates a slice file. Malformed JSON is an InputError naming the file and line.
 SliceSet read_slices(const std::filesystem::path& file);
 
