@@ -299,6 +299,12 @@ std::vector<Point2> ClosedBSpline::polyline(std::size_t per_span, std::vector<do
 
 double ClosedBSpline::length() const { return perimeter(polyline()); }
 
+namespace {
+/// measure_deviation on a given dense sampling of the curve (`per_span` samples per span).
+void measure_deviation_on(BSplineFit& fit, const std::vector<Point2>& polygon,
+                          const std::vector<Point2>& dense, std::size_t per_span);
+}  // namespace
+
 BSplineFit fit_closed_bspline(const std::vector<Point2>& polygon, const BSplineFitOptions& options,
                               std::size_t controls) {
   const std::size_t n = polygon.size();
@@ -318,9 +324,10 @@ BSplineFit fit_closed_bspline(const std::vector<Point2>& polygon, const BSplineF
   const Eigen::MatrixXd c =
       least_squares_controls(local, fit.params, periodic_knots(m), m, true, options.smoothing);
   fit.curve = ClosedBSpline(Spline(periodic_knots(m), world_controls(c, frame, m + degree)), m);
-  measure_deviation(fit, polygon);
+  // One dense sampling serves both directions of the measure.
   std::vector<double> dense_u;
   const auto dense = fit.curve.polyline(deviation_samples_per_span, &dense_u);
+  measure_deviation_on(fit, polygon, dense, deviation_samples_per_span);
   fit.curve_deviation =
       directed_deviation(dense, dense_u, polygon, fit.params, true, 2.0 / static_cast<double>(m));
   return fit;
@@ -328,8 +335,13 @@ BSplineFit fit_closed_bspline(const std::vector<Point2>& polygon, const BSplineF
 
 void measure_deviation(BSplineFit& fit, const std::vector<Point2>& polygon) {
   constexpr std::size_t per_span = 32;
-  std::vector<double> params;
-  const auto dense = fit.curve.polyline(per_span, &params);
+  measure_deviation_on(fit, polygon, fit.curve.polyline(per_span), per_span);
+}
+
+namespace {
+
+void measure_deviation_on(BSplineFit& fit, const std::vector<Point2>& polygon,
+                          const std::vector<Point2>& dense, std::size_t per_span) {
   const std::size_t nd = dense.size();
   // The closest curve point lies near the vertex's own parameter; search three spans either side.
   const auto window = static_cast<std::ptrdiff_t>(3 * per_span);
@@ -349,6 +361,8 @@ void measure_deviation(BSplineFit& fit, const std::vector<Point2>& polygon) {
   fit.max_deviation = max_d;
   fit.rms_deviation = std::sqrt(sum2 / static_cast<double>(polygon.size()));
 }
+
+}  // namespace
 
 std::vector<Point2> resample_by_arc_length(const ClosedBSpline& curve, double spacing) {
   if (!(spacing > 0.0)) throw std::invalid_argument("resample_by_arc_length: spacing must be > 0");
