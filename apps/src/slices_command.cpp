@@ -86,8 +86,8 @@ CLI::Validator finite_range(double lo, double hi, const std::string& what) {
       },
       what);
 }
-const CLI::Validator finite_positive =
-    finite_range(std::numeric_limits<double>::min(), std::numeric_limits<double>::max(), "a positive number");
+const CLI::Validator finite_positive = finite_range(std::numeric_limits<double>::denorm_min(),
+                                                    std::numeric_limits<double>::max(), "a positive number");
 const CLI::Validator finite_non_negative =
     finite_range(0.0, std::numeric_limits<double>::max(), "a non-negative number");
 const CLI::Validator finite_number =

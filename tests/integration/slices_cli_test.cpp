@@ -260,6 +260,15 @@ TEST_F(SlicesCli, FromStlRefusesTooManyCutsNamingFileAndNumbers) {
     EXPECT_EQ(r.err, c.message) << c.args;
     EXPECT_FALSE(fs::exists(path("out.json"))) << c.args;
   }
+  // Within the limit, a sphere of radius 5e300 cut every 1e300 mm: its contours' areas overflow,
+  // which is said (they were dropped as if smaller than --min-area, then "no contour" was reported).
+  const CliRun big =
+      run_bounded("slices from-stl " + path("huge.off") + " --spacing 1e300 -o " + path("out.json"), dir_);
+  EXPECT_EQ(big.code, 2);
+  EXPECT_EQ(big.err,
+            "molar: " + path("huge.off") +
+                ": the cut at height -4.5e+300 has a contour whose area is not finite (coordinates too "
+                "large for double arithmetic)\n");
   // The limit is an option: 400 cuts of the unit ball pass at --max-slices 400, not at 399.
   const std::string fine =
       "slices from-stl " + path("ball.off") + " --spacing 0.005 --min-area 0 -o " + path("fine.json");

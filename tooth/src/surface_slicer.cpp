@@ -194,7 +194,17 @@ std::vector<std::vector<Point2>> Surface::cut(const SliceFrame& frame, double he
     while (loop.size() > 1 &&
            std::hypot(loop.front()[0] - loop.back()[0], loop.front()[1] - loop.back()[1]) <= 1e-6)
       loop.pop_back();
-    if (loop.size() >= 3 && std::abs(signed_area(loop)) >= min_area) loops.push_back(std::move(loop));
+    if (loop.size() < 3) continue;
+    const double area = std::abs(signed_area(loop));
+    if (!std::isfinite(area)) {
+      // Not silently dropped as "small": a loop 1e300 across has an area no double holds.
+      std::ostringstream os;
+      os << "the cut at height " << height
+         << " has a contour whose area is not finite (coordinates too large "
+         << "for double arithmetic)";
+      throw InputError(impl_->name, 0, os.str());
+    }
+    if (area >= min_area) loops.push_back(std::move(loop));
   }
   return loops;
 }
