@@ -110,7 +110,9 @@ void require_output_not_input(const std::vector<std::string>& inputs, const std:
     if (fs::exists(out, ec) && fs::exists(in, ec)) {
       same = fs::equivalent(in, out, ec);
     } else {
-      same = fs::weakly_canonical(in, ec) == fs::weakly_canonical(out, ec);
+      std::error_code e1, e2;
+      const fs::path a = fs::weakly_canonical(in, e1), b = fs::weakly_canonical(out, e2);
+      same = !e1 && !e2 && !a.empty() && a == b;
     }
     if (same)
       throw UsageError(command + ": output " + output + " is the input " + in +

@@ -5,6 +5,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <utility>
 
 #include "molar/tooth/points.hpp"
 #include "molar/tooth/surface_slicer.hpp"
@@ -92,6 +94,30 @@ TEST_F(Tooth19, CejRetagsTheRootAsDentine) {
     }
   EXPECT_GE(dentine, 10u);
   EXPECT_GE(enamel, 5u);
+}
+
+// On real slices of a scanned surface, thousands of contours changed area by more than 5 % (up to
+// 572 %) while exit 0. Every contour of tooth 19 at 0.5 mm now keeps its area within the bound the
+// tolerance implies (tolerance × perimeter + π·tolerance²), contour by contour.
+TEST_F(Tooth19, EveryContourKeepsItsAreaWithinTheToleranceBound) {
+  SlicingOptions o;
+  o.spacing = 0.5;
+  const SliceSet set = slice_surfaces(surfaces(), {Boundary::enamel}, frame(), o);
+  const PointCloud cloud = contours_to_points(set);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<Point2>> out;
+  for (const auto& p : cloud.points) out[{p.slice, p.contour}].push_back({p.xyz[0], p.xyz[1]});
+  ASSERT_EQ(out.size(), set.contour_count());
+  const double tol = PointCloudOptions{}.fit.tolerance;
+  for (std::size_t s = 0; s < set.slices.size(); ++s)
+    for (std::size_t c = 0; c < set.slices[s].contours.size(); ++c) {
+      const auto& poly = set.slices[s].contours[c].points;
+      const double bound = tol * perimeter(poly) + 3.14159265358979 * tol * tol;
+      const auto& res = out[{static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(c)}];
+      EXPECT_NEAR(std::abs(signed_area(res)), std::abs(signed_area(poly)), bound)
+          << "slice " << s << " contour " << c;
+      EXPECT_LT(std::abs(std::abs(signed_area(res)) / std::abs(signed_area(poly)) - 1.0), 0.05)
+          << "slice " << s << " contour " << c;
+    }
 }
 
 TEST_F(Tooth19, BSplineCloudKeepsAreas) {
