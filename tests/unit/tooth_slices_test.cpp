@@ -142,6 +142,21 @@ TEST(ToothSlices, CrossingContoursAreRejected) {
                {"slice 0", "contour 3 (pulp)", "crosses or touches contour 2 (pulp)"});
 }
 
+// Contours that only touch — along an edge, or at one vertex — are as invalid as crossing ones, and
+// the sweep must find them exactly (an edge whose x-interval ends where another's starts is still
+// active there).
+TEST(ToothSlices, TouchingContoursAreRejected) {
+  SliceSet set = good_set();  // pulp 2 is [-2, 0] × [-1, 1]
+  set.slices[0].contours[3].points = {{0, -0.5}, {1, -0.5}, {1, 0.5}, {0, 0.5}};  // shares part of x = 0
+  expect_error(slices_to_json(set),
+               "test.json: slice 0 (height 0.5), contour 3 (pulp): crosses or touches contour 2 (pulp)");
+  set.slices[0].contours[3].points = {{0, 1}, {1, 1}, {1, 2}, {0, 2}};  // one common vertex (0, 1)
+  expect_error(slices_to_json(set),
+               "test.json: slice 0 (height 0.5), contour 3 (pulp): crosses or touches contour 2 (pulp)");
+  set.slices[0].contours[3].points = {{1e-300, 1}, {1, 1}, {1, 2}, {1e-300, 2}};  // apart by 1e-300
+  EXPECT_NO_THROW(parse_slices(slices_to_json(set), "apart.json"));
+}
+
 TEST(ToothSlices, NestingFollowsTheMaterials) {
   SliceSet set = good_set();
   set.slices[0].contours[3].points = square(6, 6, 0.5);  // pulp outside dentine and enamel
