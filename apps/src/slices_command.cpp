@@ -315,7 +315,7 @@ void add_points(CLI::App& cmd, int& exit_code) {
                 << cloud.worst_contour << "; tolerance " << a->tolerance << " mm), max area change "
                 << 100.0 * cloud.max_area_change << " %, " << cloud.corners << " corners kept, "
                 << cloud.kept_segments << " digitised edges kept in " << cloud.polyline_contours
-                << " contours\n";
+                << " contours (" << cloud.folded_contours << " where the fit folded over itself)\n";
     exit_code = 0;
   });
 }

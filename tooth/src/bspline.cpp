@@ -427,6 +427,17 @@ void fit_open_piece(const std::vector<Point2>& pts, const BSplineFitOptions& opt
     if (spans == max_spans) break;
     spans = std::min(max_spans, 2 * spans);
   }
+  // No smooth fit of the whole piece: split it at its middle vertex and fit each half, so that the
+  // polygon's own edges are kept only where the data need them (a local kink, a sparse stretch),
+  // not along the whole contour. Halves under 4 vertices keep their edges.
+  if (pts.size() >= 7) {
+    const std::size_t mid = pts.size() / 2;
+    fit_open_piece(std::vector<Point2>(pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(mid) + 1),
+                   options, fit);
+    fit_open_piece(std::vector<Point2>(pts.begin() + static_cast<std::ptrdiff_t>(mid), pts.end()), options,
+                   fit);
+    return;
+  }
   keep_segments();
 }
 
@@ -489,16 +500,9 @@ ContourFit fit_contour(const std::vector<Point2>& polygon, const BSplineFitOptio
       if (m >= n) break;
       closed = fit_closed_bspline(polygon, options, std::min(n, 2 * m));
     }
-    // No smooth fit within the tolerance: keep the polygon (deviation 0).
-    for (std::size_t i = 0; i < n; ++i) {
-      ContourPiece p;
-      p.kind = ContourPiece::Kind::segment;
-      p.a = polygon[i];
-      p.b = polygon[(i + 1) % n];
-      fit.pieces.push_back(p);
-    }
-    fit.kept_segments = n;
-    return fit;
+    // No closed smooth fit within the tolerance: two open pieces (vertex 0 to n/2 and back), each
+    // fitted, split further or kept as the polygon's edges where it must (fit_open_piece).
+    corners = {0, n / 2};
   }
   for (std::size_t k = 0; k < corners.size(); ++k) {
     const std::size_t from = corners[k];

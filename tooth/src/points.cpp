@@ -24,6 +24,37 @@ std::array<std::size_t, 4> PointCloud::counts() const {
   return n;
 }
 
+namespace {
+
+/// True when the closed polygon does not cross or touch itself (validate_slices's own rule, run on
+/// the contour alone).
+bool is_simple_contour(const std::vector<Point2>& pts) {
+  SliceSet one;
+  one.slices.push_back({0.0, {{Boundary::enamel, pts}}});
+  try {
+    validate_slices(one, "");
+  } catch (const triangulation::InputError&) {
+    return false;
+  }
+  return true;
+}
+
+/// The fit that keeps every edge of the polygon.
+ContourFit polyline_fit(const std::vector<Point2>& polygon) {
+  ContourFit fit;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    ContourPiece p;
+    p.kind = ContourPiece::Kind::segment;
+    p.a = polygon[i];
+    p.b = polygon[(i + 1) % polygon.size()];
+    fit.pieces.push_back(p);
+  }
+  fit.kept_segments = polygon.size();
+  return fit;
+}
+
+}  // namespace
+
 PointCloud contours_to_points(const SliceSet& set, const PointCloudOptions& options,
                               const std::string& file) {
   using triangulation::InputError;
@@ -59,6 +90,15 @@ PointCloud contours_to_points(const SliceSet& set, const PointCloudOptions& opti
           const double length = fit.length();
           const double spacing = std::min(options.point_spacing, length / min_points);
           pts = resample_contour(fit, spacing);
+          // A fit within the tolerance can still fold over where the contour is thinner than twice
+          // the tolerance (a blade edge, a narrow isthmus): then this contour keeps its digitised
+          // edges (the input passed validation, so they are simple). Crossings between contours and
+          // nesting are judged on the whole slice below and stay errors.
+          if (!is_simple_contour(pts)) {
+            fit = polyline_fit(contour.points);
+            pts = resample_contour(fit, spacing);
+            ++cloud.folded_contours;
+          }
         } catch (const std::exception& e) {
           throw InputError(file, 0,
                            contour_location(set, s, c) + ": cannot fit the contour (" + e.what() + ")");

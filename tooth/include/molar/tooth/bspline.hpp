@@ -14,8 +14,9 @@
 /// contour where it turns by more than `corner_angle` and fits each open piece, clamped to the
 /// corner vertices), measures the distance between curve and polygon along the whole curve (dense
 /// samples of the curve against the polygon's segments, and the polygon's vertices against the
-/// curve), refines the knots where that distance exceeds `tolerance`, and keeps the polygon's own
-/// segments where no smooth fit meets it.
+/// curve), refines the knots where that distance exceeds `tolerance`, splits a piece that still
+/// misses it in two and fits each half, and keeps the polygon's own segments only for the small
+/// pieces where no smooth fit meets it.
 #include <Eigen/Core>
 #include <cstddef>
 #include <unsupported/Eigen/Splines>

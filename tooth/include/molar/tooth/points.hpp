@@ -58,6 +58,7 @@ struct PointCloud {
   std::size_t corners = 0;            ///< digitised vertices kept as corners
   std::size_t kept_segments = 0;      ///< polygon edges kept where no smooth fit met the tolerance
   std::size_t polyline_contours = 0;  ///< contours with at least one kept edge
+  std::size_t folded_contours = 0;    ///< contours whose fit folded over itself: digitised edges kept
 
   /// Only the coordinates, for the Delaunay stage.
   triangulation::PointSet point_set() const;
