@@ -210,12 +210,20 @@ std::string two_bodies_off(const std::string& a, const std::string& b) {
   return os.str();
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+// AddressSanitizer reserves far more address space than any RLIMIT_AS a test would set (the binary
+// under test is built with the same flags as this test): only the time limit applies there.
+constexpr const char* memory_limit = "";
+#else
+constexpr const char* memory_limit = "ulimit -v 4000000; ";
+#endif
+
 /// `molar <args>` under a 60 s time limit and a 4 GB address-space limit, so that a command that
 /// loops or explodes fails the test (exit 124 or a bad_alloc) instead of hanging the suite.
 CliRun run_bounded(const std::string& args, const fs::path& scratch) {
   const auto out = scratch / ".bounded_stdout", err = scratch / ".bounded_stderr";
-  const std::string cmd = std::string("ulimit -v 4000000; timeout 60 '") + MOLAR_BINARY + "' " + args +
-                          " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const std::string cmd = std::string(memory_limit) + "timeout 60 '" + MOLAR_BINARY + "' " + args + " >'" +
+                          out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
   fs::remove(out);
