@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "molar/io/paths.hpp"
 #include "molar/tooth/phantom.hpp"
 #include "molar/tooth/points.hpp"
 #include "molar/tooth/slices.hpp"
@@ -93,31 +94,11 @@ const CLI::Validator finite_non_negative =
 const CLI::Validator finite_number =
     finite_range(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), "a finite number");
 
-/// Refuses, before any work, an output that is one of the inputs (by file identity: another
-/// spelling, a symbolic or hard link of the same file is caught too) and an output whose directory
-/// does not exist. Writing the output first would destroy the input (the STL, the slice file).
-void require_output_not_input(const std::vector<std::string>& inputs, const std::string& output,
-                              const std::string& command) {
-  namespace fs = std::filesystem;
-  const fs::path out(output);
-  std::error_code ec;
-  const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir, ec))
-    throw UsageError(command + ": output directory " + dir.string() + " of " + output + " does not exist");
-  if (fs::is_directory(out, ec)) throw UsageError(command + ": output " + output + " is a directory");
-  for (const auto& in : inputs) {
-    bool same = false;
-    if (fs::exists(out, ec) && fs::exists(in, ec)) {
-      same = fs::equivalent(in, out, ec);
-    } else {
-      std::error_code e1, e2;
-      const fs::path a = fs::weakly_canonical(in, e1), b = fs::weakly_canonical(out, e2);
-      same = !e1 && !e2 && !a.empty() && a == b;
-    }
-    if (same)
-      throw UsageError(command + ": output " + output + " is the input " + in +
-                       " (it would be overwritten); choose another output file");
-  }
+/// Refuses, before any work, an output that is one of the inputs (by file identity, io/paths.hpp)
+/// or whose directory does not exist: writing the output first would destroy the input.
+void require_output_not_input(const std::vector<std::string>& inputs, const std::string& output) {
+  const std::vector<std::filesystem::path> in(inputs.begin(), inputs.end()), out{output};
+  io::require_distinct_files(in, out);
 }
 
 /// One line per slice: its height and contours per boundary.
@@ -150,7 +131,7 @@ void add_phantom(CLI::App& cmd, int& exit_code) {
       ->capture_default_str();
   sub->add_option("-o,--output", a->output, "slice file to write (.json)")->required();
   sub->callback([a, &exit_code] {
-    require_output_not_input({}, a->output, "phantom");
+    require_output_not_input({}, a->output);
     tooth::TraceOptions trace;
     trace.grid_step = a->grid;
     const auto heights = tooth::phantom_heights(a->slices, a->spacing, a->start);
@@ -216,7 +197,7 @@ void add_from_stl(CLI::App& cmd, int& exit_code) {
       throw UsageError("from-stl: several surfaces need one --material each");
     std::vector<std::string> inputs = a->surfaces;
     if (!a->axes_file.empty()) inputs.push_back(a->axes_file);
-    require_output_not_input(inputs, a->output, "from-stl");
+    require_output_not_input(inputs, a->output);
     std::vector<tooth::Surface> surfaces;
     std::vector<tooth::Boundary> boundaries;
     for (std::size_t i = 0; i < a->surfaces.size(); ++i) {
@@ -290,7 +271,7 @@ void add_points(CLI::App& cmd, int& exit_code) {
                   "labelled point file to write (.xyz: x y z slice boundary contour)")
       ->required();
   sub->callback([a, &exit_code] {
-    require_output_not_input({a->input}, a->output, "points");
+    require_output_not_input({a->input}, a->output);
     const auto set = tooth::read_slices(a->input);
     tooth::PointCloudOptions o;
     o.point_spacing = a->point_spacing;

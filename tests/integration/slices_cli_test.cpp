@@ -332,23 +332,21 @@ TEST_F(SlicesCli, OutputsNeverOverwriteInputs) {
     std::string args;
     std::string message;
   } cases[] = {
+      // The shared check of io/paths.hpp (every command words it the same way).
       {"slices from-stl " + path("ball.off") + " -o " + path("ball.off"),
-       "molar: from-stl: output " + path("ball.off") + " is the input " + path("ball.off") +
-           " (it would be overwritten); choose another output file\n"},
+       "molar: " + path("ball.off") + ": output '" + path("ball.off") + "' would overwrite input '" + path("ball.off") +
+           "'\n"},
       {"slices points " + path("g.json") + " -o " + path("g.json"),
-       "molar: points: output " + path("g.json") + " is the input " + path("g.json") +
-           " (it would be overwritten); choose another output file\n"},
+       "molar: " + path("g.json") + ": output '" + path("g.json") + "' would overwrite input '" + path("g.json") + "'\n"},
       {"slices points " + path("g.json") + " -o " + spelled,
-       "molar: points: output " + spelled + " is the input " + path("g.json") +
-           " (it would be overwritten); choose another output file\n"},
+       "molar: " + spelled + ": output '" + spelled + "' would overwrite input '" + path("g.json") + "'\n"},
       {"slices points " + path("g.json") + " -o " + path("link.json"),
-       "molar: points: output " + path("link.json") + " is the input " + path("g.json") +
-           " (it would be overwritten); choose another output file\n"},
+       "molar: " + path("link.json") + ": output '" + path("link.json") + "' would overwrite input '" + path("g.json") +
+           "'\n"},
       {"slices points " + path("g.json") + " -o " + path("nodir/g.xyz"),
-       "molar: points: output directory " + path("nodir") + " of " + path("nodir/g.xyz") +
-           " does not exist\n"},
-      {"slices phantom -o " + path("nodir/p.json"), "molar: phantom: output directory " + path("nodir") +
-                                                        " of " + path("nodir/p.json") + " does not exist\n"},
+       "molar: " + path("nodir/g.xyz") + ": output directory '" + path("nodir") + "' does not exist\n"},
+      {"slices phantom -o " + path("nodir/p.json"),
+       "molar: " + path("nodir/p.json") + ": output directory '" + path("nodir") + "' does not exist\n"},
   };
   for (const auto& c : cases) {
     const CliRun r = run(c.args);

@@ -10,7 +10,7 @@
 #include "molar/tooth/bspline.hpp"
 #include "molar/tooth/phantom.hpp"
 #include "molar/tooth/points.hpp"
-#include "molar/triangulation/io.hpp"
+#include "molar/io/io.hpp"
 
 namespace molar::tooth {
 namespace {
@@ -184,7 +184,7 @@ TEST(ToothBSpline, ResampledContoursAreValidatedLikeTheInput) {
   try {
     contours_to_points(set, loose, "sparse.json");
     ADD_FAILURE() << "a fit that crosses the dentine was accepted";
-  } catch (const triangulation::InputError& e) {
+  } catch (const io::InputError& e) {
     EXPECT_EQ(
         std::string(e.what()),
         "sparse.json: after B-spline resampling, slice 0 (height 0), contour 1 (pulp): crosses or touches "

@@ -271,7 +271,7 @@ TEST(ToothSurfaceSlicer, HugeSphereIsRefusedNamingTheFile) {
     v.push_back(Surface::from_triangles(p, t, "huge.off"));
     slice_surfaces(v, {Boundary::enamel}, SliceFrame{});
     ADD_FAILURE() << "a sphere of radius 5e300 was cut at 1 mm";
-  } catch (const triangulation::InputError& e) {
+  } catch (const io::InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("huge.off: extent -5e+300 to 5e+300 mm along the axis", 0), 0u)
         << e.what();
   }

@@ -33,7 +33,7 @@ bool is_simple_contour(const std::vector<Point2>& pts) {
   one.slices.push_back({0.0, {{Boundary::enamel, pts}}});
   try {
     validate_slices(one, "");
-  } catch (const triangulation::InputError&) {
+  } catch (const io::InputError&) {
     return false;
   }
   return true;
@@ -57,7 +57,7 @@ ContourFit polyline_fit(const std::vector<Point2>& polygon) {
 
 PointCloud contours_to_points(const SliceSet& set, const PointCloudOptions& options,
                               const std::string& file) {
-  using triangulation::InputError;
+  using io::InputError;
   PointCloud cloud;
   // Estimated size first, so that a huge contour is refused before anything is allocated.
   const auto min_points = static_cast<double>(std::max<std::size_t>(options.min_points, 3));
