@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.hpp"
 #include "molar/io/io.hpp"
 
 namespace io = molar::io;
@@ -60,23 +61,7 @@ std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
 
 bool have_meshio() { return run("/usr/bin/python3 -c 'import meshio'").status == 0; }
 
-class Dir {
- public:
-  Dir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / ("molar_formats_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~Dir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using Dir = molar::test_support::TempDir;
 
 /// A box [0,3]x[0,2]x[0,1] shifted by halves (exact doubles, so determinants computed in double
 /// are exact), in 5 tetrahedra, each positively oriented and listed in a non-canonical vertex order.

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.hpp"
 #include "molar/io/io.hpp"
 
 namespace mt = molar::io;
@@ -54,23 +55,7 @@ std::string python_with_meshio() {
   return "";
 }
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / ("molar_readers_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using TempDir = molar::test_support::TempDir;
 
 /// The unit cube in 5 tetrahedra (corner i = (i&1, i>>1&1, i>>2&1)), scaled by values that are not
 /// short decimals, with labels and Steiner flags.

@@ -1,5 +1,6 @@
 // The exact checker on meshes whose verdict is known independently: CGAL's Delaunay_triangulation_3
 // (the oracle) for valid ones, and the same meshes broken on purpose, each break caught and counted.
+#include "check_counts.hpp"
 #include "molar/triangulation/checker.hpp"
 
 #include <CGAL/Delaunay_triangulation_3.h>
@@ -88,21 +89,7 @@ Tet positive(const PointSet& ps, Tet t) {
   return t;
 }
 
-void expect_all_zero(const CheckCounts& c) {
-  EXPECT_EQ(c.missing_points, 0u);
-  EXPECT_EQ(c.duplicates, 0u);
-  EXPECT_EQ(c.bad_tets, 0u);
-  EXPECT_EQ(c.flat, 0u);
-  EXPECT_EQ(c.inverted, 0u);
-  EXPECT_EQ(c.overshared_faces, 0u);
-  EXPECT_EQ(c.overlapping, 0u);
-  EXPECT_EQ(c.asymmetric_neighbours, 0u);
-  EXPECT_EQ(c.open_boundary_edges, 0u);
-  EXPECT_EQ(c.nonconvex_boundary_edges, 0u);
-  EXPECT_EQ(c.extra_boundary_components, 0u);
-  EXPECT_EQ(c.winding_errors, 0u);
-  EXPECT_EQ(c.non_delaunay_faces, 0u);
-}
+void expect_all_zero(const CheckCounts& c) { molar::test_support::expect_no_violations(c); }
 
 /// A random 200-point set and its oracle triangulation, shared by the break-on-purpose tests.
 struct RandomMesh : ::testing::Test {

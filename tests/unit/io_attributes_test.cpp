@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.hpp"
 #include "molar/io/io.hpp"
 
 namespace io = molar::io;
@@ -38,23 +39,7 @@ std::string error_of(F&& f) {
   return "";
 }
 
-class Dir {
- public:
-  Dir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / ("molar_attr_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~Dir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using Dir = molar::test_support::TempDir;
 
 TEST(XyzCountLine, FirstLineWithOneIntegerIsTheCount) {
   // CGAL's XYZ files may start with the point count: read as a point line it was "line ends early".

@@ -50,6 +50,7 @@ struct RejectStrategy : cure::PlainTies {
   std::uint64_t perturbations = 0;    ///< points given the final perturbation
   std::uint64_t perturbations_lost = 0;  ///< coordinates the perturbation did not change (rounded away)
   std::uint64_t unresolved = 0;       ///< points given up
+  long last_bad = -1;                 ///< the new tetrahedron the last `accept` refused (-1: none)
 
   /// Called by the driver once, on the core's coordinates: points [first, last) are the input's.
   void prepare(std::vector<double>& coords, std::size_t first, std::size_t last) {
@@ -58,16 +59,28 @@ struct RejectStrategy : cure::PlainTies {
 
   bool accept(const triangulation::CavityView& view) {
     bool flat = false;
-    if (cure::first_bad_tet<B>(view, flat) < 0) return true;
+    last_bad = cure::first_bad_tet<B>(view, flat);
+    if (last_bad < 0) return true;
     ++rejections;
     ++(flat ? rejected_flat : rejected_inverted);
     return false;
   }
 
   triangulation::RecoverAction recover(const triangulation::RefusalView& v, std::vector<double>& coords) {
-    using triangulation::RecoverAction;
+    note_refusal(v);
+    return after_refusal(v, coords);
+  }
+
+  /// The counts every refusal adds.
+  void note_refusal(const triangulation::RefusalView& v) {
     if (v.inconsistent) ++inconsistent;
     if (v.refusals == 1) ++refused_points;
+  }
+
+  /// The paper's rules after a refusal: defer up to `retries` times, then one perturbation, then
+  /// give up (`steiner` falls back to them too).
+  triangulation::RecoverAction after_refusal(const triangulation::RefusalView& v, std::vector<double>& coords) {
+    using triangulation::RecoverAction;
     const std::size_t bound = static_cast<std::size_t>(options.retries);
     if (v.refusals <= bound) {
       ++retries;

@@ -29,34 +29,22 @@
 #include <nlohmann/json.hpp>
 
 #include "molar/degeneracy/cure_support.hpp"
+#include "molar/degeneracy/reject.hpp"
 #include "molar/triangulation/delaunay_types.hpp"
 
 namespace molar::degeneracy {
 
 template <class B>
-struct SteinerStrategy : cure::PlainTies {
+struct SteinerStrategy : RejectStrategy<B> {
   static constexpr const char* name = "steiner";
   static constexpr const char* description = "rejection, then a Steiner point near the offending face (the paper's midpoint insertion)";
   static constexpr triangulation::StrategyHooks overrides{.prepare = true, .recover = true};
 
-  explicit SteinerStrategy(const triangulation::StrategyOptions& o) : options(o), rng(o.seed) {}
+  using RejectStrategy<B>::RejectStrategy;
 
-  triangulation::StrategyOptions options;
-  cure::SplitMix64 rng;
-  cure::Extent measure;
-  double extent = 1.0;
-  std::size_t max_steiner = 0;
-  std::uint64_t rejections = 0;
-  std::uint64_t rejected_flat = 0;
-  std::uint64_t rejected_inverted = 0;
-  std::uint64_t inconsistent = 0;
-  std::uint64_t refused_points = 0;
-  std::uint64_t retries = 0;
-  std::uint64_t perturbations = 0;
-  std::uint64_t perturbations_lost = 0;
+  std::size_t max_steiner = 0;        ///< never more Steiner points than input points
   std::uint64_t steiner_points = 0;
   std::uint64_t steiner_refused = 0;  ///< refusals of Steiner points themselves
-  std::uint64_t unresolved = 0;       ///< points given up (input or Steiner)
 
   // The offending face of the last refusal by `accept`: 3 points and where p sits in the new tet.
   bool have_face_ = false;
@@ -65,17 +53,13 @@ struct SteinerStrategy : cure::PlainTies {
   double tet_[4][3] = {};
 
   void prepare(std::vector<double>& coords, std::size_t first, std::size_t last) {
-    extent = measure.add(coords, first, last);
-    max_steiner = last - first;
+    RejectStrategy<B>::prepare(coords, first, last);
+    max_steiner += last - first;
   }
 
   bool accept(const triangulation::CavityView& view) {
-    bool flat = false;
-    const long k = cure::first_bad_tet<B>(view, flat);
-    if (k < 0) return true;
-    ++rejections;
-    ++(flat ? rejected_flat : rejected_inverted);
-    const triangulation::Index* v = view.new_vertices.data() + 4 * k;
+    if (RejectStrategy<B>::accept(view)) return true;
+    const triangulation::Index* v = view.new_vertices.data() + 4 * this->last_bad;
     for (int i = 0, j = 0; i < 4; ++i) {
       for (int c = 0; c < 3; ++c) tet_[i][c] = view.at(v[i])[c];
       if (v[i] == view.point) {
@@ -90,33 +74,21 @@ struct SteinerStrategy : cure::PlainTies {
   }
 
   triangulation::RecoverAction recover(const triangulation::RefusalView& v, std::vector<double>& coords) {
-    using triangulation::RecoverAction;
     const bool face = have_face_ && !v.inconsistent;
     have_face_ = false;
-    if (v.inconsistent) ++inconsistent;
-    if (v.refusals == 1) ++refused_points;
+    this->note_refusal(v);
     if (v.appended) ++steiner_refused;
-    const std::size_t bound = static_cast<std::size_t>(options.retries);
-    if (face && !v.appended && v.refusals <= bound && steiner_points < max_steiner) {
+    if (face && !v.appended && v.refusals <= static_cast<std::size_t>(this->options.retries) &&
+        steiner_points < max_steiner) {
       double s[3];
       place(s);
       if (std::isfinite(s[0]) && std::isfinite(s[1]) && std::isfinite(s[2])) {
         coords.insert(coords.end(), s, s + 3);
         ++steiner_points;
-        return RecoverAction::steiner;
+        return triangulation::RecoverAction::steiner;
       }
     }
-    if (v.refusals <= bound) {
-      ++retries;
-      return RecoverAction::defer;
-    }
-    if (v.refusals == bound + 1) {
-      ++perturbations;
-      perturbations_lost += 3 - cure::perturb_point(coords, v.point, options.perturbation * extent, rng);
-      return RecoverAction::retry;
-    }
-    ++unresolved;
-    return RecoverAction::give_up;
+    return this->after_refusal(v, coords);
   }
 
   /// The documented place (file comment): centroid of the face, off its plane by offset × longest
@@ -134,7 +106,7 @@ struct SteinerStrategy : cure::PlainTies {
     const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     double longest = 0;
     for (auto& d : e) longest = std::max(longest, std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
-    const double h = options.steiner_offset * longest;
+    const double h = this->options.steiner_offset * longest;
     if (!(nn > 0)) {  // a degenerate face (collinear corners): off the centroid along the largest axis
       for (int c = 0; c < 3; ++c) s[c] = g[c];
       s[0] += h;
@@ -148,21 +120,11 @@ struct SteinerStrategy : cure::PlainTies {
   }
 
   nlohmann::json stats() const {
-    auto j = cure::table_columns(name, {.sphere_ties = sphere_ties, .circle_ties = circle_ties,
-                                        .rejections = rejections, .retries = retries,
-                                        .perturbations = perturbations, .steiner_points = steiner_points});
-    j.update({{"rejected_flat", rejected_flat},
-              {"rejected_inverted", rejected_inverted},
-              {"inconsistent", inconsistent},
-              {"refused_points", refused_points},
-              {"perturbations_lost", perturbations_lost},
-              {"steiner_refused", steiner_refused},
-              {"unresolved", unresolved},
-              {"options",
-               {{"retries", options.retries},
-                {"perturbation", options.perturbation},
-                {"seed", options.seed},
-                {"steiner_offset", options.steiner_offset}}}});
+    nlohmann::json j = RejectStrategy<B>::stats();
+    j["name"] = name;
+    j["steiner_points"] = steiner_points;
+    j["steiner_refused"] = steiner_refused;
+    j["options"]["steiner_offset"] = this->options.steiner_offset;
     return j;
   }
 };
