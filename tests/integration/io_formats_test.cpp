@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "shell.hpp"
 #include "temp_dir.hpp"
 #include "molar/io/io.hpp"
 
@@ -31,23 +32,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CommandResult {
-  int status = -1;
-  std::string out;
-};
+using molar::test_support::CommandResult;
+using molar::test_support::quote;
+CommandResult run(const std::string& command) { return molar::test_support::run_shell(command); }
 
-CommandResult run(const std::string& command) {
-  CommandResult r;
-  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  r.status = ::pclose(p);
-  return r;
-}
-
-std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
 
 /// A reader this test needs is missing: skipped on a developer's machine, a failure where the tools
 /// are meant to be installed (MOLAR_REQUIRE_TOOLS=1, e.g. CI after scripts/setup).

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "shell.hpp"
 #include "temp_dir.hpp"
 #include "molar/io/io.hpp"
 
@@ -22,30 +23,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CommandResult {
-  int status = -1;
-  std::string out;
-};
+using molar::test_support::CommandResult;
+using molar::test_support::quote;
+CommandResult run(const std::string& command) { return molar::test_support::run_shell(command); }
 
-/// Runs a shell command, capturing stdout (stderr folded in so failures explain themselves).
-CommandResult run(const std::string& command) {
-  CommandResult r;
-  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  r.status = ::pclose(p);
-  return r;
-}
-
-/// Single-quoted for the shell (our temporary paths hold no quote characters).
-std::string quote(const fs::path& p) {
-  std::string q(1, '\'');
-  q += p.string();
-  q += '\'';
-  return q;
-}
 
 /// The Python that has meshio: Debian's /usr/bin/python3 first (a pyenv python3 earlier on PATH
 /// does not see Debian's packages), then whatever python3 is on PATH. Empty when neither has it.

@@ -1,0 +1,30 @@
+#pragma once
+/// \file shell.hpp
+/// Running the real tools (python3 with meshio, gmsh, tetgen) from a test: a shell command with its
+/// output and exit status.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace molar::test_support {
+
+struct CommandResult {
+  int status = -1;  ///< pclose's status (0 = exit code 0)
+  std::string out;  ///< stdout with stderr folded in, so failures explain themselves
+};
+
+inline CommandResult run_shell(const std::string& command) {
+  CommandResult r;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  r.status = ::pclose(p);
+  return r;
+}
+
+/// Single-quoted for the shell (the tests' temporary paths hold no quote characters).
+inline std::string quote(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+}  // namespace molar::test_support
