@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Figures of the slicing stage (issue 6): a slice with its contours and points coloured by boundary
+"""Figures of the slicing stage: a slice with its contours and points coloured by boundary
 (the published method's Figures 1-2) and the stacked labelled point cloud in 3D (its Figure 3), for
 the built-in phantom molar and for the real tooth 19 of Open-Full-Jaw.
 

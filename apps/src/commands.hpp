@@ -8,6 +8,10 @@
 
 #include <CLI/CLI.hpp>
 
+namespace molar::tooth {
+struct SliceSet;
+}
+
 namespace molar::apps {
 
 /// A usage error found after parsing (inconsistent options, out-of-range values): exit code 2.
@@ -20,6 +24,11 @@ void add_predicates_command(CLI::App& app, int& exit_code);  // predicates_comma
 void add_delaunay_command(CLI::App& app, int& exit_code);    // delaunay_command.cpp
 void add_check_command(CLI::App& app, int& exit_code);       // check_command.cpp
 void add_slices_command(CLI::App& app, int& exit_code);      // slices_command.cpp
+void add_slices_from_stl(CLI::App& slices, int& exit_code);  // slices_from_stl_command.cpp
+void add_slices_points(CLI::App& slices, int& exit_code);    // slices_points_command.cpp
 void add_bench_command(CLI::App& app, int& exit_code);       // bench_command.cpp
+
+/// One line after writing a slice file: slices, heights, contours (slices_command.cpp).
+void summarise_slices(const tooth::SliceSet& set, const std::string& output);
 
 }  // namespace molar::apps

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 
+#include "cli_support.hpp"
 #include "commands.hpp"
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/families.hpp"
@@ -39,40 +40,6 @@ std::function<void(std::size_t, std::size_t)> progress_bar(bool quiet) {
     std::fprintf(stderr, "\rinserting %zu/%zu points (%d%%)%s", done, total, pct, done == total ? "\n" : "");
     std::fflush(stderr);
   };
-}
-
-/// The checker's counts that are violations (never the sizes: vertices, tetrahedra, faces).
-std::string violations(const CheckCounts& c) {
-  std::string s;
-  const nlohmann::json counts = c;
-  for (const auto& [k, v] : counts.items())
-    if (v.get<std::size_t>() != 0 && k != "vertices" && k != "tetrahedra" && k != "boundary_faces" &&
-        k != "interior_faces")
-      s += " " + k + "=" + v.dump();
-  return s;
-}
-
-void print(const experiments::RunRecord& r, bool isolated) {
-  const DelaunayStats& c = r.counts;
-  const DelaunayOptions& o = r.options.delaunay;
-  std::cout << "molar delaunay " << r.input << ": " << o.predicates << "/" << o.strategy
-            << (isolated ? " (isolated)" : "") << "\n";
-  if (c.tetrahedra || r.outcome != Outcome::crashed) {
-    std::cout << "  points " << c.points << ", vertices " << c.vertices << ", duplicates " << c.duplicates
-              << ", unresolved " << c.unresolved << ", steiner " << c.steiner_points << "\n"
-              << "  tetrahedra " << c.tetrahedra << ", build " << r.seconds.build << " s, peak "
-              << double(r.peak_rss_bytes) / double(std::max<std::size_t>(c.points, 1)) << " bytes/point\n";
-  }
-  if (r.box)
-    std::cout << "  box: true tetrahedra " << r.box->true_tetrahedra << ", lost " << r.box->lost_tetrahedra
-              << ", extra " << r.box->extra_tetrahedra << ", lost points " << r.box->lost_points << "\n";
-  if (!r.failure.empty()) std::cout << "  failed: " << r.failure << "\n";
-  if (!r.signal.empty()) std::cout << "  crashed: " << r.signal << "\n";
-  if (r.check) {
-    const std::string v = violations(*r.check);
-    if (!v.empty()) std::cout << "  check:" << v << "\n";
-  }
-  std::cout << "  outcome " << to_string(r.outcome) << "\n";
 }
 
 int run_delaunay(DelaunayArgs& a) {
@@ -117,7 +84,7 @@ int run_delaunay(DelaunayArgs& a) {
   if (!a.run.isolated()) r.peak_rss_bytes = experiments::peak_rss_bytes();
   if (!a.stats_file.empty())
     write_atomically(a.stats_file, [&](std::ostream& os) { os << nlohmann::json(r).dump(2) << '\n'; });
-  if (!a.quiet) print(r, a.run.isolated());
+  if (!a.quiet) std::cout << experiments::summary_text(r);
   if (a.no_check) return r.outcome == Outcome::unchecked ? 0 : 1;
   return r.outcome == Outcome::valid_delaunay ? 0 : 1;
 }
@@ -150,11 +117,7 @@ void add_delaunay_command(CLI::App& app, int& exit_code) {
       ->transform(CLI::CheckedTransformer(hulls))
       ->default_str("infinite");
   cmd->add_option("--box-scale", args->run.delaunay.box_scale, "box mode: box half-width / points' half-extent")
-      ->check(CLI::PositiveNumber & CLI::Validator(
-                                        [](std::string& v) {
-                                          return std::isfinite(std::stod(v)) ? std::string() : "expected a finite number";
-                                        },
-                                        "FINITE"))
+      ->check(finite_positive)
       ->capture_default_str();
   const std::map<std::string, LocateMode> locates{{"walk", LocateMode::walk}, {"scan", LocateMode::scan}};
   cmd->add_option("--locate", args->run.delaunay.locate,

@@ -18,6 +18,7 @@
 #include "molar/experiments/failure_map.hpp"
 #include "molar/experiments/predicate_bench.hpp"
 #include "molar/experiments/predicate_inputs.hpp"
+#include "molar/io/io.hpp"
 #include "molar/predicates/backends.hpp"
 
 namespace molar::apps {
@@ -28,112 +29,33 @@ namespace xp = molar::experiments;
 
 // ---- bench -----------------------------------------------------------------------------------
 
-struct BenchOptions {
-  std::string json;
-  std::uint64_t calls = 1u << 20;
-  double max_seconds = 1.0;
-  std::uint64_t seed = 1;
-  int rounds = 10;
-};
-
-/// Times B's predicate p over the batch `in` visited in `order` (predicate_bench.hpp), one chunk at
-/// a time and continuing where the last chunk stopped, until `target` calls or `max_seconds` have
-/// passed (at least one chunk). Returns ns per call; `done` receives the number of calls timed. The
-/// signs go to a volatile sink, so no call can be optimized away; the inputs are run-time data.
-template <class B>
-double time_cell(pr::Predicate p, const std::vector<double>& in,
-                 const std::vector<std::uint16_t>& order, std::uint64_t target, double max_seconds,
-                 std::uint64_t& done) {
-  std::size_t next = 0;
-  long sum = 0;
-  auto sweep = [&]() {
-    sum += xp::sweep_calls<B>(p, in.data(), order.data() + next, xp::bench_chunk);
-    next = (next + xp::bench_chunk) % order.size();
-  };
-  using clock = std::chrono::steady_clock;
-  const auto start = clock::now();
-  done = 0;
-  double elapsed = 0;
-  do {
-    sweep();
-    done += xp::bench_chunk;
-    elapsed = std::chrono::duration<double>(clock::now() - start).count();
-  } while (done < target && elapsed < max_seconds);
-  static volatile long sink;
-  sink = sink + sum;
-  return elapsed * 1e9 / static_cast<double>(done);
-}
-
-int run_bench(const BenchOptions& o) {
+int run_bench(const xp::PredicateTableOptions& o, const std::string& json) {
   if (o.calls < 1) throw UsageError("--calls must be at least 1");
   if (!(o.max_seconds > 0)) throw UsageError("--max-seconds must be positive");
+  if (!json.empty()) {
+    const std::filesystem::path out[] = {json};
+    io::require_distinct_files({}, out);
+  }
   const bool tty = isatty(STDERR_FILENO);
-  nlohmann::json cells = nlohmann::json::array();
   std::printf("%-9s %-16s", "predicate", "family");
   for (auto n : pr::backend_names) std::printf(" %20s", std::string(n).c_str());
   std::printf("\n");
-  for (int pi = 0; pi < pr::predicate_count; ++pi) {
-    const auto p = static_cast<pr::Predicate>(pi);
-    for (auto f : xp::input_families) {
-      const auto in = xp::make_calls(p, f, xp::bench_batch, o.seed + 17 * pi + static_cast<int>(f));
-      const auto order = xp::bench_call_order(o.seed * 31 + 7 * pi + static_cast<int>(f));
-      // The machine is shared: each cell is timed in `rounds` interleaved rounds (every backend
-      // once per round) and the fastest round counts, the usual defence against interference.
-      double ns[pr::backend_count];
-      std::uint64_t done[pr::backend_count] = {};
-      for (auto& v : ns) v = 1e300;
-      pr::for_each_backend([&]<class B>() { B::stats().reset(); });
-      for (int round = 0; round < o.rounds; ++round) {
-        int bi = 0;
-        pr::for_each_backend([&]<class B>() {
-          if (tty)
-            std::cerr << "\r" << pr::to_string(p) << " " << xp::to_string(f) << " " << B::name
-                      << " round " << round + 1 << "          " << std::flush;
-          std::uint64_t calls = 0;
-          const double t = time_cell<B>(p, in, order, (o.calls + o.rounds - 1) / o.rounds,
-                                        o.max_seconds / o.rounds, calls);
-          ns[bi] = std::min(ns[bi], t);
-          done[bi] += calls;
-          ++bi;
-        });
-      }
-      nlohmann::json stats = nlohmann::json::object();
-      pr::for_each_backend([&]<class B>() {
-        stats[std::string(B::name)] =
-            pr::to_json(B::stats(), B::name, B::stage_names)[std::string(pr::to_string(p))];
-      });
-      if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
-      std::printf("%-9s %-16s", std::string(pr::to_string(p)).c_str(), std::string(xp::to_string(f)).c_str());
-      nlohmann::json backends = nlohmann::json::object();
-      for (std::size_t b = 0; b < pr::backend_count; ++b) {
-        const double ratio = ns[b] / ns[0];
-        char cell[64];
-        std::snprintf(cell, sizeof cell, "%9.2f ns (%6.2fx)", ns[b], ratio);
-        std::printf(" %20s", cell);
-        backends[std::string(pr::backend_names[b])] = {
-            {"ns_per_call", ns[b]}, {"ratio_to_floating", ratio}, {"calls", done[b]},
-            {"stats", stats[std::string(pr::backend_names[b])]}};
-      }
-      std::printf("\n");
-      std::fflush(stdout);
-      cells.push_back({{"predicate", pr::to_string(p)}, {"family", xp::to_string(f)}, {"backends", backends}});
+  const auto print_cell = [&](const nlohmann::json& cell) {
+    if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
+    std::printf("%-9s %-16s", cell["predicate"].get<std::string>().c_str(), cell["family"].get<std::string>().c_str());
+    for (auto n : pr::backend_names) {
+      const auto& b = cell["backends"][std::string(n)];
+      char text[64];
+      std::snprintf(text, sizeof text, "%9.2f ns (%6.2fx)", b["ns_per_call"].get<double>(),
+                    b["ratio_to_floating"].get<double>());
+      std::printf(" %20s", text);
     }
-  }
-  if (!o.json.empty()) {
-    nlohmann::json j = {{"command", "predicates bench"}, {"calls_target", o.calls},
-                        {"max_seconds_per_cell", o.max_seconds}, {"batch", xp::bench_batch}, {"order_length", xp::bench_order_length},
-                        {"rounds", o.rounds}, {"time", "fastest round, ns per call"},
-                        {"seed", o.seed}, {"stats_enabled", static_cast<bool>(MOLAR_STATS)},
-                        {"cells", cells}};
-    const std::string tmp = o.json + ".tmp";
-    {
-      std::ofstream out(tmp);
-      if (!out) throw UsageError(o.json + ": cannot open for writing");
-      out << j.dump(2) << '\n';
-      if (!out) throw std::runtime_error(o.json + ": write failed");
-    }
-    std::filesystem::rename(tmp, o.json);
-  }
+    std::printf("\n");
+    std::fflush(stdout);
+  };
+  const auto progress = [&](const std::string& line) { std::cerr << "\r" << line << "          " << std::flush; };
+  const nlohmann::json table = xp::run_predicate_table(o, print_cell, tty ? progress : std::function<void(const std::string&)>{});
+  if (!json.empty()) io::write_atomically(json, [&](std::ostream& os) { os << table.dump(2) << '\n'; });
   return 0;
 }
 
@@ -183,7 +105,11 @@ void add_predicates_command(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("predicates", "Predicate backends: benchmark and failure maps");
   cmd->require_subcommand(1);
 
-  auto bench_opts = std::make_shared<BenchOptions>();
+  struct BenchArgs {
+    xp::PredicateTableOptions table;
+    std::string json;
+  };
+  auto bench_opts = std::make_shared<BenchArgs>();
   auto* bench = cmd->add_subcommand(
       "bench",
       "ns per call of every backend (" + pr::backend_names_joined() +
@@ -191,18 +117,18 @@ void add_predicates_command(CLI::App& app, int& exit_code) {
           "on a line/circle/plane/sphere then moved by up to 4 ulps, degenerate: exactly "
           "collinear/cocircular/coplanar/cospherical integer points), with the ratio to floating");
   bench->add_option("--json", bench_opts->json, "Also write the table (and predicate statistics) as JSON");
-  bench->add_option("--calls", bench_opts->calls, "Calls per cell (inputs: a cached batch of 4096, visited in a random order of 65536)")
+  bench->add_option("--calls", bench_opts->table.calls, "Calls per cell (inputs: a cached batch of 4096, visited in a random order of 65536)")
       ->capture_default_str()
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
-  bench->add_option("--max-seconds", bench_opts->max_seconds, "Stop a cell early after this long (slow exact backend)")
+  bench->add_option("--max-seconds", bench_opts->table.max_seconds, "Stop a cell early after this long (slow exact backend)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  bench->add_option("--seed", bench_opts->seed, "Seed of the input families")->capture_default_str();
-  bench->add_option("--rounds", bench_opts->rounds,
+  bench->add_option("--seed", bench_opts->table.seed, "Seed of the input families")->capture_default_str();
+  bench->add_option("--rounds", bench_opts->table.rounds,
                     "Interleaved timing rounds per cell; the fastest counts (shared machines)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
-  bench->callback([bench_opts, &exit_code] { exit_code = run_bench(*bench_opts); });
+  bench->callback([bench_opts, &exit_code] { exit_code = run_bench(bench_opts->table, bench_opts->json); });
 
   auto map_opts = std::make_shared<MapOptions>();
   auto* map = cmd->add_subcommand(

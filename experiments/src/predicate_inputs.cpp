@@ -10,15 +10,15 @@ namespace {
 
 using predicates::Predicate;
 
-double uniform(std::mt19937_64& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
+double uniform(triangulation::SplitMix64& rng, double lo, double hi) {
+  return lo + (hi - lo) * rng.uniform();
 }
-std::int64_t integer(std::mt19937_64& rng, std::int64_t lo, std::int64_t hi) {
-  return std::uniform_int_distribution<std::int64_t>(lo, hi)(rng);
+std::int64_t integer(triangulation::SplitMix64& rng, std::int64_t lo, std::int64_t hi) {
+  return lo + static_cast<std::int64_t>(rng.below(static_cast<std::uint64_t>(hi - lo) + 1));
 }
 
 /// k distinct indices in [0, n).
-void distinct(std::mt19937_64& rng, int n, int k, int* out) {
+void distinct(triangulation::SplitMix64& rng, int n, int k, int* out) {
   for (int i = 0; i < k; ++i) {
     bool again = true;
     while (again) {
@@ -43,11 +43,11 @@ const std::vector<double>& cached_sphere() {
   return pts;
 }
 
-void nudge_all(double* x, int n, std::mt19937_64& rng) {
+void nudge_all(double* x, int n, triangulation::SplitMix64& rng) {
   for (int i = 0; i < n; ++i) x[i] = nudge(x[i], static_cast<int>(integer(rng, -4, 4)));
 }
 
-void near_degenerate(Predicate p, std::mt19937_64& rng, double* out) {
+void near_degenerate(Predicate p, triangulation::SplitMix64& rng, double* out) {
   switch (p) {
     case Predicate::orient2d: {  // c on the line through a, b (up to rounding)
       for (int i = 0; i < 4; ++i) out[i] = uniform(rng, -1, 1);
@@ -75,9 +75,8 @@ void near_degenerate(Predicate p, std::mt19937_64& rng, double* out) {
     case Predicate::insphere: {  // five points on one sphere
       const double cx = uniform(rng, -1, 1), cy = uniform(rng, -1, 1), cz = uniform(rng, -1, 1);
       const double r = uniform(rng, 0.1, 1);
-      std::normal_distribution<double> g;
       for (int k = 0; k < 5; ++k) {
-        double v[3] = {g(rng), g(rng), g(rng)};
+        double v[3] = {rng.normal(), rng.normal(), rng.normal()};
         const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         out[3 * k] = cx + r * v[0] / len;
         out[3 * k + 1] = cy + r * v[1] / len;
@@ -89,7 +88,7 @@ void near_degenerate(Predicate p, std::mt19937_64& rng, double* out) {
   nudge_all(out, doubles_per_call(p), rng);
 }
 
-void degenerate(Predicate p, std::mt19937_64& rng, double* out) {
+void degenerate(Predicate p, triangulation::SplitMix64& rng, double* out) {
   switch (p) {
     case Predicate::orient2d: {  // a + k·v for integer a, v, k
       const std::int64_t ax = integer(rng, -1000, 1000), ay = integer(rng, -1000, 1000);
@@ -166,7 +165,7 @@ std::vector<double> lattice_circle(std::int64_t n) {
 }
 
 
-void make_call(Predicate p, InputFamily f, std::mt19937_64& rng, double* out) {
+void make_call(Predicate p, InputFamily f, triangulation::SplitMix64& rng, double* out) {
   switch (f) {
     case InputFamily::uniform:
       for (int i = 0; i < doubles_per_call(p); ++i) out[i] = uniform(rng, -1, 1);
@@ -181,7 +180,7 @@ void make_call(Predicate p, InputFamily f, std::mt19937_64& rng, double* out) {
 }
 
 std::vector<double> make_calls(Predicate p, InputFamily f, std::size_t count, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+  triangulation::SplitMix64 rng(seed);
   std::vector<double> v(count * static_cast<std::size_t>(doubles_per_call(p)));
   for (std::size_t i = 0; i < count; ++i) make_call(p, f, rng, v.data() + i * doubles_per_call(p));
   return v;

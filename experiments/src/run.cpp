@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iterator>
 #include <new>
+#include <sstream>
 
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/isolation.hpp"
@@ -289,6 +290,43 @@ void from_json(const nlohmann::json& j, RunRecord& r) {
   r.predicates = j.value("predicates", nlohmann::json::object());
   r.strategy = j.value("strategy", nlohmann::json::object());
   r.provenance = j.value("provenance", Provenance{});
+}
+
+/// The checker's counts that are violations (never the sizes: vertices, tetrahedra, faces).
+std::string violations(const CheckCounts& c) {
+  std::string s;
+  const nlohmann::json counts = c;
+  for (const auto& [k, v] : counts.items())
+    if (v.get<std::size_t>() != 0 && k != "vertices" && k != "tetrahedra" && k != "boundary_faces" &&
+        k != "interior_faces")
+      s += " " + k + "=" + v.dump();
+  return s;
+}
+
+std::string summary_text(const RunRecord& r) {
+  std::ostringstream out;
+  const bool isolated = r.options.isolated();
+  const DelaunayStats& c = r.counts;
+  const DelaunayOptions& o = r.options.delaunay;
+  out << "molar delaunay " << r.input << ": " << o.predicates << "/" << o.strategy
+            << (isolated ? " (isolated)" : "") << "\n";
+  if (c.tetrahedra || r.outcome != Outcome::crashed) {
+    out << "  points " << c.points << ", vertices " << c.vertices << ", duplicates " << c.duplicates
+              << ", unresolved " << c.unresolved << ", steiner " << c.steiner_points << "\n"
+              << "  tetrahedra " << c.tetrahedra << ", build " << r.seconds.build << " s, peak "
+              << double(r.peak_rss_bytes) / double(std::max<std::size_t>(c.points, 1)) << " bytes/point\n";
+  }
+  if (r.box)
+    out << "  box: true tetrahedra " << r.box->true_tetrahedra << ", lost " << r.box->lost_tetrahedra
+              << ", extra " << r.box->extra_tetrahedra << ", lost points " << r.box->lost_points << "\n";
+  if (!r.failure.empty()) out << "  failed: " << r.failure << "\n";
+  if (!r.signal.empty()) out << "  crashed: " << r.signal << "\n";
+  if (r.check) {
+    const std::string v = violations(*r.check);
+    if (!v.empty()) out << "  check:" << v << "\n";
+  }
+  out << "  outcome " << to_string(r.outcome) << "\n";
+  return out.str();
 }
 
 RunRecord run_delaunay(PointSet points, const std::string& source, const RunOptions& options) {

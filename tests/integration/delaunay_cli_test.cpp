@@ -178,4 +178,57 @@ TEST_F(DelaunayCli, UsageErrorsAndHelp) {
   EXPECT_EQ(run("no-such-command").code, 2);
 }
 
+// Outputs silently overwrote inputs (`delaunay in.node -o in.node`, `--stats` equal to the input,
+// `-o same.tets --stats same.tets` losing the mesh), all with exit 0. Now exit 2 before any work,
+// naming both files, and the input is untouched.
+TEST_F(DelaunayCli, OutputsNeverOverwriteInputsOrEachOther) {
+  const fs::path in = dir_ / "in.node", xyz = dir_ / "in.xyz", same = dir_ / "same.tets";
+  ASSERT_EQ(run("delaunay " + default_input + " --quiet -o " + (dir_ / "seed.tets").string()).code, 0);
+  fs::copy_file(default_input, xyz);
+  {
+    std::ofstream o(in);
+    o << "5 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n5 1 1 1\n";
+  }
+  const std::string node_before = molar::test_support::slurp(in), xyz_before = molar::test_support::slurp(xyz);
+  struct Case {
+    std::string args, message;
+  } cases[] = {
+      {in.string() + " -o " + in.string(), "molar: " + in.string() + ": output '" + in.string() +
+                                               "' would overwrite input '" + in.string() + "'\n"},
+      {xyz.string() + " --stats " + xyz.string(), "molar: " + xyz.string() + ": output '" + xyz.string() +
+                                                      "' would overwrite input '" + xyz.string() + "'\n"},
+      {xyz.string() + " -o " + same.string() + " --stats " + same.string(),
+       "molar: " + same.string() + ": output '" + same.string() + "' is the same file as output '" + same.string() +
+           "'\n"},
+      {xyz.string() + " -o " + (dir_ / "nodir" / "m.tets").string(),
+       "molar: " + (dir_ / "nodir" / "m.tets").string() + ": output directory '" + (dir_ / "nodir").string() +
+           "' does not exist\n"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run("delaunay " + c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.text();
+    EXPECT_EQ(r.err, c.message) << c.args;
+  }
+  EXPECT_EQ(molar::test_support::slurp(in), node_before);
+  EXPECT_EQ(molar::test_support::slurp(xyz), xyz_before);
+  EXPECT_FALSE(fs::exists(same));
+}
+
+// A valid mesh printed `check: interior_faces=24770`, as if it were a violation; the summary names
+// checker counts only when they are violations. And `--box-scale nan` was blamed on the input.
+TEST_F(DelaunayCli, SummaryNamesOnlyViolationsAndNanOptionsAreUsageErrors) {
+  const CliRun ok = run("delaunay " + default_input);
+  ASSERT_EQ(ok.code, 0) << ok.text();
+  EXPECT_EQ(ok.out.find("check:"), std::string::npos) << ok.out;
+  EXPECT_EQ(ok.out.find("interior_faces"), std::string::npos) << ok.out;
+  const CliRun bad = run("delaunay " + default_input + " --predicates floating --strategy none");
+  if (bad.code == 1 && bad.out.find("outcome invalid") != std::string::npos)
+    EXPECT_NE(bad.out.find("check:"), std::string::npos) << "an invalid mesh must name its violations\n" << bad.out;
+  for (const char* v : {"nan", "inf", "-1", "0"}) {
+    const CliRun r = run("delaunay " + default_input + " --hull box --box-scale " + v);
+    EXPECT_EQ(r.code, 2) << v;
+    EXPECT_NE(r.err.find("--box-scale"), std::string::npos) << r.err;
+  }
+}
+
 }  // namespace

@@ -80,7 +80,7 @@ void check_agreement(Predicate p, const double* x) {
 
 /// A transform applied to every coordinate of a call (scaling, translation).
 template <class Transform>
-std::vector<double> transformed(Predicate p, xp::InputFamily f, std::mt19937_64& rng, Transform&& t) {
+std::vector<double> transformed(Predicate p, xp::InputFamily f, molar::triangulation::SplitMix64& rng, Transform&& t) {
   std::vector<double> x(xp::doubles_per_call(p));
   xp::make_call(p, f, rng, x.data());
   for (double& c : x) c = t(c);
@@ -88,7 +88,7 @@ std::vector<double> transformed(Predicate p, xp::InputFamily f, std::mt19937_64&
 }
 
 void check_family(xp::InputFamily f, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+  molar::triangulation::SplitMix64 rng(seed);
   for (auto p : all_predicates)
     for (int k = 0; k < batch; ++k) {
       const auto x = transformed(p, f, rng, [](double c) { return c; });
@@ -115,7 +115,7 @@ MOLAR_PROP(PredicateAgreement, MagnitudesFrom1em30To1e30, 100, 100, (std::uint64
   const int k = *rc::gen::inRange(-100, 101);
   const int m = *rc::gen::inRange(-30, 31);
   const double two_k = std::ldexp(1.0, k), ten_m = std::pow(10.0, m);
-  std::mt19937_64 rng(seed);
+  molar::triangulation::SplitMix64 rng(seed);
   for (auto p : all_predicates)
     for (auto f : xp::input_families)
       for (int i = 0; i < batch / 4; ++i) {
@@ -132,7 +132,7 @@ MOLAR_PROP(PredicateAgreement, MagnitudesFrom1em30To1e30, 100, 100, (std::uint64
 MOLAR_PROP(PredicateAgreement, LargeExactTranslations, 100, 100, (std::uint64_t seed)) {
   const double shift[3] = {std::ldexp(*rc::gen::inRange(-3, 4), 40), std::ldexp(*rc::gen::inRange(-3, 4), 40),
                            std::ldexp(*rc::gen::inRange(-3, 4), 40)};
-  std::mt19937_64 rng(seed);
+  molar::triangulation::SplitMix64 rng(seed);
   for (auto p : all_predicates)
     for (auto f : xp::input_families)
       for (int i = 0; i < batch / 4; ++i) {
@@ -165,7 +165,7 @@ void check_exact_backends(Predicate p, const double* x) {
 /// A call of family f with every coordinate below 1 in magnitude: scaled by the power of two
 /// above its largest coordinate (exact, so degenerate calls stay degenerate). Scaled by 2^k, k ≤
 /// 1023, it stays finite.
-std::vector<double> unit_call(Predicate p, xp::InputFamily f, std::mt19937_64& rng) {
+std::vector<double> unit_call(Predicate p, xp::InputFamily f, molar::triangulation::SplitMix64& rng) {
   std::vector<double> x(xp::doubles_per_call(p));
   xp::make_call(p, f, rng, x.data());
   double m = 0;
@@ -182,7 +182,7 @@ MOLAR_PROP(PredicateAgreement, EveryMagnitudeFromSubnormalsTo1e308, 100, 100, (s
   // Half the cases near the ends of the range, where today's code went wrong.
   const int k = *rc::gen::oneOf(rc::gen::inRange(-1074, top_scale + 1), rc::gen::inRange(-1100, -900),
                                 rc::gen::inRange(150, top_scale + 1));
-  std::mt19937_64 rng(seed);
+  molar::triangulation::SplitMix64 rng(seed);
   for (auto p : all_predicates)
     for (auto f : xp::input_families)
       for (int i = 0; i < batch / 4; ++i) {
@@ -193,7 +193,7 @@ MOLAR_PROP(PredicateAgreement, EveryMagnitudeFromSubnormalsTo1e308, 100, 100, (s
 }
 
 MOLAR_PROP(PredicateAgreement, MixedMagnitudesInOneCall, 100, 100, (std::uint64_t seed)) {
-  std::mt19937_64 rng(seed);
+  molar::triangulation::SplitMix64 rng(seed);
   std::uniform_int_distribution<int> scale(-1074, top_scale);
   for (auto p : all_predicates)
     for (auto f : xp::input_families)
@@ -216,7 +216,7 @@ MOLAR_PROP(PredicateAgreement, MixedMagnitudesInOneCall, 100, 100, (std::uint64_
 // below, wrong signs between 1e±70 and 1e±100, overflow to ∞ − ∞ from 1e62 in insphere and from
 // 1e150 in every lifted predicate, coplanar verdicts at 1e200 and 1e300).
 TEST(PredicateMagnitudes, PowersOfTenWhereAdaptiveFailedAgreeWithExact) {
-  std::mt19937_64 rng(3);
+  molar::triangulation::SplitMix64 rng(3);
   for (double scale : {1e-300, 1e-200, 1e-150, 1e-120, 1e-100, 1e-70, 1e62, 1e70, 1e100, 1e150, 1e200, 1e300})
     for (auto p : all_predicates)
       for (auto f : xp::input_families)
@@ -274,7 +274,7 @@ void check_permutation(Predicate p, const std::vector<double>& x, const std::vec
 }
 
 MOLAR_PROP(PredicateAlternation, OddPermutationFlipsEvenKeeps, 100, 100, (std::uint64_t seed)) {
-  std::mt19937_64 rng(seed);
+  molar::triangulation::SplitMix64 rng(seed);
   for (auto p : all_predicates)
     for (auto f : xp::input_families) {
       std::vector<double> x(xp::doubles_per_call(p));
@@ -337,7 +337,7 @@ std::vector<double> sphere_points(long n) {
 
 /// tier 0: differences below the double shortcut's limit; 1: below the 128-bit one; 2: past both,
 /// made by multiplying tier 1's points by an odd integer (still exactly degenerate, more bits).
-std::vector<double> near_limit(Predicate p, std::mt19937_64& rng, int tier) {
+std::vector<double> near_limit(Predicate p, molar::triangulation::SplitMix64& rng, int tier) {
   std::vector<double> x(xp::doubles_per_call(p));
   auto pick = [&](long n) { return std::uniform_int_distribution<long>(0, n - 1)(rng); };
   const bool nudge = rng() & 1;
@@ -382,7 +382,7 @@ std::vector<double> near_limit(Predicate p, std::mt19937_64& rng, int tier) {
 }
 
 MOLAR_PROP(PredicateAgreement, SmallIntegerShortcutAtItsLimits, 100, 100, (std::uint64_t seed)) {
-  std::mt19937_64 rng(seed);
+  molar::triangulation::SplitMix64 rng(seed);
   for (auto p : all_predicates)
     for (int k = 0; k < batch; ++k) {
       const auto x = near_limit(p, rng, k % 3);
@@ -397,13 +397,13 @@ MOLAR_PROP(PredicateAgreement, SmallIntegerShortcutAtItsLimits, 100, 100, (std::
 // D: points on y = x (collinear), x = y (coplanar), and signed permutations of (α, β[, γ]) of very
 // different magnitudes (all on one origin-centred circle / sphere).
 
-double random_spread(std::mt19937_64& rng) {
+double random_spread(molar::triangulation::SplitMix64& rng) {
   std::uniform_real_distribution<double> m(0.5, 1.0);
   std::uniform_int_distribution<int> e(-40, 40);
   return std::ldexp(m(rng), e(rng)) * ((rng() & 1) ? 1 : -1);
 }
 
-std::vector<double> inexact_degenerate(Predicate p, std::mt19937_64& rng) {
+std::vector<double> inexact_degenerate(Predicate p, molar::triangulation::SplitMix64& rng) {
   std::vector<double> x(xp::doubles_per_call(p));
   switch (p) {
     case Predicate::orient2d:
@@ -442,7 +442,7 @@ std::vector<double> inexact_degenerate(Predicate p, std::mt19937_64& rng) {
 }
 
 MOLAR_PROP(PredicateAgreement, DegenerateWithInexactDifferencesAndUlpNudges, 100, 100, (std::uint64_t seed)) {
-  std::mt19937_64 rng(seed);
+  molar::triangulation::SplitMix64 rng(seed);
   for (auto p : all_predicates)
     for (int k = 0; k < batch / 2; ++k) {
       auto x = inexact_degenerate(p, rng);
@@ -458,7 +458,7 @@ MOLAR_PROP(PredicateAgreement, DegenerateWithInexactDifferencesAndUlpNudges, 100
 // The test above must actually exercise every stage; otherwise it proves less than it says.
 TEST(PredicateStages, InexactDegenerateInputsReachStageD) {
   Adaptive::stats().reset();
-  std::mt19937_64 rng(7);
+  molar::triangulation::SplitMix64 rng(7);
   for (auto p : all_predicates)
     for (int k = 0; k < 200; ++k) {
       const auto x = inexact_degenerate(p, rng);
@@ -507,7 +507,7 @@ int cgal_side(const double* a, const double* b, const double* c, const double* d
 // Coplanar integer points c + i·u + j·v in a tilted plane; with u ⟂ v and |u| = |v| the lattice
 // circle x² + y² = 25 maps to a 3D circle, so cocircular cases are exercised as well.
 MOLAR_PROP(CoplanarSideOfCircle, AgreesWithCgalOnTiltedPlanes, 100, 100, (std::uint64_t seed)) {
-  std::mt19937_64 rng(seed);
+  molar::triangulation::SplitMix64 rng(seed);
   std::uniform_int_distribution<int> small(-6, 6), big(-1000, 1000);
   const bool orthonormal_basis = rng() & 1;
   int u[3], v[3], c[3];

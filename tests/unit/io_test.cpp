@@ -1,5 +1,7 @@
 /// Readers and writers: round trips for every format, every malformed case with its line number,
-/// atomic writes and the canonical .tets form.
+/// atomic writes and the canonical .tets form. Over 600 lines because the round trips and the
+/// malformed cases share the input builders defined here (tricky decimals, binary PLY of both
+/// endians, truncated buffers); splitting would move them to a header used by these tests alone.
 #include "molar/io/io.hpp"
 
 #include <gtest/gtest.h>

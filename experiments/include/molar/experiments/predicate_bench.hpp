@@ -10,11 +10,15 @@
 /// Watson core never repeats a sign sequence and always branches on the answer.
 #include <cstddef>
 #include <cstdint>
-#include <random>
+#include <functional>
+#include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "molar/experiments/predicate_inputs.hpp"
 #include "molar/predicates/sign.hpp"
+#include "molar/triangulation/random.hpp"
 
 namespace molar::experiments {
 
@@ -29,9 +33,9 @@ static_assert(bench_batch <= 65536 && bench_order_length % bench_chunk == 0);
 
 /// bench_order_length indices in [0, bench_batch), uniformly random.
 inline std::vector<std::uint16_t> bench_call_order(std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+  triangulation::SplitMix64 rng(seed);
   std::vector<std::uint16_t> order(bench_order_length);
-  for (auto& i : order) i = static_cast<std::uint16_t>(rng() % bench_batch);
+  for (auto& i : order) i = static_cast<std::uint16_t>(rng.below(bench_batch));
   return order;
 }
 
@@ -71,5 +75,22 @@ long sweep_calls(predicates::Predicate p, const double* in, const std::uint16_t*
   }
   return sum;
 }
+
+/// `molar predicates bench`: every backend × predicate × input family, timed in `rounds` interleaved
+/// rounds (every backend once per round, the fastest round counts — the usual defence against a
+/// shared machine), with each backend's stage statistics.
+struct PredicateTableOptions {
+  std::uint64_t calls = 1u << 20;  ///< calls per cell
+  double max_seconds = 1.0;        ///< a cell stops early after this long (the slow exact backend)
+  std::uint64_t seed = 1;
+  int rounds = 10;
+};
+
+/// Runs the table. `on_cell` receives each finished cell as JSON ({"predicate", "family",
+/// "backends": {name: {"ns_per_call", "ratio_to_floating", "calls", "stats"}}}) and `progress` a
+/// short status line while a cell is timed (may be empty). Returns the whole table as JSON.
+nlohmann::json run_predicate_table(const PredicateTableOptions& o,
+                                   const std::function<void(const nlohmann::json&)>& on_cell,
+                                   const std::function<void(const std::string&)>& progress);
 
 }  // namespace molar::experiments

@@ -14,11 +14,11 @@
 /// A call's arguments are `arity(p)` consecutive points of `dimension(p)` doubles.
 #include <cstddef>
 #include <cstdint>
-#include <random>
 #include <string_view>
 #include <vector>
 
 #include "molar/predicates/sign.hpp"
+#include "molar/triangulation/random.hpp"
 
 namespace molar::experiments {
 
@@ -38,7 +38,7 @@ constexpr int dimension(predicates::Predicate p) noexcept {
 constexpr int doubles_per_call(predicates::Predicate p) noexcept { return arity(p) * dimension(p); }
 
 /// Writes one call's arguments (doubles_per_call(p) doubles) of family `f` to `out`.
-void make_call(predicates::Predicate p, InputFamily f, std::mt19937_64& rng, double* out);
+void make_call(predicates::Predicate p, InputFamily f, triangulation::SplitMix64& rng, double* out);
 
 /// `count` calls' arguments back to back (count · doubles_per_call(p) doubles), seeded.
 std::vector<double> make_calls(predicates::Predicate p, InputFamily f, std::size_t count,

@@ -98,6 +98,10 @@ void from_json(const nlohmann::json& j, RunRecord& r);
 /// the outcome.
 RunRecord run_delaunay(triangulation::PointSet points, const std::string& source, const RunOptions& options);
 
+/// The record for a person: counts, build time, memory per point, box comparison, failure or
+/// signal, the checker's violations (never its sizes) and the outcome, a few lines.
+std::string summary_text(const RunRecord& r);
+
 /// Peak resident memory of this process so far.
 std::size_t peak_rss_bytes();
 

@@ -116,6 +116,16 @@ constexpr Verdict verdict(Sign s, int stage) noexcept { return stage * 4 + (to_i
 constexpr Sign verdict_sign(Verdict v) noexcept { return static_cast<Sign>((v & 3) - 1); }
 constexpr int verdict_stage(Verdict v) noexcept { return v >> 2; }
 
+/// True when each difference is 0 or at least 2^-340 in magnitude, so that no product of up to three
+/// of them underflows (2^-1020 is normal). Then a zero permanent means every monomial of the
+/// determinant is exactly zero — a rounded difference is zero exactly when the true one is — and
+/// so is the determinant: the exact zeros of axis-aligned coplanar or collinear points (a quarter of
+/// a grid's orient3d calls) are answered in stage A rather than sent on by the underflow term.
+template <class... D>
+[[gnu::always_inline]] inline bool no_product_underflows(D... d) noexcept {
+  return ((d == 0.0 || std::abs(d) >= 0x1p-340) && ...);
+}
+
 // ---- stage A: Shewchuk's determinant and permanent, filter valid at every magnitude -------------
 // Each returns whether the sign of `det` (Shewchuk's sign) is certain, and the permanent for the
 // later stages. They are inline for the hot path and shared with the scaled path (adaptive.cpp).
@@ -128,7 +138,8 @@ constexpr int verdict_stage(Verdict v) noexcept { return v >> 2; }
   const double left = acx * bcy, right = acy * bcx;
   det = left - right;
   permanent = std::abs(left) + std::abs(right);
-  return std::abs(det) - (ccwerrboundA * permanent + underflow) >= 0.0;
+  return std::abs(det) - (ccwerrboundA * permanent + underflow) >= 0.0 ||
+         (permanent == 0.0 && no_product_underflows(acx, bcx, acy, bcy));
 }
 
 [[gnu::always_inline]] inline bool incircle_a(const double* a, const double* b, const double* c,
@@ -163,7 +174,8 @@ constexpr int verdict_stage(Verdict v) noexcept { return v >> 2; }
   const double adz_ = std::abs(adz), bdz_ = std::abs(bdz), cdz_ = std::abs(cdz);
   permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * adz_ + (std::abs(cdxady) + std::abs(adxcdy)) * bdz_ +
               (std::abs(adxbdy) + std::abs(bdxady)) * cdz_;
-  return std::abs(det) - (o3derrboundA * permanent + underflow * ((adz_ + bdz_ + cdz_) + 1.0)) >= 0.0;
+  return std::abs(det) - (o3derrboundA * permanent + underflow * ((adz_ + bdz_ + cdz_) + 1.0)) >= 0.0 ||
+         (permanent == 0.0 && no_product_underflows(adx, ady, adz, bdx, bdy, bdz, cdx, cdy, cdz));
 }
 
 [[gnu::always_inline]] inline bool insphere_a(const double* a, const double* b, const double* c,

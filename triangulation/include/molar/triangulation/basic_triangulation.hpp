@@ -6,6 +6,7 @@
 /// The degeneracy registry instantiates it for every backend × strategy.
 #include <algorithm>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -87,6 +88,7 @@ class BasicTriangulation final : public Triangulation {
   }
 
   bool insert(const PointSet& more) override {
+    if (taken_) throw std::logic_error("Triangulation::insert after take(): the mesh was handed out");
     const StatsGuard guard(*this);
     const Stopwatch clock;
     if (failed()) return false;
@@ -312,6 +314,7 @@ class BasicTriangulation final : public Triangulation {
     mesh.clear();
     finish_result(r, nm, kept);
     r.stats.seconds_extract = clock.seconds();
+    taken_ = true;
     return r;
   }
 
@@ -462,6 +465,7 @@ class BasicTriangulation final : public Triangulation {
   predicates::PredicateStats predicate_stats_;
   mutable std::vector<Index> names_cache_;
   mutable bool names_valid_ = false;
+  bool taken_ = false;
   Watson<B, S> core_;  // last: it holds references to local_, strategy_ and options_
 };
 

@@ -15,6 +15,12 @@ namespace molar::triangulation {
 
 class SplitMix64 {
  public:
+  // A UniformRandomBitGenerator, so tests may hand it to the standard algorithms too (molar's own
+  // code uses the portable mappings below).
+  using result_type = std::uint64_t;
+  static constexpr result_type min() noexcept { return 0; }
+  static constexpr result_type max() noexcept { return ~result_type{0}; }
+
   explicit SplitMix64(std::uint64_t seed) noexcept : state_(seed) {}
 
   std::uint64_t next() noexcept {

@@ -90,7 +90,7 @@ class Triangulation {
   /// unchanged and can take more points.
   virtual DelaunayResult extract() const = 0;
   /// Like extract, but hands the arrays over without a copy (peak memory stays that of the mesh);
-  /// the triangulation is empty afterwards.
+  /// the triangulation is empty afterwards and `insert` throws std::logic_error.
   virtual DelaunayResult take() = 0;
 };
 

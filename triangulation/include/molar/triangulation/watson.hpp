@@ -1,5 +1,7 @@
 #pragma once
 /// \file watson.hpp
+/// (Over 600 lines: locate, cavity search, linking, commit and the refusal path share the core's
+/// private buffers, marks and stamp, which one class keeps out of every other file's reach.)
 /// The Watson (Bowyer–Watson) insertion core, templated on a PredicateBackend `B` and a
 /// DegeneracyStrategy `S` (DESIGN.md, "The two plug points"). One core serves every combination:
 /// geometry is reached only through `B`'s static predicates, and every zero sign in a conflict test
@@ -64,14 +66,6 @@ class Watson {
   /// Steiner points (growing the vector) on the refusal path.
   Watson(std::vector<double>& coords, S& strategy, const DelaunayOptions& options)
       : coords_(coords), strategy_(strategy), options_(options) {}
-
-  /// Inserts the points of `order` (vertex ids into coords): `start` then `insert_batch`. Returns
-  /// false with `failure()` set when the run cannot go on (walk bound exceeded, all points coplanar).
-  bool run(std::span<const Index> order, std::size_t id_count) {
-    std::vector<Index> rest;
-    if (!start(order, id_count, rest)) return false;
-    return insert_batch(rest, order.size());
-  }
 
   /// Builds the first tetrahedron (and its four ghosts) from `order`; the other points of `order`
   /// are returned in `rest`, in order, for `insert_batch`.
