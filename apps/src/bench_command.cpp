@@ -24,11 +24,13 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       "delaunay",
       "Build time (ordering + insertion) and peak memory of molar and of CGAL's Delaunay_triangulation_3 "
       "(Epick, range insertion) on the same points; every run in its own child process");
-  d->add_option("--families", a->families, "comma-separated point families (molar delaunay --help lists them)")
+  d->add_option("--families", a->families,
+                "comma-separated point families (molar delaunay --help lists them)")
       ->delimiter(',')
       ->check(CLI::IsMember(experiments::family_names()))
       ->capture_default_str();
-  d->add_option("--points", a->points, "points per family (grid: the nearest cube k^3)")->capture_default_str();
+  d->add_option("--points", a->points, "points per family (grid: the nearest cube k^3)")
+      ->capture_default_str();
   d->add_option("--repeat", a->repeat, "repetitions per side (median reported)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
@@ -45,8 +47,7 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       j.push_back(experiments::to_json(rows.back()));
     }
     std::cout << experiments::format_table(rows);
-    if (!a->json.empty())
-      io::write_atomically(a->json, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
+    if (!a->json.empty()) io::write_atomically(a->json, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
     exit_code = 0;
   });
 }

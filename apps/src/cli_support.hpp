@@ -5,13 +5,12 @@
 /// output, and the output-overwrites-input check (io/paths.hpp) for commands with one output.
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "molar/io/paths.hpp"
 
@@ -30,8 +29,8 @@ inline CLI::Validator finite_range(double lo, double hi, const std::string& what
       },
       what);
 }
-inline const CLI::Validator finite_positive =
-    finite_range(std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max(), "a positive number");
+inline const CLI::Validator finite_positive = finite_range(
+    std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max(), "a positive number");
 inline const CLI::Validator finite_non_negative =
     finite_range(0.0, std::numeric_limits<double>::max(), "a non-negative number");
 inline const CLI::Validator finite_number =

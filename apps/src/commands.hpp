@@ -3,10 +3,9 @@
 /// Each subcommand lives in its own file and registers itself on the top-level app. A callback
 /// stores its exit code in `exit_code`: 0 success, 1 a result that failed its check, 2 bad input or
 /// usage. Bad input is thrown as molar::UsageError or io::InputError and mapped to 2 in main.
+#include <CLI/CLI.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 namespace molar::tooth {
 struct SliceSet;

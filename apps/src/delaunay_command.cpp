@@ -12,8 +12,8 @@
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/families.hpp"
 #include "molar/experiments/run.hpp"
-#include "molar/triangulation/clock.hpp"
 #include "molar/io/io.hpp"
+#include "molar/triangulation/clock.hpp"
 
 namespace molar::apps {
 namespace {
@@ -47,7 +47,8 @@ int run_delaunay(DelaunayArgs& a) {
   if (a.input.empty() == (a.random_points == 0))
     throw UsageError("give exactly one of INPUT or --random-points N");
   if (!a.run.output.empty() && !is_mesh_extension(a.run.output))
-    throw UsageError("-o " + a.run.output.string() + ": unknown output extension (expected .tets, .vtu, .node, .msh, .mesh)");
+    throw UsageError("-o " + a.run.output.string() +
+                     ": unknown output extension (expected .tets, .vtu, .node, .msh, .mesh)");
   try {
     degeneracy::validate(a.run.delaunay.strategy_options);
   } catch (const std::invalid_argument& e) {
@@ -68,8 +69,8 @@ int run_delaunay(DelaunayArgs& a) {
   std::string source;
   if (a.random_points) {
     points = experiments::family(a.family, a.random_points, a.seed);
-    source = (a.family == "uniform" ? std::string("random") : a.family) + ":" + std::to_string(a.random_points) +
-             ":seed=" + std::to_string(a.seed);
+    source = (a.family == "uniform" ? std::string("random") : a.family) + ":" +
+             std::to_string(a.random_points) + ":seed=" + std::to_string(a.seed);
   } else {
     ReadReport report;
     points = read_points(a.input, &report);
@@ -100,23 +101,29 @@ void add_delaunay_command(CLI::App& app, int& exit_code) {
   cmd->add_option("INPUT", args->input, "points: .xyz, .node, .off or .ply");
   cmd->add_option("--random-points", args->random_points, "instead of INPUT: N generated points of --family");
   std::string families;
-  for (const auto& f : experiments::family_table) families += std::string("\n  ") + f.name + ": " + f.description;
+  for (const auto& f : experiments::family_table)
+    families += std::string("\n  ") + f.name + ": " + f.description;
   cmd->add_option("--family", args->family, "with --random-points, the point family:" + families)
       ->check(CLI::IsMember(experiments::family_names()))
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "seed of --random-points and of the brio shuffle")->capture_default_str();
-  cmd->add_option("--predicates", args->run.delaunay.predicates, "predicate backend:\n" + degeneracy::describe_backends())
+  cmd->add_option("--seed", args->seed, "seed of --random-points and of the brio shuffle")
+      ->capture_default_str();
+  cmd->add_option("--predicates", args->run.delaunay.predicates,
+                  "predicate backend:\n" + degeneracy::describe_backends())
       ->check(CLI::IsMember(degeneracy::backend_names()))
       ->capture_default_str();
-  cmd->add_option("--strategy", args->run.delaunay.strategy, "degeneracy strategy:\n" + degeneracy::describe_strategies())
+  cmd->add_option("--strategy", args->run.delaunay.strategy,
+                  "degeneracy strategy:\n" + degeneracy::describe_strategies())
       ->check(CLI::IsMember(degeneracy::strategy_names()))
       ->capture_default_str();
   const std::map<std::string, HullMode> hulls{{"infinite", HullMode::infinite}, {"box", HullMode::box}};
-  cmd->add_option("--hull", args->run.delaunay.hull,
-                  "infinite: ghost vertex, exact convex hull; box: the paper's 8-vertex box, deleted at the end")
+  cmd->add_option(
+         "--hull", args->run.delaunay.hull,
+         "infinite: ghost vertex, exact convex hull; box: the paper's 8-vertex box, deleted at the end")
       ->transform(CLI::CheckedTransformer(hulls))
       ->default_str("infinite");
-  cmd->add_option("--box-scale", args->run.delaunay.box_scale, "box mode: box half-width / points' half-extent")
+  cmd->add_option("--box-scale", args->run.delaunay.box_scale,
+                  "box mode: box half-width / points' half-extent")
       ->check(finite_positive)
       ->capture_default_str();
   const std::map<std::string, LocateMode> locates{{"walk", LocateMode::walk}, {"scan", LocateMode::scan}};
@@ -130,23 +137,28 @@ void add_delaunay_command(CLI::App& app, int& exit_code) {
       ->transform(CLI::CheckedTransformer(orders))
       ->default_str("brio");
   StrategyOptions& so = args->run.delaunay.strategy_options;
-  cmd->add_option("--retries", so.retries,
-                  "reject, steiner: deferrals (retries after the other points) of a refused point before it is "
-                  "perturbed; 0..50")
+  cmd->add_option(
+         "--retries", so.retries,
+         "reject, steiner: deferrals (retries after the other points) of a refused point before it is "
+         "perturbed; 0..50")
       ->capture_default_str();
-  cmd->add_option("--perturbation", so.perturbation,
-                  "perturb, reject, steiner: random move per coordinate, relative to the bounding box's largest "
-                  "side; in (0, 1)")
+  cmd->add_option(
+         "--perturbation", so.perturbation,
+         "perturb, reject, steiner: random move per coordinate, relative to the bounding box's largest "
+         "side; in (0, 1)")
       ->capture_default_str();
   cmd->add_option("--strategy-seed", so.seed, "seed of the strategies' perturbations")->capture_default_str();
-  cmd->add_option("--steiner-offset", so.steiner_offset,
-                  "steiner: distance of a Steiner point off the offending face, relative to the face's longest edge; "
-                  "in (0, 1)")
+  cmd->add_option(
+         "--steiner-offset", so.steiner_offset,
+         "steiner: distance of a Steiner point off the offending face, relative to the face's longest edge; "
+         "in (0, 1)")
       ->capture_default_str();
-  cmd->add_flag("--isolate", args->run.isolate,
-                "run the triangulation in a child process: a crash becomes the outcome 'crashed' (with the signal), "
-                "a hang 'timeout'; the stats JSON is still written");
-  cmd->add_option("--timeout", args->run.timeout_seconds, "with --isolate (implied): kill the child after S seconds (0 = none)")
+  cmd->add_flag(
+      "--isolate", args->run.isolate,
+      "run the triangulation in a child process: a crash becomes the outcome 'crashed' (with the signal), "
+      "a hang 'timeout'; the stats JSON is still written");
+  cmd->add_option("--timeout", args->run.timeout_seconds,
+                  "with --isolate (implied): kill the child after S seconds (0 = none)")
       ->capture_default_str();
   cmd->add_option("--memory-limit", args->run.memory_limit_mb,
                   "with --isolate (implied): address-space limit of the child in MiB (0 = none)")
@@ -157,7 +169,8 @@ void add_delaunay_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--quiet", args->quiet, "print nothing on success");
   cmd->callback([args, &exit_code] { exit_code = run_delaunay(*args); });
   cmd->footer(
-      "Exit codes: 0 valid Delaunay, 1 the check failed (invalid, not Delaunay, failed, crashed, timeout), 2 bad "
+      "Exit codes: 0 valid Delaunay, 1 the check failed (invalid, not Delaunay, failed, crashed, timeout), 2 "
+      "bad "
       "input or usage.");
 }
 

@@ -9,10 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "molar/experiments/failure_map.hpp"
@@ -42,7 +41,8 @@ int run_bench(const xp::PredicateTableOptions& o, const std::string& json) {
   std::printf("\n");
   const auto print_cell = [&](const nlohmann::json& cell) {
     if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
-    std::printf("%-9s %-16s", cell["predicate"].get<std::string>().c_str(), cell["family"].get<std::string>().c_str());
+    std::printf("%-9s %-16s", cell["predicate"].get<std::string>().c_str(),
+                cell["family"].get<std::string>().c_str());
     for (auto n : pr::backend_names) {
       const auto& b = cell["backends"][std::string(n)];
       char text[64];
@@ -53,8 +53,11 @@ int run_bench(const xp::PredicateTableOptions& o, const std::string& json) {
     std::printf("\n");
     std::fflush(stdout);
   };
-  const auto progress = [&](const std::string& line) { std::cerr << "\r" << line << "          " << std::flush; };
-  const nlohmann::json table = xp::run_predicate_table(o, print_cell, tty ? progress : std::function<void(const std::string&)>{});
+  const auto progress = [&](const std::string& line) {
+    std::cerr << "\r" << line << "          " << std::flush;
+  };
+  const nlohmann::json table =
+      xp::run_predicate_table(o, print_cell, tty ? progress : std::function<void(const std::string&)>{});
   if (!json.empty()) io::write_atomically(json, [&](std::ostream& os) { os << table.dump(2) << '\n'; });
   return 0;
 }
@@ -70,9 +73,12 @@ struct MapOptions {
 
 int run_failure_map(const MapOptions& o) {
   pr::Predicate p;
-  if (o.predicate == "orient2d") p = pr::Predicate::orient2d;
-  else if (o.predicate == "orient3d") p = pr::Predicate::orient3d;
-  else throw UsageError("--predicate must be orient2d or orient3d, not '" + o.predicate + "'");
+  if (o.predicate == "orient2d")
+    p = pr::Predicate::orient2d;
+  else if (o.predicate == "orient3d")
+    p = pr::Predicate::orient3d;
+  else
+    throw UsageError("--predicate must be orient2d or orient3d, not '" + o.predicate + "'");
   if (!pr::is_backend_name(o.backend))
     throw UsageError("--backend must be one of " + pr::backend_names_joined() + ", not '" + o.backend + "'");
   if (o.size < 1 || o.size > 8192) throw UsageError("--size must be in [1, 8192]");
@@ -82,12 +88,14 @@ int run_failure_map(const MapOptions& o) {
   const std::string csv = std::filesystem::path(out).replace_extension(".csv").string();
 
   const auto m = xp::compute_failure_map(p, o.backend, o.size);
-  if (ext == ".pgm") xp::write_failure_map_pgm(m, o.output);
-  else xp::write_failure_map_png(m, o.output);
+  if (ext == ".pgm")
+    xp::write_failure_map_pgm(m, o.output);
+  else
+    xp::write_failure_map_png(m, o.output);
   xp::write_failure_map_csv(m, csv);
   const auto cells = static_cast<long long>(o.size) * o.size;
-  std::printf("failure map %s, backend %s, %dx%d cells (u = 2^-53)\n", o.predicate.c_str(),
-              o.backend.c_str(), o.size, o.size);
+  std::printf("failure map %s, backend %s, %dx%d cells (u = 2^-53)\n", o.predicate.c_str(), o.backend.c_str(),
+              o.size, o.size);
   std::printf("  signs: %lld positive, %lld negative, %lld zero\n", static_cast<long long>(m.positive),
               static_cast<long long>(m.negative), static_cast<long long>(m.zero));
   std::printf("  disagreements with exact: %lld of %lld cells (%.2f%%)\n",
@@ -111,21 +119,25 @@ void add_predicates_command(CLI::App& app, int& exit_code) {
   };
   auto bench_opts = std::make_shared<BenchArgs>();
   auto* bench = cmd->add_subcommand(
-      "bench",
-      "ns per call of every backend (" + pr::backend_names_joined() +
-          ") x predicate on three input families (uniform random in [-1,1], near-degenerate: "
-          "on a line/circle/plane/sphere then moved by up to 4 ulps, degenerate: exactly "
-          "collinear/cocircular/coplanar/cospherical integer points), with the ratio to floating");
+      "bench", "ns per call of every backend (" + pr::backend_names_joined() +
+                   ") x predicate on three input families (uniform random in [-1,1], near-degenerate: "
+                   "on a line/circle/plane/sphere then moved by up to 4 ulps, degenerate: exactly "
+                   "collinear/cocircular/coplanar/cospherical integer points), with the ratio to floating");
   bench->add_option("--json", bench_opts->json, "Also write the table (and predicate statistics) as JSON");
-  bench->add_option("--calls", bench_opts->table.calls, "Calls per cell (inputs: a cached batch of 4096, visited in a random order of 65536)")
+  bench
+      ->add_option("--calls", bench_opts->table.calls,
+                   "Calls per cell (inputs: a cached batch of 4096, visited in a random order of 65536)")
       ->capture_default_str()
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
-  bench->add_option("--max-seconds", bench_opts->table.max_seconds, "Stop a cell early after this long (slow exact backend)")
+  bench
+      ->add_option("--max-seconds", bench_opts->table.max_seconds,
+                   "Stop a cell early after this long (slow exact backend)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   bench->add_option("--seed", bench_opts->table.seed, "Seed of the input families")->capture_default_str();
-  bench->add_option("--rounds", bench_opts->table.rounds,
-                    "Interleaved timing rounds per cell; the fastest counts (shared machines)")
+  bench
+      ->add_option("--rounds", bench_opts->table.rounds,
+                   "Interleaved timing rounds per cell; the fastest counts (shared machines)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   bench->callback([bench_opts, &exit_code] { exit_code = run_bench(bench_opts->table, bench_opts->json); });

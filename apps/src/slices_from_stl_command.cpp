@@ -123,5 +123,4 @@ void add_slices_from_stl(CLI::App& cmd, int& exit_code) {
   });
 }
 
-
 }  // namespace molar::apps

@@ -96,5 +96,4 @@ void add_slices_points(CLI::App& cmd, int& exit_code) {
   });
 }
 
-
 }  // namespace molar::apps

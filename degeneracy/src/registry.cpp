@@ -35,7 +35,8 @@ std::vector<StrategyInfo> strategy_table() {
   using Table = Strategies<predicates::Floating>;
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     (out.push_back({std::tuple_element_t<I, Table>::name, std::tuple_element_t<I, Table>::description}), ...);
-  }(std::make_index_sequence<std::tuple_size_v<Table>>{});
+  }
+  (std::make_index_sequence<std::tuple_size_v<Table>>{});
   return out;
 }
 
@@ -78,7 +79,8 @@ std::string describe_strategies() { return describe(strategies()); }
 
 bool register_backend(BackendInfo entry) {
   const std::lock_guard lock(table_mutex());
-  if (find_backend(entry.name)) throw std::invalid_argument("backend '" + entry.name + "' is already registered");
+  if (find_backend(entry.name))
+    throw std::invalid_argument("backend '" + entry.name + "' is already registered");
   table().push_back(std::move(entry));
   return true;
 }
@@ -87,13 +89,15 @@ void validate(const triangulation::StrategyOptions& o) {
   if (o.retries < 0 || o.retries > 50)
     throw std::invalid_argument("--retries " + std::to_string(o.retries) + ": expected 0..50");
   if (!(o.perturbation > 0 && o.perturbation < 1))
-    throw std::invalid_argument("--perturbation " + std::to_string(o.perturbation) + ": expected a size in (0, 1)");
+    throw std::invalid_argument("--perturbation " + std::to_string(o.perturbation) +
+                                ": expected a size in (0, 1)");
   if (!(o.steiner_offset > 0 && o.steiner_offset < 1))
     throw std::invalid_argument("--steiner-offset " + std::to_string(o.steiner_offset) +
                                 ": expected a size in (0, 1)");
 }
 
-std::unique_ptr<triangulation::Triangulation> make_triangulation(const triangulation::DelaunayOptions& options) {
+std::unique_ptr<triangulation::Triangulation> make_triangulation(
+    const triangulation::DelaunayOptions& options) {
   const BackendInfo* e = find_backend(options.predicates);
   if (!e) throw std::invalid_argument("unknown predicate backend '" + options.predicates + "'");
   return e->make(options);

@@ -35,8 +35,8 @@ int main(int argc, char** argv) {
     const auto p = static_cast<pr::Predicate>(pi);
     for (auto f : xp::input_families)
       pr::for_each_backend([&]<class B>() {
-        const std::string name = std::string(pr::to_string(p)) + "/" + std::string(xp::to_string(f)) +
-                                 "/" + std::string(B::name);
+        const std::string name =
+            std::string(pr::to_string(p)) + "/" + std::string(xp::to_string(f)) + "/" + std::string(B::name);
         benchmark::RegisterBenchmark(name.c_str(), [p, f](benchmark::State& s) { bench_cell<B>(s, p, f); });
       });
   }

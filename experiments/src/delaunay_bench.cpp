@@ -1,9 +1,8 @@
 #include "molar/experiments/delaunay_bench.hpp"
 
-#include <unistd.h>
-
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -138,9 +137,9 @@ std::string format_table(const std::vector<BenchRow>& rows) {
   os << line;
   for (const auto& r : rows) {
     const double n = double(std::max<std::size_t>(r.points, 1));
-    std::snprintf(line, sizeof line, "%-10s %9zu %9.3f %9.3f %7.3f %9.3f %10.0f %10.0f %7.3f\n", r.c.family.c_str(),
-                  r.points, r.molar.median(), r.cgal.median(), r.molar.median() / r.cgal.median(),
-                  r.molar.cpu_median() / r.cgal.cpu_median(),
+    std::snprintf(line, sizeof line, "%-10s %9zu %9.3f %9.3f %7.3f %9.3f %10.0f %10.0f %7.3f\n",
+                  r.c.family.c_str(), r.points, r.molar.median(), r.cgal.median(),
+                  r.molar.median() / r.cgal.median(), r.molar.cpu_median() / r.cgal.cpu_median(),
                   double(r.molar.peak_bytes) / n, double(r.cgal.peak_bytes) / n,
                   double(r.molar.peak_bytes) / double(r.cgal.peak_bytes));
     os << line;

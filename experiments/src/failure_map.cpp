@@ -63,8 +63,7 @@ void png_chunk(std::ostream& out, const char* type, const std::string& data) {
   put_u32(c, static_cast<std::uint32_t>(data.size()));
   c.append(type, 4);
   c += data;
-  const auto crc = crc32(0L, reinterpret_cast<const Bytef*>(c.data() + 4),
-                         static_cast<uInt>(c.size() - 4));
+  const auto crc = crc32(0L, reinterpret_cast<const Bytef*>(c.data() + 4), static_cast<uInt>(c.size() - 4));
   put_u32(c, static_cast<std::uint32_t>(crc));
   out.write(c.data(), static_cast<std::streamsize>(c.size()));
 }
@@ -120,8 +119,8 @@ void write_failure_map_png(const FailureMap& m, const std::string& path) {
   const auto raw = image_rows(m, true);
   uLongf zlen = compressBound(static_cast<uLong>(raw.size()));
   std::string z(zlen, '\0');
-  if (compress2(reinterpret_cast<Bytef*>(z.data()), &zlen, raw.data(), static_cast<uLong>(raw.size()),
-                9) != Z_OK)
+  if (compress2(reinterpret_cast<Bytef*>(z.data()), &zlen, raw.data(), static_cast<uLong>(raw.size()), 9) !=
+      Z_OK)
     throw std::runtime_error(path + ": zlib compression failed");
   z.resize(zlen);
   std::string ihdr;

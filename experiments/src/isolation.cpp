@@ -16,18 +16,30 @@ namespace molar::experiments {
 
 std::string signal_name(int s) {
   switch (s) {
-    case SIGSEGV: return "SIGSEGV";
-    case SIGABRT: return "SIGABRT";
-    case SIGBUS: return "SIGBUS";
-    case SIGFPE: return "SIGFPE";
-    case SIGILL: return "SIGILL";
-    case SIGKILL: return "SIGKILL";
-    case SIGTERM: return "SIGTERM";
-    case SIGINT: return "SIGINT";
-    case SIGXCPU: return "SIGXCPU";
-    case SIGTRAP: return "SIGTRAP";
-    case SIGPIPE: return "SIGPIPE";
-    default: return "signal " + std::to_string(s);
+    case SIGSEGV:
+      return "SIGSEGV";
+    case SIGABRT:
+      return "SIGABRT";
+    case SIGBUS:
+      return "SIGBUS";
+    case SIGFPE:
+      return "SIGFPE";
+    case SIGILL:
+      return "SIGILL";
+    case SIGKILL:
+      return "SIGKILL";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGINT:
+      return "SIGINT";
+    case SIGXCPU:
+      return "SIGXCPU";
+    case SIGTRAP:
+      return "SIGTRAP";
+    case SIGPIPE:
+      return "SIGPIPE";
+    default:
+      return "signal " + std::to_string(s);
   }
 }
 
@@ -90,8 +102,8 @@ IsolatedRun run_isolated(const std::function<int(std::string&)>& job, const Isol
   for (;;) {
     int wait_ms = -1;
     if (limits.timeout_seconds > 0) {
-      const double left =
-          limits.timeout_seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double left = limits.timeout_seconds -
+                          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (left <= 0) {
         timed_out = true;
         break;

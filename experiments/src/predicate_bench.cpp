@@ -52,11 +52,11 @@ nlohmann::json run_predicate_table(const PredicateTableOptions& o,
         int bi = 0;
         pr::for_each_backend([&]<class B>() {
           if (progress)
-            progress(std::string(pr::to_string(p)) + " " + std::string(to_string(f)) + " " + std::string(B::name) +
-                     " round " + std::to_string(round + 1));
+            progress(std::string(pr::to_string(p)) + " " + std::string(to_string(f)) + " " +
+                     std::string(B::name) + " round " + std::to_string(round + 1));
           std::uint64_t calls = 0;
-          const double t = time_cell<B>(p, in, order, (o.calls + o.rounds - 1) / o.rounds, o.max_seconds / o.rounds,
-                                        calls);
+          const double t = time_cell<B>(p, in, order, (o.calls + o.rounds - 1) / o.rounds,
+                                        o.max_seconds / o.rounds, calls);
           ns[bi] = std::min(ns[bi], t);
           done[bi] += calls;
           ++bi;
@@ -72,7 +72,8 @@ nlohmann::json run_predicate_table(const PredicateTableOptions& o,
             {"stats", pr::to_json(B::stats(), B::name, B::stage_names)[std::string(pr::to_string(p))]}};
         ++bi;
       });
-      nlohmann::json cell = {{"predicate", pr::to_string(p)}, {"family", to_string(f)}, {"backends", backends}};
+      nlohmann::json cell = {
+          {"predicate", pr::to_string(p)}, {"family", to_string(f)}, {"backends", backends}};
       if (on_cell) on_cell(cell);
       cells.push_back(std::move(cell));
     }

@@ -1,9 +1,9 @@
 #include "molar/experiments/predicate_inputs.hpp"
 
-#include "molar/experiments/families.hpp"
-
 #include <cmath>
 #include <limits>
+
+#include "molar/experiments/families.hpp"
 
 namespace molar::experiments {
 namespace {
@@ -68,8 +68,7 @@ void near_degenerate(Predicate p, triangulation::SplitMix64& rng, double* out) {
     case Predicate::orient3d: {  // d in the plane of a, b, c
       for (int i = 0; i < 9; ++i) out[i] = uniform(rng, -1, 1);
       const double s = uniform(rng, -1, 1), t = uniform(rng, -1, 1);
-      for (int c = 0; c < 3; ++c)
-        out[9 + c] = out[c] + s * (out[3 + c] - out[c]) + t * (out[6 + c] - out[c]);
+      for (int c = 0; c < 3; ++c) out[9 + c] = out[c] + s * (out[3 + c] - out[c]) + t * (out[6 + c] - out[c]);
       break;
     }
     case Predicate::insphere: {  // five points on one sphere
@@ -146,8 +145,8 @@ std::string_view to_string(InputFamily f) noexcept {
 }
 
 double nudge(double x, int ulps) noexcept {
-  const double towards = ulps > 0 ? std::numeric_limits<double>::infinity()
-                                  : -std::numeric_limits<double>::infinity();
+  const double towards =
+      ulps > 0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
   for (int k = 0; k < (ulps > 0 ? ulps : -ulps); ++k) x = std::nextafter(x, towards);
   return x;
 }
@@ -163,7 +162,6 @@ std::vector<double> lattice_circle(std::int64_t n) {
       }
   return pts;
 }
-
 
 void make_call(Predicate p, InputFamily f, triangulation::SplitMix64& rng, double* out) {
   switch (f) {

@@ -13,19 +13,18 @@
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/isolation.hpp"
 #include "molar/experiments/provenance_info.hpp"
-#include "molar/triangulation/clock.hpp"
 #include "molar/io/io.hpp"
-
+#include "molar/triangulation/clock.hpp"
 
 namespace molar::experiments {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(InputErrorInfo, file, line, reason)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(BoxComparison, true_tetrahedra, lost_tetrahedra, extra_tetrahedra,
-                                                lost_points, box_scale)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PhaseSeconds, read, order, insert, build, build_cpu, extract, check,
-                                                write, total, child)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Provenance, commit, dirty, compiler, flags, statistics, cpu, host,
-                                                date)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(BoxComparison, true_tetrahedra, lost_tetrahedra,
+                                                extra_tetrahedra, lost_points, box_scale)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PhaseSeconds, read, order, insert, build, build_cpu, extract,
+                                                check, write, total, child)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Provenance, commit, dirty, compiler, flags, statistics, cpu,
+                                                host, date)
 
 namespace {
 
@@ -209,9 +208,10 @@ RunRecord run_isolated_record(const PointSet& points, const std::string& source,
       break;
     case IsolatedRun::End::returned:
       rec.outcome = Outcome::failed;
-      rec.failure = run.exit_code == 3 ? run.payload
-                                       : "child exited with code " + std::to_string(run.exit_code) +
-                                             (run.payload.empty() ? std::string() : ": " + run.payload.substr(0, 500));
+      rec.failure = run.exit_code == 3
+                        ? run.payload
+                        : "child exited with code " + std::to_string(run.exit_code) +
+                              (run.payload.empty() ? std::string() : ": " + run.payload.substr(0, 500));
       break;
   }
   return rec;
@@ -278,7 +278,8 @@ void from_json(const nlohmann::json& j, RunRecord& r) {
   r.input = j.value("input", std::string());
   if (j.contains("options")) r.options = options_from_json(j["options"]);
   const auto outcome = outcome_from_string(j.value("outcome", std::string()));
-  if (!outcome) throw std::invalid_argument("run record: unknown outcome '" + j.value("outcome", std::string()) + "'");
+  if (!outcome)
+    throw std::invalid_argument("run record: unknown outcome '" + j.value("outcome", std::string()) + "'");
   r.outcome = *outcome;
   if (j.contains("input_error")) r.input_error = j["input_error"].get<InputErrorInfo>();
   r.failure = j.value("failure", std::string());
@@ -309,16 +310,16 @@ std::string summary_text(const RunRecord& r) {
   const DelaunayStats& c = r.counts;
   const DelaunayOptions& o = r.options.delaunay;
   out << "molar delaunay " << r.input << ": " << o.predicates << "/" << o.strategy
-            << (isolated ? " (isolated)" : "") << "\n";
+      << (isolated ? " (isolated)" : "") << "\n";
   if (c.tetrahedra || r.outcome != Outcome::crashed) {
     out << "  points " << c.points << ", vertices " << c.vertices << ", duplicates " << c.duplicates
-              << ", unresolved " << c.unresolved << ", steiner " << c.steiner_points << "\n"
-              << "  tetrahedra " << c.tetrahedra << ", build " << r.seconds.build << " s, peak "
-              << double(r.peak_rss_bytes) / double(std::max<std::size_t>(c.points, 1)) << " bytes/point\n";
+        << ", unresolved " << c.unresolved << ", steiner " << c.steiner_points << "\n"
+        << "  tetrahedra " << c.tetrahedra << ", build " << r.seconds.build << " s, peak "
+        << double(r.peak_rss_bytes) / double(std::max<std::size_t>(c.points, 1)) << " bytes/point\n";
   }
   if (r.box)
     out << "  box: true tetrahedra " << r.box->true_tetrahedra << ", lost " << r.box->lost_tetrahedra
-              << ", extra " << r.box->extra_tetrahedra << ", lost points " << r.box->lost_points << "\n";
+        << ", extra " << r.box->extra_tetrahedra << ", lost points " << r.box->lost_points << "\n";
   if (!r.failure.empty()) out << "  failed: " << r.failure << "\n";
   if (!r.signal.empty()) out << "  crashed: " << r.signal << "\n";
   if (r.check) {

@@ -4,13 +4,14 @@
 /// buffer that tracks line numbers, number parsing with std::from_chars, and a chunked output buffer.
 /// Every reader is a function over a std::string_view, so it can be fuzzed without files; nothing
 /// here indexes past the end of the view.
+#include <locale.h>
+
 #include <cerrno>
 #include <charconv>
 #include <clocale>
-#include <cstdlib>
-#include <locale.h>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <ostream>
@@ -77,7 +78,8 @@ inline bool decimal_underflows(std::string_view s) noexcept {
 inline std::from_chars_result double_from_chars(const char* first, const char* last, double& out) noexcept {
 #if defined(_LIBCPP_VERSION) && _LIBCPP_VERSION < 170000
   const std::string_view s(first, static_cast<std::size_t>(last - first));
-  if (s.empty() || is_blank(s.front()) || s.front() == '+' || (s.size() > 1 && (s[1] == 'x' || s[1] == 'X')) ||
+  if (s.empty() || is_blank(s.front()) || s.front() == '+' ||
+      (s.size() > 1 && (s[1] == 'x' || s[1] == 'X')) ||
       (s.size() > 2 && s.front() == '-' && (s[2] == 'x' || s[2] == 'X')))
     return {first, std::errc::invalid_argument};
   static const locale_t c_locale = newlocale(LC_ALL_MASK, "C", locale_t(0));

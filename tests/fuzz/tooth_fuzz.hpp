@@ -46,7 +46,8 @@ inline int parse_slices_once(const std::uint8_t* data, std::size_t size) {
 /// The surface readers take a file name (CGAL reads by extension), so the input goes to a file in
 /// /dev/shm (memory) first.
 inline int load_surface_once(const std::uint8_t* data, std::size_t size, std::string_view extension) {
-  static const std::string file = "/dev/shm/molar_fuzz_" + std::to_string(::getpid()) + std::string(extension);
+  static const std::string file =
+      "/dev/shm/molar_fuzz_" + std::to_string(::getpid()) + std::string(extension);
   {
     std::ofstream out(file, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
@@ -54,7 +55,8 @@ inline int load_surface_once(const std::uint8_t* data, std::size_t size, std::st
   try {
     const tooth::Surface s = tooth::Surface::load(file);
     const auto c = s.centre();
-    if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2])) fail("accepted a non-finite surface");
+    if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2]))
+      fail("accepted a non-finite surface");
   } catch (const io::InputError&) {
   } catch (const std::exception& e) {
     fail("surface reader threw something other than InputError", &e);

@@ -189,7 +189,8 @@ TEST_F(DelaunayCli, OutputsNeverOverwriteInputsOrEachOther) {
     std::ofstream o(in);
     o << "5 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n5 1 1 1\n";
   }
-  const std::string node_before = molar::test_support::slurp(in), xyz_before = molar::test_support::slurp(xyz);
+  const std::string node_before = molar::test_support::slurp(in),
+                    xyz_before = molar::test_support::slurp(xyz);
   struct Case {
     std::string args, message;
   } cases[] = {
@@ -198,8 +199,8 @@ TEST_F(DelaunayCli, OutputsNeverOverwriteInputsOrEachOther) {
       {xyz.string() + " --stats " + xyz.string(), "molar: " + xyz.string() + ": output '" + xyz.string() +
                                                       "' would overwrite input '" + xyz.string() + "'\n"},
       {xyz.string() + " -o " + same.string() + " --stats " + same.string(),
-       "molar: " + same.string() + ": output '" + same.string() + "' is the same file as output '" + same.string() +
-           "'\n"},
+       "molar: " + same.string() + ": output '" + same.string() + "' is the same file as output '" +
+           same.string() + "'\n"},
       {xyz.string() + " -o " + (dir_ / "nodir" / "m.tets").string(),
        "molar: " + (dir_ / "nodir" / "m.tets").string() + ": output directory '" + (dir_ / "nodir").string() +
            "' does not exist\n"},
@@ -223,7 +224,8 @@ TEST_F(DelaunayCli, SummaryNamesOnlyViolationsAndNanOptionsAreUsageErrors) {
   EXPECT_EQ(ok.out.find("interior_faces"), std::string::npos) << ok.out;
   const CliRun bad = run("delaunay " + default_input + " --predicates floating --strategy none");
   if (bad.code == 1 && bad.out.find("outcome invalid") != std::string::npos)
-    EXPECT_NE(bad.out.find("check:"), std::string::npos) << "an invalid mesh must name its violations\n" << bad.out;
+    EXPECT_NE(bad.out.find("check:"), std::string::npos) << "an invalid mesh must name its violations\n"
+                                                         << bad.out;
   for (const char* v : {"nan", "inf", "-1", "0"}) {
     const CliRun r = run("delaunay " + default_input + " --hull box --box-scale " + v);
     EXPECT_EQ(r.code, 2) << v;

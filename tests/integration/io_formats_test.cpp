@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
+#include "molar/io/io.hpp"
 #include "shell.hpp"
 #include "temp_dir.hpp"
-#include "molar/io/io.hpp"
 
 namespace io = molar::io;
 namespace fs = std::filesystem;
@@ -35,7 +35,6 @@ namespace {
 using molar::test_support::CommandResult;
 using molar::test_support::quote;
 CommandResult run(const std::string& command) { return molar::test_support::run_shell(command); }
-
 
 /// A reader this test needs is missing: skipped on a developer's machine, a failure where the tools
 /// are meant to be installed (MOLAR_REQUIRE_TOOLS=1, e.g. CI after scripts/setup).

@@ -10,10 +10,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "cli.hpp"
 #include "molar/experiments/isolation.hpp"
@@ -111,13 +110,15 @@ const std::string default_input = std::string(MOLAR_TEST_DATA_DIR) + "/../data/d
 
 TEST_F(IsolationCli, IsolatedRunGivesTheSameResultAsInProcess) {
   const fs::path a = dir_ / "a.tets", b = dir_ / "b.tets", sa = dir_ / "a.json", sb = dir_ / "b.json";
-  const CliRun plain = run("delaunay " + default_input + " --quiet -o " + a.string() + " --stats " + sa.string());
+  const CliRun plain =
+      run("delaunay " + default_input + " --quiet -o " + a.string() + " --stats " + sa.string());
   const CliRun isolated =
       run("delaunay " + default_input + " --isolate --quiet -o " + b.string() + " --stats " + sb.string());
   ASSERT_EQ(plain.code, 0) << plain.text();
   ASSERT_EQ(isolated.code, 0) << isolated.text();
   std::ifstream ia(a), ib(b);
-  const std::string ta((std::istreambuf_iterator<char>(ia)), {}), tb((std::istreambuf_iterator<char>(ib)), {});
+  const std::string ta((std::istreambuf_iterator<char>(ia)), {}),
+      tb((std::istreambuf_iterator<char>(ib)), {});
   EXPECT_FALSE(ta.empty());
   EXPECT_EQ(ta, tb);
   const auto j = stats(sb);
@@ -130,8 +131,8 @@ TEST_F(IsolationCli, IsolatedRunGivesTheSameResultAsInProcess) {
 
 TEST_F(IsolationCli, ATimeoutStillWritesTheStats) {
   const fs::path s = dir_ / "t.json", out = dir_ / "t.tets";
-  const CliRun r = run("delaunay --random-points 1500000 --timeout 0.2 --quiet -o " + out.string() + " --stats " +
-                       s.string());
+  const CliRun r = run("delaunay --random-points 1500000 --timeout 0.2 --quiet -o " + out.string() +
+                       " --stats " + s.string());
   EXPECT_EQ(r.code, 1) << r.text();
   ASSERT_TRUE(fs::exists(s)) << r.text();
   const auto j = stats(s);
@@ -169,18 +170,21 @@ TEST_F(IsolationCli, BadInputInTheChildIsStillExitTwo) {
 }
 
 TEST_F(IsolationCli, StrategyOptionsOutOfRangeAreUsageErrors) {
-  for (const char* bad : {"--retries -1", "--retries 51", "--perturbation 0", "--perturbation 1", "--perturbation -0.1",
-                          "--steiner-offset 0", "--steiner-offset 2", "--timeout -1"}) {
+  for (const char* bad :
+       {"--retries -1", "--retries 51", "--perturbation 0", "--perturbation 1", "--perturbation -0.1",
+        "--steiner-offset 0", "--steiner-offset 2", "--timeout -1"}) {
     const fs::path s = dir_ / "u.json";
-    const CliRun r = run("delaunay " + default_input + " --strategy reject " + bad + " --stats " + s.string());
+    const CliRun r =
+        run("delaunay " + default_input + " --strategy reject " + bad + " --stats " + s.string());
     EXPECT_EQ(r.code, 2) << bad << ": " << r.text();
     EXPECT_FALSE(fs::exists(s)) << bad;
   }
   const fs::path s = dir_ / "ok.json";
-  const CliRun ok = run("delaunay " + default_input +
-                        " --strategy steiner --retries 3 --perturbation 1e-4 --strategy-seed 9 --steiner-offset 0.01 "
-                        "--quiet --stats " +
-                        s.string());
+  const CliRun ok =
+      run("delaunay " + default_input +
+          " --strategy steiner --retries 3 --perturbation 1e-4 --strategy-seed 9 --steiner-offset 0.01 "
+          "--quiet --stats " +
+          s.string());
   EXPECT_EQ(ok.code, 0) << ok.text();
   const auto j = stats(s);
   EXPECT_EQ(j["options"]["retries"], 3);
@@ -189,8 +193,8 @@ TEST_F(IsolationCli, StrategyOptionsOutOfRangeAreUsageErrors) {
   EXPECT_EQ(j["options"]["steiner_offset"], 0.01);
   EXPECT_EQ(j["strategy"]["options"]["retries"], 3);
   const CliRun help = run("delaunay --help");
-  for (const char* flag : {"--retries", "--perturbation", "--strategy-seed", "--steiner-offset", "--isolate", "--timeout",
-                           "--memory-limit"})
+  for (const char* flag : {"--retries", "--perturbation", "--strategy-seed", "--steiner-offset", "--isolate",
+                           "--timeout", "--memory-limit"})
     EXPECT_NE(help.text().find(flag), std::string::npos) << flag;
 }
 

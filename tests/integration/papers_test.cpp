@@ -27,7 +27,10 @@ std::pair<std::uint32_t, std::uint32_t> png_size(const fs::path& file) {
   const unsigned char magic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (!in || !std::equal(magic, magic + 8, h) || std::string(reinterpret_cast<char*>(h + 12), 4) != "IHDR")
     return {0, 0};
-  auto be = [&](int o) { return std::uint32_t(h[o]) << 24 | std::uint32_t(h[o + 1]) << 16 | std::uint32_t(h[o + 2]) << 8 | h[o + 3]; };
+  auto be = [&](int o) {
+    return std::uint32_t(h[o]) << 24 | std::uint32_t(h[o + 1]) << 16 | std::uint32_t(h[o + 2]) << 8 |
+           h[o + 3];
+  };
   return {be(16), be(20)};
 }
 
@@ -36,10 +39,12 @@ TEST(Papers, SliceFiguresAreDrawnFromMolarsOutputs) {
   const std::string data = std::string(MOLAR_SHARED_DATA_DIR) + "/open-full-jaw";
   const bool have_tooth = fs::exists(data + "/tooth_19.stl");
   if (!have_tooth && std::getenv("CI")) FAIL() << data << " is missing in CI";
-  const auto r = run_shell("/usr/bin/python3 " + quote(std::string(MOLAR_TEST_DATA_DIR) + "/../papers/figures_slices.py") +
-                           " --molar " + quote(MOLAR_BINARY) + " --out " + quote(dir.path()) + " --data " + quote(data));
+  const auto r = run_shell(
+      "/usr/bin/python3 " + quote(std::string(MOLAR_TEST_DATA_DIR) + "/../papers/figures_slices.py") +
+      " --molar " + quote(MOLAR_BINARY) + " --out " + quote(dir.path()) + " --data " + quote(data));
   ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find("3140 points"), std::string::npos) << "the phantom's cloud, as molar printed it\n" << r.out;
+  EXPECT_NE(r.out.find("3140 points"), std::string::npos) << "the phantom's cloud, as molar printed it\n"
+                                                          << r.out;
   std::vector<std::string> names = {"slices_phantom.png", "cloud_phantom.png"};
   if (have_tooth) names.insert(names.end(), {"slices_tooth19.png", "cloud_tooth19.png"});
   for (const auto& n : names) {

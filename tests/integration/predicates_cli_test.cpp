@@ -5,10 +5,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "cli.hpp"
 
@@ -43,7 +42,8 @@ TEST_F(PredicatesCli, BenchCoversEveryCellAndItsStatisticsMatchTheFamilies) {
     if (f == "degenerate") {
       // Exactly degenerate inputs: every exact backend answers zero every time.
       for (const char* exact : {"adaptive", "exact", "cgal"})
-        EXPECT_EQ(b.at(exact).at("stats").at("zeros"), b.at(exact).at("stats").at("calls")) << p << " " << exact;
+        EXPECT_EQ(b.at(exact).at("stats").at("zeros"), b.at(exact).at("stats").at("calls"))
+            << p << " " << exact;
     } else {
       EXPECT_EQ(a.at("zeros").get<long>(), 0) << p << " " << f;
     }
@@ -58,7 +58,8 @@ TEST_F(PredicatesCli, BenchCoversEveryCellAndItsStatisticsMatchTheFamilies) {
 }
 
 TEST_F(PredicatesCli, FailureMapSeparatesFloatingFromAdaptive) {
-  const CliRun f = run("predicates failure-map --predicate orient2d --backend floating --size 64 -o " + path("f.pgm"));
+  const CliRun f =
+      run("predicates failure-map --predicate orient2d --backend floating --size 64 -o " + path("f.pgm"));
   ASSERT_EQ(f.code, 0) << f.text();  // floating is expected to disagree: not a failed check
   EXPECT_EQ(f.out.find("disagreements with exact: 0 "), std::string::npos) << f.out;
   ASSERT_TRUE(fs::exists(path("f.pgm")));
@@ -71,7 +72,8 @@ TEST_F(PredicatesCli, FailureMapSeparatesFloatingFromAdaptive) {
   EXPECT_EQ(w, 64);
   EXPECT_EQ(h, 64);
 
-  const CliRun a = run("predicates failure-map --predicate orient3d --backend adaptive --size 64 -o " + path("a.png"));
+  const CliRun a =
+      run("predicates failure-map --predicate orient3d --backend adaptive --size 64 -o " + path("a.png"));
   ASSERT_EQ(a.code, 0) << a.text();
   EXPECT_NE(a.out.find("disagreements with exact: 0 "), std::string::npos) << a.out;
   EXPECT_TRUE(fs::exists(path("a.png")));

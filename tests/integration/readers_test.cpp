@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "molar/io/io.hpp"
 #include "shell.hpp"
 #include "temp_dir.hpp"
-#include "molar/io/io.hpp"
 
 namespace mt = molar::io;
 namespace fs = std::filesystem;
@@ -26,7 +26,6 @@ namespace {
 using molar::test_support::CommandResult;
 using molar::test_support::quote;
 CommandResult run(const std::string& command) { return molar::test_support::run_shell(command); }
-
 
 /// The Python that has meshio: Debian's /usr/bin/python3 first (a pyenv python3 earlier on PATH
 /// does not see Debian's packages), then whatever python3 is on PATH. Empty when neither has it.

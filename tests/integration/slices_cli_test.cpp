@@ -13,9 +13,9 @@
 #include <string>
 
 #include "cli.hpp"
+#include "molar/io/io.hpp"
 #include "molar/tooth/points.hpp"
 #include "molar/tooth/slices.hpp"
-#include "molar/io/io.hpp"
 
 namespace {
 
@@ -334,15 +334,16 @@ TEST_F(SlicesCli, OutputsNeverOverwriteInputs) {
   } cases[] = {
       // The shared check of io/paths.hpp (every command words it the same way).
       {"slices from-stl " + path("ball.off") + " -o " + path("ball.off"),
-       "molar: " + path("ball.off") + ": output '" + path("ball.off") + "' would overwrite input '" + path("ball.off") +
-           "'\n"},
+       "molar: " + path("ball.off") + ": output '" + path("ball.off") + "' would overwrite input '" +
+           path("ball.off") + "'\n"},
       {"slices points " + path("g.json") + " -o " + path("g.json"),
-       "molar: " + path("g.json") + ": output '" + path("g.json") + "' would overwrite input '" + path("g.json") + "'\n"},
+       "molar: " + path("g.json") + ": output '" + path("g.json") + "' would overwrite input '" +
+           path("g.json") + "'\n"},
       {"slices points " + path("g.json") + " -o " + spelled,
        "molar: " + spelled + ": output '" + spelled + "' would overwrite input '" + path("g.json") + "'\n"},
       {"slices points " + path("g.json") + " -o " + path("link.json"),
-       "molar: " + path("link.json") + ": output '" + path("link.json") + "' would overwrite input '" + path("g.json") +
-           "'\n"},
+       "molar: " + path("link.json") + ": output '" + path("link.json") + "' would overwrite input '" +
+           path("g.json") + "'\n"},
       {"slices points " + path("g.json") + " -o " + path("nodir/g.xyz"),
        "molar: " + path("nodir/g.xyz") + ": output directory '" + path("nodir") + "' does not exist\n"},
       {"slices phantom -o " + path("nodir/p.json"),

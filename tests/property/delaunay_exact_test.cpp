@@ -147,7 +147,8 @@ TEST(DelaunayGenerators, ExactFamiliesAreExactlyCospherical) {
 }
 
 TEST(DelaunayGenerators, ShrinkingRemovesPointsOnly) {
-  const Cloud c = xp::make_cloud(xp::Kind::lattice_sphere, 3, 100, xp::Transforms{false, false, false, false});
+  const Cloud c =
+      xp::make_cloud(xp::Kind::lattice_sphere, 3, 100, xp::Transforms{false, false, false, false});
   std::set<std::tuple<double, double, double>> original;
   for (std::size_t i = 0; i < c.size(); ++i) original.emplace(c.points[i][0], c.points[i][1], c.points[i][2]);
   auto seq = xp::generators_detail::removal_shrinks(c);

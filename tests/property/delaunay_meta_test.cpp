@@ -62,8 +62,9 @@ void floating_none_search(const std::string& id, std::size_t min_points) {
           // RapidCheck accepts every failing shrink, so the last failing case is the shrunk one.
           if (!last_failing) first_failing_size = c.size();
           last_failing = c;
-          record_counterexample(c, std::string("floating/none: ") +
-                                       (x.degenerate ? "degenerate-input" : std::string(triangulation::to_string(x.outcome))));
+          record_counterexample(
+              c, std::string("floating/none: ") +
+                     (x.degenerate ? "degenerate-input" : std::string(triangulation::to_string(x.outcome))));
         }
         RC_ASSERT(x.outcome == triangulation::Outcome::valid_delaunay);
       },
@@ -102,7 +103,8 @@ double insphere_scale(const double* a, const double* b, const double* c, const d
 /// `adaptive` except that insphere says zero for near-degenerate inputs (a wrong zero).
 struct ZeroWhenSmall : predicates::Adaptive {
   static constexpr std::string_view name = "broken-zero";
-  static Sign insphere(const double* a, const double* b, const double* c, const double* d, const double* e) noexcept {
+  static Sign insphere(const double* a, const double* b, const double* c, const double* d,
+                       const double* e) noexcept {
     const double det = predicates::det::insphere<double>(a, b, c, d, e);
     if (std::abs(det) < 1e-8 * insphere_scale(a, b, c, d, e)) return Sign::zero;
     return predicates::Adaptive::insphere(a, b, c, d, e);
@@ -112,7 +114,8 @@ struct ZeroWhenSmall : predicates::Adaptive {
 /// `adaptive` except that insphere flips its sign for near-degenerate inputs (a wrong sign).
 struct FlipWhenSmall : predicates::Adaptive {
   static constexpr std::string_view name = "broken-flip";
-  static Sign insphere(const double* a, const double* b, const double* c, const double* d, const double* e) noexcept {
+  static Sign insphere(const double* a, const double* b, const double* c, const double* d,
+                       const double* e) noexcept {
     const Sign s = predicates::Adaptive::insphere(a, b, c, d, e);
     const double det = predicates::det::insphere<double>(a, b, c, d, e);
     if (s != Sign::zero && std::abs(det) < 1e-8 * insphere_scale(a, b, c, d, e)) return -s;
@@ -158,7 +161,8 @@ TEST(DelaunayMeta, TestDoublesAreInTheRegistry) {
   const auto* e = degeneracy::find_backend("broken-zero");
   ASSERT_NE(e, nullptr);
   EXPECT_TRUE(e->is_exact);  // inherited from Adaptive::is_exact, not a string test on the name
-  EXPECT_THROW(degeneracy::register_backend(degeneracy::backend_entry<ZeroWhenSmall>("again")), std::invalid_argument);
+  EXPECT_THROW(degeneracy::register_backend(degeneracy::backend_entry<ZeroWhenSmall>("again")),
+               std::invalid_argument);
 }
 
 TEST(DelaunayMeta, BrokenZeroInsphereIsCaught) {

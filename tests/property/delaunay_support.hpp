@@ -12,12 +12,10 @@
 /// Counterexamples. When MOLAR_COUNTEREXAMPLE_DIR is set, every failing evaluation of a cloud is
 /// written to DIR/<Suite>.<Name>.xyz (overwritten: RapidCheck accepts each failing shrink, so the
 /// last file written is the shrunk counterexample), with the seed and replay command as comments.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <gmpxx.h>
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
-
-#include <gmpxx.h>
-
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
 #include <chrono>
@@ -39,8 +37,8 @@
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/generators.hpp"
 #include "molar/experiments/isolation.hpp"
-#include "molar/triangulation/checker.hpp"
 #include "molar/io/io.hpp"
+#include "molar/triangulation/checker.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define MOLAR_UNDER_ASAN 1
@@ -116,13 +114,13 @@ void check_gtest(Testable&& testable, int cases, int max_size) {
     std::ostringstream ss;
     rc::detail::printResultMessage(result, ss);
     FAIL() << ss.str() << "\nreplay: RC_PARAMS=\"seed=" << params.seed << " max_success=" << params.maxSuccess
-           << "\" " << info->test_suite_name() << " --gtest_filter=" << md.id.substr(0, md.id.find('/')) << "."
-           << info->name();
+           << "\" " << info->test_suite_name() << " --gtest_filter=" << md.id.substr(0, md.id.find('/'))
+           << "." << info->name();
   }
 }
 
-#define MOLAR_PROP(Suite, Name, Cases, MaxSize, ArgList)                                      \
-  void molar_prop_##Suite##_##Name ArgList;                                                   \
+#define MOLAR_PROP(Suite, Name, Cases, MaxSize, ArgList)                                                  \
+  void molar_prop_##Suite##_##Name ArgList;                                                               \
   TEST(Suite, Name) { ::molar::test_support::check_gtest(&molar_prop_##Suite##_##Name, Cases, MaxSize); } \
   void molar_prop_##Suite##_##Name ArgList
 
@@ -188,15 +186,16 @@ Isolated isolated(F&& check, double timeout_seconds) {
     case End::timeout:
       return {Isolated::Kind::timeout, "did not terminate within " + std::to_string(timeout_seconds) + " s"};
     case End::crashed:
-      return {Isolated::Kind::crashed, "crashed with signal " + std::to_string(run.signal) + " (" +
-                                           strsignal(run.signal) + ")"};
+      return {Isolated::Kind::crashed,
+              "crashed with signal " + std::to_string(run.signal) + " (" + strsignal(run.signal) + ")"};
     case End::fork_failed:
       return {Isolated::Kind::failed, "fork() failed"};
     case End::returned:
       break;
   }
   if (run.exit_code == 0) return {Isolated::Kind::passed, run.payload};
-  return {Isolated::Kind::failed, run.payload.empty() ? "exit code " + std::to_string(run.exit_code) : run.payload};
+  return {Isolated::Kind::failed,
+          run.payload.empty() ? "exit code " + std::to_string(run.exit_code) : run.payload};
 }
 
 /// One run through the registry, judged by the exact checker as the CLI does.
@@ -209,7 +208,7 @@ struct RunResult {
 };
 
 inline RunResult run(const PointSet& points, const std::string& backend, const std::string& strategy,
-               triangulation::InsertionOrder order = triangulation::InsertionOrder::brio) {
+                     triangulation::InsertionOrder order = triangulation::InsertionOrder::brio) {
   DelaunayOptions o;
   o.predicates = backend;
   o.strategy = strategy;
@@ -238,8 +237,9 @@ inline std::vector<Tet> canonical_by_first_occurrence(const PointSet& points, st
   std::map<std::tuple<double, double, double>, triangulation::Index> first;
   std::vector<triangulation::Index> rep(points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
-    rep[i] = first.emplace(std::make_tuple(points[i][0], points[i][1], points[i][2]),
-                           static_cast<triangulation::Index>(i))
+    rep[i] = first
+                 .emplace(std::make_tuple(points[i][0], points[i][1], points[i][2]),
+                          static_cast<triangulation::Index>(i))
                  .first->second;
   for (auto& t : tets)
     for (auto& v : t) v = v < rep.size() ? rep[v] : v;
@@ -261,7 +261,8 @@ inline mpq_class six_volume(const PointSet& p, const Tet& t) {
   mpq_class d[3][3];
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) d[r][c] = mpq_class(p[t[r + 1]][c]) - mpq_class(p[t[0]][c]);
-  return d[0][0] * (d[1][1] * d[2][2] - d[1][2] * d[2][1]) - d[0][1] * (d[1][0] * d[2][2] - d[1][2] * d[2][0]) +
+  return d[0][0] * (d[1][1] * d[2][2] - d[1][2] * d[2][1]) -
+         d[0][1] * (d[1][0] * d[2][2] - d[1][2] * d[2][0]) +
          d[0][2] * (d[1][0] * d[2][1] - d[1][1] * d[2][0]);
 }
 
@@ -305,7 +306,8 @@ inline BruteVerdict brute_force_verdict(const PointSet& points, const std::vecto
     const K::Point_3 a = P(t[0]), b = P(t[1]), c = P(t[2]), d = P(t[3]);
     if (CGAL::orientation(a, b, c, d) == CGAL::COPLANAR) continue;
     for (std::size_t i = 0; i < n && empty; ++i)
-      empty = CGAL::side_of_bounded_sphere(a, b, c, d, P(static_cast<triangulation::Index>(i))) != CGAL::ON_BOUNDED_SIDE;
+      empty = CGAL::side_of_bounded_sphere(a, b, c, d, P(static_cast<triangulation::Index>(i))) !=
+              CGAL::ON_BOUNDED_SIDE;
   }
   v.empty_spheres = empty;
   return v;

@@ -80,7 +80,8 @@ void check_agreement(Predicate p, const double* x) {
 
 /// A transform applied to every coordinate of a call (scaling, translation).
 template <class Transform>
-std::vector<double> transformed(Predicate p, xp::InputFamily f, molar::triangulation::SplitMix64& rng, Transform&& t) {
+std::vector<double> transformed(Predicate p, xp::InputFamily f, molar::triangulation::SplitMix64& rng,
+                                Transform&& t) {
   std::vector<double> x(xp::doubles_per_call(p));
   xp::make_call(p, f, rng, x.data());
   for (double& c : x) c = t(c);

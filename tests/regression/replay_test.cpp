@@ -55,8 +55,8 @@ TEST_P(Replay, ExpectationsHold) {
   const PointSet points = io::read_points(file);
   ASSERT_GE(points.size(), 4u);
   for (const auto& e : expect) {
-    SCOPED_TRACE(file.filename().string() + ":" + std::to_string(e.line) + ": " + e.backend + "/" + e.strategy +
-                 " " + e.what);
+    SCOPED_TRACE(file.filename().string() + ":" + std::to_string(e.line) + ": " + e.backend + "/" +
+                 e.strategy + " " + e.what);
     // First in a forked child, so that a crash or hang fails this file's test, not the binary.
     const Isolated iso = isolated([&] { run(points, e.backend, e.strategy); }, 120.0);
     EXPECT_EQ(iso.kind, Isolated::Kind::passed) << iso.message;

@@ -37,7 +37,8 @@ inline PointSet box_corners(const PointSet& p, double scale) {
   PointSet corners;
   for (int c = 0; c < 8; ++c) {
     double x[3];
-    for (int k = 0; k < 3; ++k) x[k] = ((c >> k) & 1) ? 0.5 * lo[k] + 0.5 * hi[k] + h : 0.5 * lo[k] + 0.5 * hi[k] - h;
+    for (int k = 0; k < 3; ++k)
+      x[k] = ((c >> k) & 1) ? 0.5 * lo[k] + 0.5 * hi[k] + h : 0.5 * lo[k] + 0.5 * hi[k] - h;
     corners.push_back(x[0], x[1], x[2]);
   }
   return corners;

@@ -12,10 +12,12 @@
 
 namespace molar::test_support {
 
-inline void expect_no_violations(const triangulation::CheckCounts& c, std::initializer_list<const char*> except = {}) {
+inline void expect_no_violations(const triangulation::CheckCounts& c,
+                                 std::initializer_list<const char*> except = {}) {
   const nlohmann::json j = c;
   for (const auto& [key, value] : j.items()) {
-    if (key == "vertices" || key == "tetrahedra" || key == "boundary_faces" || key == "interior_faces") continue;
+    if (key == "vertices" || key == "tetrahedra" || key == "boundary_faces" || key == "interior_faces")
+      continue;
     if (std::any_of(except.begin(), except.end(), [&](const char* e) { return key == e; })) continue;
     EXPECT_EQ(value.get<std::size_t>(), 0u) << key;
   }

@@ -16,9 +16,9 @@
 namespace molar::test_support {
 
 struct CliRun {
-  int code;         ///< exit code, −1 if the process did not exit normally
-  std::string out;  ///< stdout
-  std::string err;  ///< stderr
+  int code;                                       ///< exit code, −1 if the process did not exit normally
+  std::string out;                                ///< stdout
+  std::string err;                                ///< stderr
   std::string text() const { return out + err; }  ///< both, for messages that may go to either
 };
 
@@ -33,8 +33,8 @@ inline std::string slurp(const std::filesystem::path& f) {
 /// streams go through files in `scratch`.
 inline CliRun run_molar(const std::string& args, const std::filesystem::path& scratch) {
   const auto out = scratch / ".cli_stdout", err = scratch / ".cli_stderr";
-  const std::string cmd = std::string("'") + MOLAR_BINARY + "' " + args + " >'" + out.string() +
-                          "' 2>'" + err.string() + "'";
+  const std::string cmd =
+      std::string("'") + MOLAR_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
   std::filesystem::remove(out);

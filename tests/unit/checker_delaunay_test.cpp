@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "check_counts.hpp"
 #include "cgal_oracle.hpp"
+#include "check_counts.hpp"
 #include "mesh_flips.hpp"
 #include "molar/triangulation/checker.hpp"
 

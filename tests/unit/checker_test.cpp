@@ -1,6 +1,5 @@
 // The exact checker on meshes whose verdict is known independently: CGAL's Delaunay_triangulation_3
 // (the oracle) for valid ones, and the same meshes broken on purpose, each break caught and counted.
-#include "check_counts.hpp"
 #include "molar/triangulation/checker.hpp"
 
 #include <CGAL/Delaunay_triangulation_3.h>
@@ -15,6 +14,8 @@
 #include <random>
 #include <utility>
 #include <vector>
+
+#include "check_counts.hpp"
 
 namespace {
 
@@ -39,14 +40,16 @@ struct Oracle {
 Oracle oracle(const PointSet& ps, std::size_t count = static_cast<std::size_t>(-1)) {
   count = std::min(count, ps.size());
   std::vector<std::pair<K::Point_3, Index>> input;
-  for (std::size_t i = 0; i < count; ++i) input.emplace_back(p3(ps, static_cast<Index>(i)), static_cast<Index>(i));
+  for (std::size_t i = 0; i < count; ++i)
+    input.emplace_back(p3(ps, static_cast<Index>(i)), static_cast<Index>(i));
   Dt dt(input.begin(), input.end());
   EXPECT_EQ(dt.number_of_vertices(), count) << "oracle inputs must be distinct";
   std::map<Dt::Cell_handle, Index> id;
   Oracle o;
   for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
     id[c] = static_cast<Index>(o.tets.size());
-    o.tets.push_back({c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()});
+    o.tets.push_back(
+        {c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()});
   }
   o.on_hull.assign(ps.size(), false);
   o.hull_tet.assign(o.tets.size(), false);
@@ -105,7 +108,8 @@ TEST_F(RandomMesh, OracleIsValidDelaunay) {
   EXPECT_EQ(r.counts.tetrahedra, o.tets.size());
   // Euler-type identity for a tetrahedralisation: 4T = 2 * interior + boundary.
   EXPECT_EQ(4 * o.tets.size(), 2 * r.counts.interior_faces + r.counts.boundary_faces);
-  const auto hull_faces = static_cast<std::size_t>(std::count(o.neighbours.begin(), o.neighbours.end(), no_index));
+  const auto hull_faces =
+      static_cast<std::size_t>(std::count(o.neighbours.begin(), o.neighbours.end(), no_index));
   EXPECT_EQ(r.counts.boundary_faces, hull_faces);
 }
 
@@ -334,9 +338,9 @@ TEST(Checker, BoxModeMeshIsValidWithoutHull) {
 
 TEST_F(RandomMesh, BadIndicesAreCounted) {
   std::vector<Tet> tets = o.tets;
-  tets[3][2] = 200;             // out of range
-  tets[8][1] = tets[8][0];      // repeated vertex
-  tets[9][3] = no_index;        // out of range
+  tets[3][2] = 200;         // out of range
+  tets[8][1] = tets[8][0];  // repeated vertex
+  tets[9][3] = no_index;    // out of range
   const CheckReport r = check_mesh(ps, tets);
   EXPECT_EQ(r.outcome, Outcome::invalid);
   EXPECT_EQ(r.counts.bad_tets, 3u);
@@ -385,14 +389,14 @@ TEST_F(RandomMesh, JsonHasEveryCountAndTheOutcome) {
   EXPECT_EQ(to_json(r.counts).size() + 1, j.size());
 }
 
-
 TEST_F(RandomMesh, CanonicalTetsAreOrientedBeforeChecking) {
   // Ascending indices (the .tets form) lose the orientation: about half come out inverted.
   std::vector<Tet> canonical = o.tets;
   std::size_t negative = 0;
   for (Tet& t : canonical) {
     std::sort(t.begin(), t.end());
-    if (CGAL::orientation(p3(ps, t[0]), p3(ps, t[1]), p3(ps, t[2]), p3(ps, t[3])) == CGAL::NEGATIVE) ++negative;
+    if (CGAL::orientation(p3(ps, t[0]), p3(ps, t[1]), p3(ps, t[2]), p3(ps, t[3])) == CGAL::NEGATIVE)
+      ++negative;
   }
   ASSERT_GT(negative, 0u);
   EXPECT_EQ(check_mesh(ps, canonical).counts.inverted, negative);
@@ -409,19 +413,21 @@ TEST_F(RandomMesh, CanonicalTetsAreOrientedBeforeChecking) {
 // two vertices and covers a fifth of the hull. Only the vertex test sees it.
 TEST(Checker, BoundaryWindingTwiceAroundAVertexIsNotConvex) {
   PointSet ps;
-  for (const auto& p : std::vector<std::array<double, 3>>{
-      {-0.96741419506431081, -0.10731921848167349, -0.22933024338833768},
-      {-0.89055486032342235, -0.042084187784062532, -0.45292489652577661},
-      {-0.78201991542009064, -0.37495892002134995, 0.49784602055532912},
-      {-0.53113137130442822, -0.70137647782756896, -0.47536354799928798},
-      {-0.53113137130442822, -0.70137647782756896, -0.47536354799928793},
-      {-0.53113137130442822, -0.70137647782756884, -0.47536354799928798},
-      {-0.53113137130442822, -0.70137647782756884, -0.47536354799928793},
-      {-0.53113137130442811, -0.70137647782756896, -0.47536354799928798},
-      {-0.53113137130442811, -0.70137647782756896, -0.47536354799928793},
-      {-0.16936188375956238, 0.95374457622839803, -0.24837035983451353}})
+  for (const auto& p :
+       std::vector<std::array<double, 3>>{{-0.96741419506431081, -0.10731921848167349, -0.22933024338833768},
+                                          {-0.89055486032342235, -0.042084187784062532, -0.45292489652577661},
+                                          {-0.78201991542009064, -0.37495892002134995, 0.49784602055532912},
+                                          {-0.53113137130442822, -0.70137647782756896, -0.47536354799928798},
+                                          {-0.53113137130442822, -0.70137647782756896, -0.47536354799928793},
+                                          {-0.53113137130442822, -0.70137647782756884, -0.47536354799928798},
+                                          {-0.53113137130442822, -0.70137647782756884, -0.47536354799928793},
+                                          {-0.53113137130442811, -0.70137647782756896, -0.47536354799928798},
+                                          {-0.53113137130442811, -0.70137647782756896, -0.47536354799928793},
+                                          {-0.16936188375956238, 0.95374457622839803, -0.24837035983451353}})
     ps.push_back(p[0], p[1], p[2]);
-  std::vector<Tet> tets = {{0, 1, 3, 5}, {0, 1, 5, 6}, {0, 1, 6, 9}, {0, 2, 3, 4}, {0, 2, 4, 5}, {0, 2, 5, 6}, {0, 2, 6, 8}, {0, 3, 4, 5}, {0, 6, 7, 8}, {1, 5, 6, 9}, {1, 5, 7, 9}, {2, 4, 5, 6}, {2, 4, 6, 8}, {3, 4, 5, 7}, {4, 5, 6, 7}, {4, 6, 7, 8}, {5, 6, 7, 9}};
+  std::vector<Tet> tets = {{0, 1, 3, 5}, {0, 1, 5, 6}, {0, 1, 6, 9}, {0, 2, 3, 4}, {0, 2, 4, 5}, {0, 2, 5, 6},
+                           {0, 2, 6, 8}, {0, 3, 4, 5}, {0, 6, 7, 8}, {1, 5, 6, 9}, {1, 5, 7, 9}, {2, 4, 5, 6},
+                           {2, 4, 6, 8}, {3, 4, 5, 7}, {4, 5, 6, 7}, {4, 6, 7, 8}, {5, 6, 7, 9}};
   orient_positively(ps, tets);
   const CheckReport r = check_mesh(ps, tets);
   EXPECT_EQ(r.outcome, Outcome::invalid);

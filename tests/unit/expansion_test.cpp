@@ -1,6 +1,8 @@
 // Expansion arithmetic (predicates/expansion.hpp) against exact GMP rationals: every routine's
 // result must equal the exact value, be nonoverlapping and ordered by magnitude, and the
 // error-free transformations must be exact *as built* (no FMA contraction, no x87).
+#include "molar/predicates/expansion.hpp"
+
 #include <gmpxx.h>
 #include <gtest/gtest.h>
 
@@ -9,8 +11,6 @@
 #include <cstdint>
 #include <random>
 #include <vector>
-
-#include "molar/predicates/expansion.hpp"
 
 namespace {
 
@@ -30,13 +30,17 @@ mpq_class lowest_bit(double x) {
   const int biased = static_cast<int>(bits >> 52);
   std::uint64_t mant = bits & ((std::uint64_t{1} << 52) - 1);
   int exponent = biased - 1075;
-  if (biased != 0) mant |= std::uint64_t{1} << 52;
-  else exponent = -1074;
+  if (biased != 0)
+    mant |= std::uint64_t{1} << 52;
+  else
+    exponent = -1074;
   const int tz = std::countr_zero(mant);
   mpq_class v = 1;
   const int e = exponent + tz;
-  if (e >= 0) mpz_mul_2exp(v.get_num_mpz_t(), v.get_num_mpz_t(), e);
-  else mpz_mul_2exp(v.get_den_mpz_t(), v.get_den_mpz_t(), -e);
+  if (e >= 0)
+    mpz_mul_2exp(v.get_num_mpz_t(), v.get_num_mpz_t(), e);
+  else
+    mpz_mul_2exp(v.get_den_mpz_t(), v.get_den_mpz_t(), -e);
   v.canonicalize();
   return v;
 }
@@ -51,8 +55,8 @@ mpq_class lowest_bit(double x) {
     if (e[i] == 0.0) return ::testing::AssertionFailure() << "zero component " << i;
   for (std::size_t i = 0; i + 1 < e.size(); ++i)
     if (!(abs(q(e[i])) < lowest_bit(e[i + 1])))
-      return ::testing::AssertionFailure() << "components " << i << ", " << i + 1 << " overlap: "
-                                           << e[i] << ", " << e[i + 1];
+      return ::testing::AssertionFailure()
+             << "components " << i << ", " << i + 1 << " overlap: " << e[i] << ", " << e[i + 1];
   return ::testing::AssertionSuccess();
 }
 
@@ -83,11 +87,24 @@ std::vector<double> random_expansion(std::mt19937_64& rng, int terms) {
 /// the largest and smallest spacing around powers of two.
 std::vector<std::pair<double, double>> adversarial_pairs() {
   const double t = 0x1p-53;
-  return {{1.0, t},           {1.0, -t},        {1.0, 3 * t},      {1.0 + 2 * t, t},
-          {0x1p53, 1.0},      {0x1p53, -1.0},   {0x1p53 + 2, 1.0}, {1.0, -1.0},
-          {0x1p60, 0x1p-60},  {-0x1p60, 0x1p-60}, {1.0 - t, t},    {0.1, 0.2},
-          {1e300, 1e-300},    {3.0, -3.0},      {0x1p-1000, 0x1p-1000}, {1.0 + 0x1p-52, 1.0 - 0x1p-53},
-          {134217729.0, 134217729.0}, {0x1.fffffffffffffp0, 0x1.fffffffffffffp0}};
+  return {{1.0, t},
+          {1.0, -t},
+          {1.0, 3 * t},
+          {1.0 + 2 * t, t},
+          {0x1p53, 1.0},
+          {0x1p53, -1.0},
+          {0x1p53 + 2, 1.0},
+          {1.0, -1.0},
+          {0x1p60, 0x1p-60},
+          {-0x1p60, 0x1p-60},
+          {1.0 - t, t},
+          {0.1, 0.2},
+          {1e300, 1e-300},
+          {3.0, -3.0},
+          {0x1p-1000, 0x1p-1000},
+          {1.0 + 0x1p-52, 1.0 - 0x1p-53},
+          {134217729.0, 134217729.0},
+          {0x1.fffffffffffffp0, 0x1.fffffffffffffp0}};
 }
 
 TEST(ErrorFreeTransformations, TwoSumAndTwoDiffAreExact) {
@@ -263,8 +280,8 @@ TEST(Expansions, CancellationEliminatesToZero) {
   for (int k = 0; k < 500; ++k) {
     const auto e = random_expansion(rng, 8);
     std::vector<double> neg(e.size()), h(2 * e.size());
-    const int n = ex::expansion_diff_zeroelim(static_cast<int>(e.size()), e.data(), static_cast<int>(e.size()),
-                                              e.data(), neg.data(), h.data());
+    const int n = ex::expansion_diff_zeroelim(static_cast<int>(e.size()), e.data(),
+                                              static_cast<int>(e.size()), e.data(), neg.data(), h.data());
     ASSERT_EQ(n, 1);
     EXPECT_EQ(h[0], 0.0);
     EXPECT_EQ(ex::sign(n, h.data()), 0);
@@ -277,7 +294,8 @@ TEST(Expansions, CancellationEliminatesToZero) {
 
 TEST(Expansions, AdversarialMagnitudeSpreads) {
   // Components 2^±500 apart, near-ties and alternating signs: the exact value must survive.
-  const std::vector<double> values = {0x1p500, 1.0, -0x1p-500, 0x1p-53, -0x1p-106, 3.0, -0x1p500, 0x1.fffffffffffffp-1};
+  const std::vector<double> values = {0x1p500,   1.0, -0x1p-500, 0x1p-53,
+                                      -0x1p-106, 3.0, -0x1p500,  0x1.fffffffffffffp-1};
   std::vector<double> e = {0.0};
   mpq_class exact = 0;
   for (double v : values) {
@@ -289,7 +307,8 @@ TEST(Expansions, AdversarialMagnitudeSpreads) {
     EXPECT_TRUE(well_formed(e));
   }
   std::vector<double> sq(2 * e.size());
-  sq.resize(ex::scale_expansion_zeroelim(static_cast<int>(e.size()), e.data(), 0x1.fffffffffffffp-1, sq.data()));
+  sq.resize(
+      ex::scale_expansion_zeroelim(static_cast<int>(e.size()), e.data(), 0x1.fffffffffffffp-1, sq.data()));
   EXPECT_EQ(sum(sq), exact * q(0x1.fffffffffffffp-1));
   EXPECT_TRUE(well_formed(sq));
 }
@@ -299,7 +318,8 @@ TEST(Expansions, AdversarialMagnitudeSpreads) {
 /// A random double-word: hi + lo from Two-Sum of two doubles, so |lo| ≤ ulp(hi)/2.
 ex::DoubleWord random_dw(std::mt19937_64& rng) {
   const double a = random_double(rng, -30, 30);
-  const double b = std::ldexp(random_double(rng, 0, 0), std::ilogb(a) - std::uniform_int_distribution<int>(1, 80)(rng));
+  const double b =
+      std::ldexp(random_double(rng, 0, 0), std::ilogb(a) - std::uniform_int_distribution<int>(1, 80)(rng));
   ex::DoubleWord x;
   ex::two_sum(a, b, x.hi, x.lo);
   return x;

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "temp_dir.hpp"
 #include "molar/io/io.hpp"
+#include "temp_dir.hpp"
 
 namespace io = molar::io;
 namespace fs = std::filesystem;

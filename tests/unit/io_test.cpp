@@ -619,7 +619,8 @@ TEST(Malformed, Vtu) {
   auto [binary, binary_line] =
       replaced("NumberOfComponents=\"3\" format=\"ascii\"", "NumberOfComponents=\"3\" format=\"binary\"");
   EXPECT_TRUE(input_error([&] { mesh("vtu", binary); }, binary_line + 1, "'.' is not a base64 character"));
-  auto [lz4, lz4_line] = replaced("header_type=\"UInt64\"", "header_type=\"UInt64\" compressor=\"vtkLZ4DataCompressor\"");
+  auto [lz4, lz4_line] =
+      replaced("header_type=\"UInt64\"", "header_type=\"UInt64\" compressor=\"vtkLZ4DataCompressor\"");
   EXPECT_TRUE(input_error([&] { mesh("vtu", lz4); }, lz4_line, "only vtkZLibDataCompressor"));
   std::string truncated = good.substr(0, good.find("</DataArray>\n      </Cells>") - 3);
   EXPECT_TRUE(input_error([&] { mesh("vtu", truncated); }, line_of(truncated, "Name=\"types\""),
@@ -649,9 +650,10 @@ TEST(Malformed, Msh) {
         std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n') + 1);
   };
   // MSH 2.2 is read since molar check supports it; other versions are refused by name.
-  EXPECT_TRUE(input_error([&] { mesh("msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n"); }, 3, "no $Nodes section"));
   EXPECT_TRUE(
-      input_error([&] { mesh("msh", "$MeshFormat\n3.0 0 8\n$EndMeshFormat\n"); }, 2, "version '3.0' is not supported (2.2 and 4.1"));
+      input_error([&] { mesh("msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n"); }, 3, "no $Nodes section"));
+  EXPECT_TRUE(input_error([&] { mesh("msh", "$MeshFormat\n3.0 0 8\n$EndMeshFormat\n"); }, 2,
+                          "version '3.0' is not supported (2.2 and 4.1"));
   EXPECT_TRUE(input_error([&] { mesh("msh", "$MeshFormat\n4.1 1 8\n$EndMeshFormat\n"); }, 2, "binary MSH"));
   EXPECT_TRUE(input_error([&] { mesh("msh", "$Nodes\n"); }, 1, "expected $MeshFormat first"));
   std::string unknown = good;

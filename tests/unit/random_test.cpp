@@ -1,11 +1,11 @@
 // molar's one generator (triangulation/random.hpp): bounded integers and the shuffle BRIO uses.
+#include "molar/triangulation/random.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <numeric>
 #include <vector>
-
-#include "molar/triangulation/random.hpp"
 
 namespace {
 

@@ -22,17 +22,16 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <tuple>
 
-#include <nlohmann/json.hpp>
-
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/families.hpp"
-#include "molar/triangulation/checker.hpp"
 #include "molar/io/io.hpp"
+#include "molar/triangulation/checker.hpp"
 
 namespace {
 
@@ -61,14 +60,16 @@ struct Family {
 
 const Family families[] = {
     {"grid", true, [] { return experiments::grid(4); }},
-    {"grid_translated", true, [] { return experiments::translated(experiments::grid(3), 0x1p30, -0x1p31, 0x1p29); }},
+    {"grid_translated", true,
+     [] { return experiments::translated(experiments::grid(3), 0x1p30, -0x1p31, 0x1p29); }},
     {"lattice_sphere", true, [] { return experiments::lattice_sphere(81); }},
     {"rings", true, [] { return experiments::integer_rings(3, 325, false); }},
     {"duplicates", true, [] { return experiments::with_duplicates(experiments::grid(3), 3); }},
     {"decimal_grid", false, [] { return decimal_grid(5); }},
     {"random_sphere", false, [] { return experiments::random_sphere(200, 3); }},
     {"contours", false, [] { return experiments::stacked_contours(5, 32); }},
-    {"contours_far", false, [] { return experiments::translated(experiments::stacked_contours(4, 24), 0x1p20, 0x1p20, 0x1p20); }},
+    {"contours_far", false,
+     [] { return experiments::translated(experiments::stacked_contours(4, 24), 0x1p20, 0x1p20, 0x1p20); }},
 };
 constexpr int family_count = int(sizeof(families) / sizeof(families[0]));
 
@@ -174,8 +175,8 @@ TEST_P(Cures, OutcomeIsHonestAndNothingIsLost) {
   const fs::path xyz = temp_dir() / (std::string(fam.name) + ".xyz");
   if (!fs::exists(xyz)) io::write_points(xyz, points);
   const std::string stem = (temp_dir() / (backend + "_" + strategy + "_" + fam.name)).string();
-  const CliRun cli = run_cli("delaunay " + xyz.string() + " --predicates " + backend + " --strategy " + strategy +
-                             " --quiet -o " + stem + ".tets --stats " + stem + ".json");
+  const CliRun cli = run_cli("delaunay " + xyz.string() + " --predicates " + backend + " --strategy " +
+                             strategy + " --quiet -o " + stem + ".tets --stats " + stem + ".json");
   ASSERT_TRUE(fs::exists(stem + ".json")) << cli.out;
   const auto j = nlohmann::json::parse(std::ifstream(stem + ".json"));
   EXPECT_EQ(j["outcome"].get<std::string>(), std::string(triangulation::to_string(truth))) << fam.name;
@@ -193,24 +194,27 @@ TEST_P(Cures, OutcomeIsHonestAndNothingIsLost) {
   const auto& c = report.counts;
   std::ostringstream row;
   row << "TABLE | " << std::left << std::setw(9) << backend << "| " << std::setw(9) << strategy << "| "
-      << std::setw(16) << fam.name << "| " << std::setw(19) << triangulation::to_string(truth) << "| " << std::setw(5)
-      << c.flat << "| " << std::setw(5) << c.inverted << "| " << std::setw(5) << c.non_delaunay_faces << "| "
-      << std::setw(5) << (c.missing_points + c.overlapping + c.winding_errors + c.overshared_faces) << "| "
-      << std::setw(5) << counter(r.strategy_stats, "rejections") << "| " << std::setw(5)
-      << counter(r.strategy_stats, "retries") << "| " << std::setw(5) << counter(r.strategy_stats, "perturbations")
-      << "| " << std::setw(5) << r.stats.steiner_points << "| " << std::setw(5) << r.stats.unresolved << "| "
-      << std::setw(5) << r.stats.inconsistent_cavities << "| " << std::fixed << std::setprecision(4) << seconds
+      << std::setw(16) << fam.name << "| " << std::setw(19) << triangulation::to_string(truth) << "| "
+      << std::setw(5) << c.flat << "| " << std::setw(5) << c.inverted << "| " << std::setw(5)
+      << c.non_delaunay_faces << "| " << std::setw(5)
+      << (c.missing_points + c.overlapping + c.winding_errors + c.overshared_faces) << "| " << std::setw(5)
+      << counter(r.strategy_stats, "rejections") << "| " << std::setw(5)
+      << counter(r.strategy_stats, "retries") << "| " << std::setw(5)
+      << counter(r.strategy_stats, "perturbations") << "| " << std::setw(5) << r.stats.steiner_points << "| "
+      << std::setw(5) << r.stats.unresolved << "| " << std::setw(5) << r.stats.inconsistent_cavities << "| "
+      << std::fixed << std::setprecision(4) << seconds
       << (r.outcome == Outcome::failed ? " | " + r.failure : std::string()) << "\n";
   std::cout << row.str();
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllPairs, Cures,
-    ::testing::Combine(::testing::ValuesIn(degeneracy::backend_names()), ::testing::ValuesIn(degeneracy::strategy_names()),
-                       ::testing::Range(0, family_count)),
-    [](const auto& info) {
-      return std::get<0>(info.param) + "_" + std::get<1>(info.param) + "_" + families[std::get<2>(info.param)].name;
-    });
+INSTANTIATE_TEST_SUITE_P(AllPairs, Cures,
+                         ::testing::Combine(::testing::ValuesIn(degeneracy::backend_names()),
+                                            ::testing::ValuesIn(degeneracy::strategy_names()),
+                                            ::testing::Range(0, family_count)),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_" + std::get<1>(info.param) + "_" +
+                                  families[std::get<2>(info.param)].name;
+                         });
 
 // ---- each cure acts ----------------------------------------------------------------------------
 
@@ -266,8 +270,7 @@ TEST(Perturb, PerturbsAndIsJudgedOnTheOriginalCoordinates) {
   // Another seed: another perturbation, another triangulation of the same points.
   DelaunayOptions o = options_for("exact", "perturb");
   o.strategy_options.seed = 2;
-  EXPECT_NE(io::canonical_tets(degeneracy::triangulate(points, o).tets),
-            io::canonical_tets(r.tets));
+  EXPECT_NE(io::canonical_tets(degeneracy::triangulate(points, o).tets), io::canonical_tets(r.tets));
   // On points in general position a small perturbation changes nothing.
   const PointSet uniform = experiments::uniform_cube(300, 4);
   EXPECT_EQ(io::canonical_tets(degeneracy::triangulate(uniform, options_for("exact", "perturb")).tets),
@@ -328,8 +331,9 @@ TEST(Steiner, InsertsAPointThatFollowsTheInputPoints) {
   const fs::path xyz = temp_dir() / "steiner_sphere.xyz";
   io::write_points(xyz, points);
   const fs::path vtu = temp_dir() / "steiner.vtu", stats = temp_dir() / "steiner.json";
-  const CliRun cli = run_cli("delaunay " + xyz.string() + " --predicates floating --strategy steiner --quiet -o " +
-                             vtu.string() + " --stats " + stats.string());
+  const CliRun cli =
+      run_cli("delaunay " + xyz.string() + " --predicates floating --strategy steiner --quiet -o " +
+              vtu.string() + " --stats " + stats.string());
   const auto j = nlohmann::json::parse(std::ifstream(stats));
   EXPECT_EQ(j["steiner_points"].get<long>(), steiner) << cli.out;
   EXPECT_EQ(j["options"]["steiner_offset"], 1e-3);

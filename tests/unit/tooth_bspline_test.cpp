@@ -7,10 +7,10 @@
 #include <numbers>
 #include <random>
 
+#include "molar/io/io.hpp"
 #include "molar/tooth/bspline.hpp"
 #include "molar/tooth/phantom.hpp"
 #include "molar/tooth/points.hpp"
-#include "molar/io/io.hpp"
 
 namespace molar::tooth {
 namespace {

@@ -6,8 +6,8 @@
 #include <functional>
 #include <string>
 
-#include "molar/tooth/slices.hpp"
 #include "molar/io/io.hpp"
+#include "molar/tooth/slices.hpp"
 
 namespace molar::tooth {
 namespace {

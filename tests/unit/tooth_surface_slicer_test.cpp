@@ -12,8 +12,8 @@
 #include <numbers>
 #include <string>
 
-#include "molar/tooth/surface_slicer.hpp"
 #include "molar/io/io.hpp"
+#include "molar/tooth/surface_slicer.hpp"
 
 namespace molar::tooth {
 namespace {

@@ -9,9 +9,9 @@
 #include "cgal_oracle.hpp"
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/families.hpp"
+#include "molar/io/io.hpp"
 #include "molar/predicates/exact.hpp"
 #include "molar/triangulation/checker.hpp"
-#include "molar/io/io.hpp"
 #include "molar/triangulation/strategy.hpp"
 
 namespace {
@@ -47,7 +47,8 @@ DelaunayOptions symbolic(const std::string& backend) {
 // perturbation with an exact backend the Delaunay triangulation is unique, so they must be equal.
 TEST(TriangulationObject, ExtendingEqualsBuildingAtOnce) {
   const std::vector<PointSet> inputs = {experiments::grid(6), experiments::lattice_sphere(81),
-                                        experiments::stacked_contours(6, 24), experiments::uniform_cube(700, 4)};
+                                        experiments::stacked_contours(6, 24),
+                                        experiments::uniform_cube(700, 4)};
   for (const std::string& backend : exact_backends()) {
     for (const PointSet& all : inputs) {
       const std::size_t n = all.size(), a = n / 3, b = 2 * n / 3;
@@ -105,9 +106,13 @@ struct Valid : triangulation::StrategyBase {
   static constexpr const char* description = "test";
   static constexpr triangulation::StrategyHooks overrides{.recover = true};
   template <class B>
-  bool sphere_tie(const double*, const double*, const double*, const double*, const double*) { return false; }
+  bool sphere_tie(const double*, const double*, const double*, const double*, const double*) {
+    return false;
+  }
   template <class B>
-  bool circle_tie(const double*, const double*, const double*, const double*) { return false; }
+  bool circle_tie(const double*, const double*, const double*, const double*) {
+    return false;
+  }
   bool accept(const triangulation::CavityView&) { return true; }
   triangulation::RecoverAction recover(const triangulation::RefusalView&, std::vector<double>&) {
     return triangulation::RecoverAction::defer;

@@ -9,8 +9,8 @@
 #include "cgal_oracle.hpp"
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/families.hpp"
-#include "molar/triangulation/checker.hpp"
 #include "molar/io/io.hpp"
+#include "molar/triangulation/checker.hpp"
 
 namespace {
 
@@ -123,13 +123,12 @@ std::vector<std::string> exact_backends() {
   return v;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Families, WatsonOracle,
-    ::testing::Combine(::testing::ValuesIn(exact_backends()),
-                       ::testing::Range(0, int(sizeof(families) / sizeof(families[0])))),
-    [](const auto& info) {
-      return std::get<0>(info.param) + "_" + families[std::get<1>(info.param)].name;
-    });
+INSTANTIATE_TEST_SUITE_P(Families, WatsonOracle,
+                         ::testing::Combine(::testing::ValuesIn(exact_backends()),
+                                            ::testing::Range(0, int(sizeof(families) / sizeof(families[0])))),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_" + families[std::get<1>(info.param)].name;
+                         });
 
 TEST(Watson, OrdersAndLocateModesAgree) {
   // The perturbed triangulation is unique: every insertion order and both locate modes give it.

@@ -181,8 +181,7 @@ PointCloud read_labelled_xyz(const std::filesystem::path& file) {
     if (!std::isfinite(p.xyz[0]) || !std::isfinite(p.xyz[1]) || !std::isfinite(p.xyz[2]))
       throw io::InputError(file.string(), number, "non-finite coordinate");
     if (boundary < 1 || boundary > 3)
-      throw io::InputError(file.string(), number,
-                                      "boundary must be 1 (enamel), 2 (dentine) or 3 (pulp)");
+      throw io::InputError(file.string(), number, "boundary must be 1 (enamel), 2 (dentine) or 3 (pulp)");
     p.boundary = static_cast<Boundary>(boundary);
     cloud.points.push_back(p);
   }

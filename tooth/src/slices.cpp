@@ -26,8 +26,8 @@ namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using CgalPoint = Kernel::Point_2;
 using CgalSegment = Kernel::Segment_2;
-using nlohmann::json;
 using io::InputError;
+using nlohmann::json;
 
 constexpr int format_version = 1;
 

@@ -12,10 +12,9 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
-#include <boost/multiprecision/gmp.hpp>
-
 #include <algorithm>
 #include <array>
+#include <boost/multiprecision/gmp.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -209,8 +208,8 @@ class Checker {
         const Index s = slots[k] & slot_mask;
         const int side = (slots[k] & side_positive) ? 1 : ((slots[k] & side_negative) ? -1 : 0);
         const Face face = face_of(tets_[s / 4], static_cast<int>(s % 4));
-        bucket.push_back({(static_cast<std::uint64_t>(face.b) << 32) | face.c, s, static_cast<std::int8_t>(side),
-                          static_cast<std::int8_t>(side * face.parity)});
+        bucket.push_back({(static_cast<std::uint64_t>(face.b) << 32) | face.c, s,
+                          static_cast<std::int8_t>(side), static_cast<std::int8_t>(side * face.parity)});
       }
       std::sort(bucket.begin(), bucket.end(), [](const Entry& x, const Entry& y) {
         return x.key != y.key ? x.key < y.key : x.slot < y.slot;
@@ -263,8 +262,8 @@ class Checker {
   void check_boundary() {
     struct Edge {
       std::uint64_t key;
-      Index face;  // index into boundary_
-      Index other; // the face's third vertex
+      Index face;   // index into boundary_
+      Index other;  // the face's third vertex
     };
     // The boundary faces' vertices and inner sides once: the edge and vertex tests revisit each
     // face many times, and looking its tetrahedron up each time cost more than the predicates.
@@ -284,9 +283,8 @@ class Checker {
       edges.push_back({key(f.a, f.c), fi, f.b});
       edges.push_back({key(f.b, f.c), fi, f.a});
     }
-    std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
-      return x.key != y.key ? x.key < y.key : x.face < y.face;
-    });
+    std::sort(edges.begin(), edges.end(),
+              [](const Edge& x, const Edge& y) { return x.key != y.key ? x.key < y.key : x.face < y.face; });
     // Union-find over boundary faces joined by shared edges, for the component count.
     std::vector<Index> parent(boundary_.size());
     for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<Index>(i);
@@ -394,7 +392,8 @@ class Checker {
     // exact rationals — a rounded sample may fall outside a sliver (found by property fuzzing), an
     // exact one with positive weights is strictly inside its tetrahedron. A candidate is used only
     // if it lies on no face of any tetrahedron.
-    static constexpr std::array<std::array<int, 4>, 4> weights{{{1, 1, 1, 1}, {1, 2, 3, 4}, {4, 3, 2, 1}, {3, 1, 4, 2}}};
+    static constexpr std::array<std::array<int, 4>, 4> weights{
+        {{1, 1, 1, 1}, {1, 2, 3, 4}, {4, 3, 2, 1}, {3, 1, 4, 2}}};
     constexpr int max_attempts = 32;
     int attempts = 0;
     for (std::size_t t = 0; t < tets_.size() && attempts < max_attempts; ++t) {

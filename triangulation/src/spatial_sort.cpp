@@ -64,7 +64,8 @@ class HilbertKeys {
   std::uint64_t word(Index i) const noexcept {
     const double* p = points_[i];
     std::uint32_t c[3];
-    for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint32_t>(std::clamp((p[k] - lo_[k]) * scale_, 0.0, max_));
+    for (int k = 0; k < 3; ++k)
+      c[k] = static_cast<std::uint32_t>(std::clamp((p[k] - lo_[k]) * scale_, 0.0, max_));
     return (hilbert_index_3d(c[0], c[1], c[2], bits_) << index_bits_) | i;
   }
   Index index(std::uint64_t w) const noexcept {

@@ -8,9 +8,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "molar/predicates/sign.hpp"
 #include "molar/triangulation/bounding_box.hpp"

@@ -4,7 +4,6 @@
 /// textbook Bowyer–Watson. With an exact backend the result is *a* Delaunay triangulation, but not a
 /// unique one when points are cospherical.
 #include <cstdint>
-
 #include <nlohmann/json.hpp>
 
 #include "molar/degeneracy/cure_support.hpp"
@@ -14,7 +13,8 @@ namespace molar::degeneracy {
 
 struct NoneStrategy : cure::PlainTies {
   static constexpr const char* name = "none";
-  static constexpr const char* description = "no cure: a zero in-sphere sign means no conflict (textbook Bowyer-Watson)";
+  static constexpr const char* description =
+      "no cure: a zero in-sphere sign means no conflict (textbook Bowyer-Watson)";
 
   bool accept(const triangulation::CavityView&) const noexcept { return true; }
 

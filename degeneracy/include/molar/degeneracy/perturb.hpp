@@ -15,9 +15,8 @@
 /// duplicates, which then become two vertices (counted by the checker as a flat tetrahedron if they
 /// share one).
 #include <cstdint>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "molar/degeneracy/cure_support.hpp"
 #include "molar/triangulation/delaunay_types.hpp"
@@ -26,7 +25,8 @@ namespace molar::degeneracy {
 
 struct PerturbStrategy : cure::PlainTies {
   static constexpr const char* name = "perturb";
-  static constexpr const char* description = "the paper's random perturbation of every coordinate before triangulating";
+  static constexpr const char* description =
+      "the paper's random perturbation of every coordinate before triangulating";
   static constexpr triangulation::StrategyHooks overrides{.prepare = true};
 
   explicit PerturbStrategy(const triangulation::StrategyOptions& o) : options(o), rng(o.seed) {}
@@ -49,8 +49,8 @@ struct PerturbStrategy : cure::PlainTies {
   bool accept(const triangulation::CavityView&) const noexcept { return true; }
 
   nlohmann::json stats() const {
-    auto j = cure::table_columns(name, {.sphere_ties = sphere_ties, .circle_ties = circle_ties,
-                                        .perturbations = perturbations});
+    auto j = cure::table_columns(
+        name, {.sphere_ties = sphere_ties, .circle_ties = circle_ties, .perturbations = perturbations});
     j.update({{"perturbations_lost", perturbations_lost},
               {"judged_on", "original coordinates"},
               {"options", {{"perturbation", options.perturbation}, {"seed", options.seed}}}});

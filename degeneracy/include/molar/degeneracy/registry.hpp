@@ -8,7 +8,8 @@
 /// The built-in backends are predicates::Backends (backends.hpp), the strategies
 /// degeneracy::Strategies (strategies.hpp). A further backend — a test double, a new arithmetic —
 /// is one file that defines the type and registers it with one line:
-///   `const bool registered = molar::degeneracy::register_backend(molar::degeneracy::backend_entry<MyBackend>("…"));`
+///   `const bool registered =
+///   molar::degeneracy::register_backend(molar::degeneracy::backend_entry<MyBackend>("…"));`
 /// (registry_entry.hpp checks it against the PredicateBackend and DegeneracyStrategy concepts).
 #include <functional>
 #include <memory>
@@ -60,7 +61,8 @@ void validate(const triangulation::StrategyOptions& options);
 
 /// A new triangulation object for options.predicates × options.strategy. Throws
 /// std::invalid_argument for an unknown name.
-std::unique_ptr<triangulation::Triangulation> make_triangulation(const triangulation::DelaunayOptions& options);
+std::unique_ptr<triangulation::Triangulation> make_triangulation(
+    const triangulation::DelaunayOptions& options);
 
 /// Builds and extracts in one go: the triangulation of `points` with options.predicates ×
 /// options.strategy. Throws std::invalid_argument for an unknown name and DegenerateInput for an

@@ -37,7 +37,8 @@ std::unique_ptr<triangulation::Triangulation> make_for(const triangulation::Dela
     static_assert(triangulation::DegeneracyStrategy<S, B>,
                   "a strategy of the table does not model DegeneracyStrategy (strategy.hpp)");
     if (o.strategy == S::name)
-      return std::make_unique<triangulation::BasicTriangulation<B, S>>(o, make_strategy<S>(o.strategy_options));
+      return std::make_unique<triangulation::BasicTriangulation<B, S>>(o,
+                                                                       make_strategy<S>(o.strategy_options));
     return make_for<B, I + 1>(o);
   }
 }

@@ -20,9 +20,8 @@
 /// The perturbed point keeps its input index; the mesh is judged on the original coordinates, so a
 /// perturbation that mattered shows up in the checker's counts.
 #include <cstdint>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "molar/degeneracy/cure_support.hpp"
 #include "molar/triangulation/delaunay_types.hpp"
@@ -32,7 +31,8 @@ namespace molar::degeneracy {
 template <class B>
 struct RejectStrategy : cure::PlainTies {
   static constexpr const char* name = "reject";
-  static constexpr const char* description = "the paper's determinant rejection: refuse flat or inverted new tetrahedra, defer, then perturb";
+  static constexpr const char* description =
+      "the paper's determinant rejection: refuse flat or inverted new tetrahedra, defer, then perturb";
   static constexpr triangulation::StrategyHooks overrides{.prepare = true, .recover = true};
 
   explicit RejectStrategy(const triangulation::StrategyOptions& o) : options(o), rng(o.seed) {}
@@ -41,16 +41,16 @@ struct RejectStrategy : cure::PlainTies {
   cure::SplitMix64 rng;
   cure::Extent measure;
   double extent = 1.0;
-  std::uint64_t rejections = 0;       ///< insertions refused by the orientation test
-  std::uint64_t rejected_flat = 0;    ///< … because a new tetrahedron was flat
-  std::uint64_t rejected_inverted = 0;///< … because one was inverted
-  std::uint64_t inconsistent = 0;     ///< insertions refused because the cavity was inconsistent
-  std::uint64_t refused_points = 0;   ///< distinct points refused at least once
-  std::uint64_t retries = 0;          ///< deferrals (each is one retry after the other points)
-  std::uint64_t perturbations = 0;    ///< points given the final perturbation
+  std::uint64_t rejections = 0;          ///< insertions refused by the orientation test
+  std::uint64_t rejected_flat = 0;       ///< … because a new tetrahedron was flat
+  std::uint64_t rejected_inverted = 0;   ///< … because one was inverted
+  std::uint64_t inconsistent = 0;        ///< insertions refused because the cavity was inconsistent
+  std::uint64_t refused_points = 0;      ///< distinct points refused at least once
+  std::uint64_t retries = 0;             ///< deferrals (each is one retry after the other points)
+  std::uint64_t perturbations = 0;       ///< points given the final perturbation
   std::uint64_t perturbations_lost = 0;  ///< coordinates the perturbation did not change (rounded away)
-  std::uint64_t unresolved = 0;       ///< points given up
-  long last_bad = -1;                 ///< the new tetrahedron the last `accept` refused (-1: none)
+  std::uint64_t unresolved = 0;          ///< points given up
+  long last_bad = -1;                    ///< the new tetrahedron the last `accept` refused (-1: none)
 
   /// Called by the driver once, on the core's coordinates: points [first, last) are the input's.
   void prepare(std::vector<double>& coords, std::size_t first, std::size_t last) {
@@ -79,7 +79,8 @@ struct RejectStrategy : cure::PlainTies {
 
   /// The paper's rules after a refusal: defer up to `retries` times, then one perturbation, then
   /// give up (`steiner` falls back to them too).
-  triangulation::RecoverAction after_refusal(const triangulation::RefusalView& v, std::vector<double>& coords) {
+  triangulation::RecoverAction after_refusal(const triangulation::RefusalView& v,
+                                             std::vector<double>& coords) {
     using triangulation::RecoverAction;
     const std::size_t bound = static_cast<std::size_t>(options.retries);
     if (v.refusals <= bound) {
@@ -96,16 +97,20 @@ struct RejectStrategy : cure::PlainTies {
   }
 
   nlohmann::json stats() const {
-    auto j = cure::table_columns(name, {.sphere_ties = sphere_ties, .circle_ties = circle_ties,
-                                        .rejections = rejections, .retries = retries,
+    auto j = cure::table_columns(name, {.sphere_ties = sphere_ties,
+                                        .circle_ties = circle_ties,
+                                        .rejections = rejections,
+                                        .retries = retries,
                                         .perturbations = perturbations});
-    j.update({{"rejected_flat", rejected_flat},
-              {"rejected_inverted", rejected_inverted},
-              {"inconsistent", inconsistent},
-              {"refused_points", refused_points},
-              {"perturbations_lost", perturbations_lost},
-              {"unresolved", unresolved},
-              {"options", {{"retries", options.retries}, {"perturbation", options.perturbation}, {"seed", options.seed}}}});
+    j.update(
+        {{"rejected_flat", rejected_flat},
+         {"rejected_inverted", rejected_inverted},
+         {"inconsistent", inconsistent},
+         {"refused_points", refused_points},
+         {"perturbations_lost", perturbations_lost},
+         {"unresolved", unresolved},
+         {"options",
+          {{"retries", options.retries}, {"perturbation", options.perturbation}, {"seed", options.seed}}}});
     return j;
   }
 };

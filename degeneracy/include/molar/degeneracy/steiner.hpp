@@ -24,9 +24,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "molar/degeneracy/cure_support.hpp"
 #include "molar/degeneracy/reject.hpp"
@@ -37,12 +36,13 @@ namespace molar::degeneracy {
 template <class B>
 struct SteinerStrategy : RejectStrategy<B> {
   static constexpr const char* name = "steiner";
-  static constexpr const char* description = "rejection, then a Steiner point near the offending face (the paper's midpoint insertion)";
+  static constexpr const char* description =
+      "rejection, then a Steiner point near the offending face (the paper's midpoint insertion)";
   static constexpr triangulation::StrategyHooks overrides{.prepare = true, .recover = true};
 
   using RejectStrategy<B>::RejectStrategy;
 
-  std::size_t max_steiner = 0;        ///< never more Steiner points than input points
+  std::size_t max_steiner = 0;  ///< never more Steiner points than input points
   std::uint64_t steiner_points = 0;
   std::uint64_t steiner_refused = 0;  ///< refusals of Steiner points themselves
 

@@ -13,6 +13,7 @@
 namespace molar::degeneracy {
 
 template <class B>
-using Strategies = std::tuple<NoneStrategy, SymbolicStrategy, RejectStrategy<B>, PerturbStrategy, SteinerStrategy<B>>;
+using Strategies =
+    std::tuple<NoneStrategy, SymbolicStrategy, RejectStrategy<B>, PerturbStrategy, SteinerStrategy<B>>;
 
 }  // namespace molar::degeneracy

@@ -22,7 +22,6 @@
 /// a true zero, and nothing is guaranteed.
 #include <algorithm>
 #include <cstdint>
-
 #include <nlohmann/json.hpp>
 
 #include "molar/degeneracy/cure_support.hpp"
@@ -40,7 +39,8 @@ inline bool lexicographically_less(const double* a, const double* b) noexcept {
 
 struct SymbolicStrategy : triangulation::StrategyBase {
   static constexpr const char* name = "symbolic";
-  static constexpr const char* description = "symbolic perturbation (Devillers-Teillaud 2011, CGAL's rule): the unique Delaunay triangulation";
+  static constexpr const char* description =
+      "symbolic perturbation (Devillers-Teillaud 2011, CGAL's rule): the unique Delaunay triangulation";
   std::uint64_t sphere_ties = 0;
   std::uint64_t circle_ties = 0;
   std::uint64_t unresolved_ties = 0;  ///< ties no coefficient decided (impossible with exact input)
@@ -57,10 +57,14 @@ struct SymbolicStrategy : triangulation::StrategyBase {
       // decides, and it places p outside.
       if (pts[i] == p) return false;
       Sign o = Sign::zero;
-      if (pts[i] == p3) o = B::orient3d(p0, p1, p2, p);
-      else if (pts[i] == p2) o = B::orient3d(p0, p1, p, p3);
-      else if (pts[i] == p1) o = B::orient3d(p0, p, p2, p3);
-      else if (pts[i] == p0) o = B::orient3d(p, p1, p2, p3);
+      if (pts[i] == p3)
+        o = B::orient3d(p0, p1, p2, p);
+      else if (pts[i] == p2)
+        o = B::orient3d(p0, p1, p, p3);
+      else if (pts[i] == p1)
+        o = B::orient3d(p0, p, p2, p3);
+      else if (pts[i] == p0)
+        o = B::orient3d(p, p1, p2, p3);
       if (o != Sign::zero) return o == Sign::positive;
     }
     ++unresolved_ties;
@@ -70,8 +74,8 @@ struct SymbolicStrategy : triangulation::StrategyBase {
   /// Perturbed in-circle for p coplanar with the hull face (p0, p1, p2) and on its circumcircle.
   template <class B>
   bool circle_tie(const double* p0, const double* p1, const double* p2, const double* p) {
-    using predicates::Sign;
     using predicates::coplanar_orientation;
+    using predicates::Sign;
     ++circle_ties;
     const double* pts[4] = {p0, p1, p2, p};
     std::sort(pts, pts + 4, lexicographically_less);
@@ -79,9 +83,12 @@ struct SymbolicStrategy : triangulation::StrategyBase {
     for (int i = 3; i > 0; --i) {
       if (pts[i] == p) return false;
       Sign o = Sign::zero;
-      if (pts[i] == p2) o = coplanar_orientation<B>(p0, p1, p);
-      else if (pts[i] == p1) o = coplanar_orientation<B>(p0, p, p2);
-      else if (pts[i] == p0) o = coplanar_orientation<B>(p, p1, p2);
+      if (pts[i] == p2)
+        o = coplanar_orientation<B>(p0, p1, p);
+      else if (pts[i] == p1)
+        o = coplanar_orientation<B>(p0, p, p2);
+      else if (pts[i] == p0)
+        o = coplanar_orientation<B>(p, p1, p2);
       if (o != Sign::zero) return o * local == Sign::positive;
     }
     // Only the query's own coefficient is left; it is −local (CGAL's final case).

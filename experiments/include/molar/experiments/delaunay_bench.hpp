@@ -1,13 +1,12 @@
 #pragma once
 /// \file delaunay_bench.hpp
-/// molar against CGAL on the same points in the same run (the speed and memory comparison the README reports). Every
-/// measurement runs in a fresh child process that generates the points itself, so peak memory is
-/// that run's alone; molar and CGAL alternate, and the median of the repetitions is reported.
+/// molar against CGAL on the same points in the same run (the speed and memory comparison the README
+/// reports). Every measurement runs in a fresh child process that generates the points itself, so peak memory
+/// is that run's alone; molar and CGAL alternate, and the median of the repetitions is reported.
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace molar::experiments {
 
@@ -19,8 +18,8 @@ struct BenchCase {
 struct BenchSide {
   std::vector<double> seconds;      ///< build time (wall) of each repetition
   std::vector<double> cpu_seconds;  ///< CPU time of each repetition (ordering + insertion)
-  std::size_t peak_bytes = 0;   ///< largest peak RSS of the child
-  std::size_t base_bytes = 0;   ///< RSS after generating the points, before building
+  std::size_t peak_bytes = 0;       ///< largest peak RSS of the child
+  std::size_t base_bytes = 0;       ///< RSS after generating the points, before building
   std::size_t tetrahedra = 0;
   double median() const;
   double cpu_median() const;

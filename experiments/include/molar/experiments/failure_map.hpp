@@ -26,7 +26,7 @@ struct FailureMap {
   int size = 0;
   /// Row-major, cell (i, j) at index j·size + i: the backend's sign and the exact sign (−1, 0, 1).
   std::vector<std::int8_t> sign, exact_sign;
-  std::int64_t disagreements = 0;  ///< cells where sign ≠ exact_sign
+  std::int64_t disagreements = 0;                     ///< cells where sign ≠ exact_sign
   std::int64_t positive = 0, negative = 0, zero = 0;  ///< the backend's sign counts
 };
 

@@ -38,8 +38,8 @@
 #include <memory>
 #include <numeric>
 #include <ostream>
-#include <span>
 #include <set>
+#include <span>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -64,13 +64,12 @@ enum class Kind : std::uint8_t {
   kettner,
 };
 
-inline constexpr Kind exact_kinds[] = {Kind::lattice_sphere, Kind::pythagorean, Kind::grid, Kind::rings,
+inline constexpr Kind exact_kinds[] = {Kind::lattice_sphere, Kind::pythagorean, Kind::grid,      Kind::rings,
                                        Kind::polyhedra,      Kind::flats,       Kind::duplicates};
 inline constexpr Kind near_degenerate_kinds[] = {Kind::random_sphere, Kind::contours, Kind::kettner};
-inline constexpr Kind all_kinds[] = {Kind::lattice_sphere, Kind::pythagorean, Kind::grid,
-                                     Kind::rings,          Kind::polyhedra,   Kind::flats,
-                                     Kind::duplicates,     Kind::random_sphere, Kind::contours,
-                                     Kind::kettner};
+inline constexpr Kind all_kinds[] = {
+    Kind::lattice_sphere, Kind::pythagorean, Kind::grid,          Kind::rings,    Kind::polyhedra,
+    Kind::flats,          Kind::duplicates,  Kind::random_sphere, Kind::contours, Kind::kettner};
 
 inline std::string to_string(Kind k) {
   // The family vocabulary of families.hpp where a kind is one of its families.
@@ -100,7 +99,8 @@ inline std::string to_xyz(const Cloud& c) {
   std::ostringstream os;
   os << "# " << c.recipe << " (seed " << c.seed << ", " << c.size() << " points)\n";
   os << std::setprecision(17);
-  for (std::size_t i = 0; i < c.size(); ++i) os << c.points[i][0] << ' ' << c.points[i][1] << ' ' << c.points[i][2] << '\n';
+  for (std::size_t i = 0; i < c.size(); ++i)
+    os << c.points[i][0] << ' ' << c.points[i][1] << ' ' << c.points[i][2] << '\n';
   return os.str();
 }
 
@@ -180,7 +180,8 @@ inline std::vector<std::array<long, 2>> circle_points(long n) {
 }
 
 /// Keeps each point with probability `keep` (at least `at_least` of them if possible, in order).
-inline Points random_subset(const Points& p, double keep, std::size_t at_least, triangulation::SplitMix64& rng) {
+inline Points random_subset(const Points& p, double keep, std::size_t at_least,
+                            triangulation::SplitMix64& rng) {
   if (keep >= 1 || p.size() <= at_least) return p;
   std::vector<std::size_t> idx(p.size());
   std::iota(idx.begin(), idx.end(), 0);
@@ -211,7 +212,8 @@ inline double exact_integer_offset(double ext, triangulation::SplitMix64& rng) {
 }
 
 /// The exactly degenerate families: integer coordinates. `target` is the wished size.
-inline Points make_exact_family(Kind kind, std::size_t target, triangulation::SplitMix64& rng, std::string& recipe) {
+inline Points make_exact_family(Kind kind, std::size_t target, triangulation::SplitMix64& rng,
+                                std::string& recipe) {
   std::ostringstream r;
   Points p;
   auto pick = [&](std::initializer_list<long> v) { return *(v.begin() + rng.below(v.size())); };
@@ -219,7 +221,9 @@ inline Points make_exact_family(Kind kind, std::size_t target, triangulation::Sp
     case Kind::lattice_sphere: {
       // Sums of three squares with many representations: 3·3^k, 81, 225, 1089 = 33², 325 = 5²·13,
       // 1105 = 5·13·17 and its multiples (primes ≡ 1 mod 4 multiply the count).
-      const long n = target < 60 ? pick({3, 9, 11, 27, 81}) : target < 300 ? pick({81, 225, 325, 1089}) : pick({1105, 5525, 9945});
+      const long n = target < 60    ? pick({3, 9, 11, 27, 81})
+                     : target < 300 ? pick({81, 225, 325, 1089})
+                                    : pick({1105, 5525, 9945});
       p = sphere_points(n);
       r << "lattice-sphere N=" << n;
       break;
@@ -260,7 +264,8 @@ inline Points make_exact_family(Kind kind, std::size_t target, triangulation::Sp
         const long n = equal ? base : radii[rng() % std::size(radii)];
         for (const auto& c : circle_points(n)) p.push_back({double(c[0]), double(c[1]), double(z * spacing)});
       }
-      r << "rings " << rings << (equal ? " equal N=" : " different radii, first N=") << base << " spacing=" << spacing;
+      r << "rings " << rings << (equal ? " equal N=" : " different radii, first N=") << base
+        << " spacing=" << spacing;
       break;
     }
     case Kind::polyhedra: {
@@ -285,13 +290,17 @@ inline Points make_exact_family(Kind kind, std::size_t target, triangulation::Sp
       auto u = [&] { return double(std::int64_t(rng.below(101)) - 50); };
       for (std::size_t i = 0; i < m; ++i) p.push_back({u(), u(), u()});
       const int d[3] = {1 + int(rng() % 3), int(rng() % 3), int(rng() % 2)};
-      for (std::size_t i = 0; i < m; ++i) p.push_back({-20.0 + d[0] * double(i % 40), -20.0 + d[1] * double(i % 40), double(d[2]) * double(i % 40)});
+      for (std::size_t i = 0; i < m; ++i)
+        p.push_back(
+            {-20.0 + d[0] * double(i % 40), -20.0 + d[1] * double(i % 40), double(d[2]) * double(i % 40)});
       const int a[3] = {1, 2, 2}, b[3] = {2, 1, -2};  // orthogonal, |a| = |b| = 3: cocircular points too
       const int side = std::max(2, static_cast<int>(std::sqrt(double(m))));
       for (int i = 0; i < side; ++i)
         for (int j = 0; j < side; ++j)
-          p.push_back({double(i * a[0] + j * b[0]), double(i * a[1] + j * b[1]), double(i * a[2] + j * b[2])});
-      r << "flats m=" << m << " line=(" << d[0] << "," << d[1] << "," << d[2] << ") plane " << side << "x" << side;
+          p.push_back(
+              {double(i * a[0] + j * b[0]), double(i * a[1] + j * b[1]), double(i * a[2] + j * b[2])});
+      r << "flats m=" << m << " line=(" << d[0] << "," << d[1] << "," << d[2] << ") plane " << side << "x"
+        << side;
       break;
     }
     case Kind::duplicates: {
@@ -304,13 +313,15 @@ inline Points make_exact_family(Kind kind, std::size_t target, triangulation::Sp
       r << "duplicates of (" << sub << ") +" << k;
       break;
     }
-    default: break;
+    default:
+      break;
   }
   recipe = r.str();
   return p;
 }
 
-inline Points make_near_family(Kind kind, std::size_t target, triangulation::SplitMix64& rng, std::string& recipe) {
+inline Points make_near_family(Kind kind, std::size_t target, triangulation::SplitMix64& rng,
+                               std::string& recipe) {
   std::ostringstream r;
   Points p;
   switch (kind) {
@@ -350,7 +361,8 @@ inline Points make_near_family(Kind kind, std::size_t target, triangulation::Spl
             Point q = c;
             const int off[3] = {i, j, l};
             for (int a = 0; a < 3; ++a)
-              for (int s = 0; s < off[a]; ++s) q[a] = std::nextafter(q[a], std::numeric_limits<double>::infinity());
+              for (int s = 0; s < off[a]; ++s)
+                q[a] = std::nextafter(q[a], std::numeric_limits<double>::infinity());
             p.push_back(q);
           }
       std::sort(p.begin(), p.end());
@@ -358,7 +370,8 @@ inline Points make_near_family(Kind kind, std::size_t target, triangulation::Spl
       r << "kettner sphere=" << m << " + adjacent-doubles grid " << k << "^3";
       break;
     }
-    default: break;
+    default:
+      break;
   }
   recipe = r.str();
   return p;
@@ -385,7 +398,8 @@ class RemovalSeq {
       if (out.recipe.find(" [shrunk]") == std::string::npos) out.recipe += " [shrunk]";
       out.points.xyz.reserve(3 * (n_ - len));
       out.points.xyz.insert(out.points.xyz.end(), c_->points.xyz.begin(), c_->points.xyz.begin() + 3 * start);
-      out.points.xyz.insert(out.points.xyz.end(), c_->points.xyz.begin() + 3 * (start + len), c_->points.xyz.end());
+      out.points.xyz.insert(out.points.xyz.end(), c_->points.xyz.begin() + 3 * (start + len),
+                            c_->points.xyz.end());
       if (!acceptable(out.points)) continue;
       return out;
     }
@@ -415,7 +429,8 @@ inline Cloud make_cloud(Kind kind, std::uint64_t seed, std::size_t target, const
   target = std::max<std::size_t>(target, 5);
   std::string recipe;
   const bool exact = std::find(std::begin(exact_kinds), std::end(exact_kinds), kind) != std::end(exact_kinds);
-  Points p = exact ? make_exact_family(kind, target, rng, recipe) : make_near_family(kind, target, rng, recipe);
+  Points p =
+      exact ? make_exact_family(kind, target, rng, recipe) : make_near_family(kind, target, rng, recipe);
   const Points full = p;
   std::ostringstream r;
   r << recipe;
@@ -470,11 +485,13 @@ inline Cloud make_cloud(Kind kind, std::uint64_t seed, std::size_t target, const
       // Inexact coordinates: an offset of 2^j·m rounds them to what they become at that magnitude.
       // Keep ~30 bits of the set's extent so it is still near-degenerate, not collapsed.
       const int je = std::ilogb(std::max(e, 1e-300)) + 30;
-      for (double& c : o) c = std::ldexp(double(1 + rng() % 7), std::clamp(je, 17, 50)) * ((rng() & 1) ? 1 : -1);
+      for (double& c : o)
+        c = std::ldexp(double(1 + rng() % 7), std::clamp(je, 17, 50)) * ((rng() & 1) ? 1 : -1);
     }
     for (auto& x : p)
       for (int a = 0; a < 3; ++a) x[a] += o[a];
-    r << std::setprecision(17) << " translate=(" << o[0] << "," << o[1] << "," << o[2] << ")" << (integral ? " exact" : " rounding");
+    r << std::setprecision(17) << " translate=(" << o[0] << "," << o[1] << "," << o[2] << ")"
+      << (integral ? " exact" : " rounding");
   }
   Cloud c;
   c.seed = seed;
@@ -512,10 +529,14 @@ rc::Gen<Cloud> gen_cloud(const Kind (&kinds)[N], std::size_t max_points = 3000, 
   });
 }
 
-inline rc::Gen<Cloud> gen_exact_cloud(std::size_t max_points = 3000) { return gen_cloud(exact_kinds, max_points); }
+inline rc::Gen<Cloud> gen_exact_cloud(std::size_t max_points = 3000) {
+  return gen_cloud(exact_kinds, max_points);
+}
 inline rc::Gen<Cloud> gen_near_degenerate_cloud(std::size_t max_points = 3000) {
   return gen_cloud(near_degenerate_kinds, max_points);
 }
-inline rc::Gen<Cloud> gen_any_cloud(std::size_t max_points = 3000) { return gen_cloud(all_kinds, max_points); }
+inline rc::Gen<Cloud> gen_any_cloud(std::size_t max_points = 3000) {
+  return gen_cloud(all_kinds, max_points);
+}
 
 }  // namespace molar::experiments

@@ -11,27 +11,27 @@
 /// benchmark's per-measurement children and the property tests' crash containment all use it.
 ///
 /// Limits, stated plainly: the job must not depend on threads started before the fork (a
-/// multi-threaded parent should spawn the molar executable instead); a memory limit under AddressSanitizer makes the sanitizer itself fail (it
-/// reserves terabytes of shadow address space), so callers should not combine the two; files the
-/// child was writing when killed may be left behind under their temporary names.
+/// multi-threaded parent should spawn the molar executable instead); a memory limit under AddressSanitizer
+/// makes the sanitizer itself fail (it reserves terabytes of shadow address space), so callers should not
+/// combine the two; files the child was writing when killed may be left behind under their temporary names.
 #include <functional>
 #include <string>
 
 namespace molar::experiments {
 
 struct IsolationLimits {
-  double timeout_seconds = 0;   ///< 0 = no timeout
-  std::size_t memory_mb = 0;    ///< 0 = no limit; else RLIMIT_AS of the child in MiB
+  double timeout_seconds = 0;  ///< 0 = no timeout
+  std::size_t memory_mb = 0;   ///< 0 = no limit; else RLIMIT_AS of the child in MiB
 };
 
 struct IsolatedRun {
   enum class End { returned, crashed, timeout, fork_failed };
   End end = End::fork_failed;
-  int exit_code = -1;       ///< the job's return value (End::returned), 0..255
-  int signal = 0;           ///< End::crashed: the signal that killed the child
-  std::string signal_name;  ///< "SIGSEGV", …
-  std::string payload;      ///< what the child wrote (possibly partial when it crashed)
-  double seconds = 0;       ///< wall-clock time of the child
+  int exit_code = -1;              ///< the job's return value (End::returned), 0..255
+  int signal = 0;                  ///< End::crashed: the signal that killed the child
+  std::string signal_name;         ///< "SIGSEGV", …
+  std::string payload;             ///< what the child wrote (possibly partial when it crashed)
+  double seconds = 0;              ///< wall-clock time of the child
   std::size_t peak_rss_bytes = 0;  ///< the child's peak resident memory (wait4)
 };
 

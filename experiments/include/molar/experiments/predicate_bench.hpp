@@ -11,10 +11,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "molar/experiments/predicate_inputs.hpp"
 #include "molar/predicates/sign.hpp"
@@ -42,8 +41,7 @@ inline std::vector<std::uint16_t> bench_call_order(std::uint64_t seed) {
 /// Calls B's predicate p on the calls `in` + order[0..count) · doubles_per_call(p) and returns the
 /// sum of the signs (`sum += sign` compiles to branches on the sign, as the Watson core's use does).
 template <class B>
-long sweep_calls(predicates::Predicate p, const double* in, const std::uint16_t* order,
-                 std::size_t count) {
+long sweep_calls(predicates::Predicate p, const double* in, const std::uint16_t* order, std::size_t count) {
   namespace pr = predicates;
   const std::size_t k = static_cast<std::size_t>(doubles_per_call(p));
   long sum = 0;

@@ -32,17 +32,14 @@ constexpr int arity(predicates::Predicate p) noexcept {
   constexpr int a[] = {3, 4, 4, 5};
   return a[static_cast<int>(p) & 3];
 }
-constexpr int dimension(predicates::Predicate p) noexcept {
-  return static_cast<int>(p) < 2 ? 2 : 3;
-}
+constexpr int dimension(predicates::Predicate p) noexcept { return static_cast<int>(p) < 2 ? 2 : 3; }
 constexpr int doubles_per_call(predicates::Predicate p) noexcept { return arity(p) * dimension(p); }
 
 /// Writes one call's arguments (doubles_per_call(p) doubles) of family `f` to `out`.
 void make_call(predicates::Predicate p, InputFamily f, triangulation::SplitMix64& rng, double* out);
 
 /// `count` calls' arguments back to back (count · doubles_per_call(p) doubles), seeded.
-std::vector<double> make_calls(predicates::Predicate p, InputFamily f, std::size_t count,
-                               std::uint64_t seed);
+std::vector<double> make_calls(predicates::Predicate p, InputFamily f, std::size_t count, std::uint64_t seed);
 
 /// Moves x by `ulps` representable doubles (negative: downwards), with std::nextafter.
 double nudge(double x, int ulps) noexcept;

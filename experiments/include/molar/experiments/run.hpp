@@ -8,10 +8,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "molar/triangulation/checker.hpp"
 #include "molar/triangulation/delaunay_types.hpp"
@@ -23,12 +22,12 @@ namespace molar::experiments {
 /// Everything that decides a run, and what to do with its mesh.
 struct RunOptions {
   triangulation::DelaunayOptions delaunay;
-  bool check = true;                  ///< run the exact checker (the outcome is `unchecked` otherwise)
-  std::filesystem::path output;       ///< mesh file to write (format by extension); empty = none
+  bool check = true;             ///< run the exact checker (the outcome is `unchecked` otherwise)
+  std::filesystem::path output;  ///< mesh file to write (format by extension); empty = none
   /// Process isolation (isolation.hpp): on when `isolate` or a limit is set.
   bool isolate = false;
-  double timeout_seconds = 0;         ///< 0 = none
-  std::size_t memory_limit_mb = 0;    ///< 0 = none
+  double timeout_seconds = 0;       ///< 0 = none
+  std::size_t memory_limit_mb = 0;  ///< 0 = none
   bool isolated() const noexcept { return isolate || timeout_seconds > 0 || memory_limit_mb > 0; }
 };
 
@@ -53,20 +52,20 @@ struct BoxComparison {
 /// Seconds per phase; `build` = order + insert, `build_cpu` its CPU time; `child` the isolated
 /// child's wall time.
 struct PhaseSeconds {
-  double read = 0, order = 0, insert = 0, build = 0, build_cpu = 0, extract = 0, check = 0, write = 0, total = 0,
-         child = 0;
+  double read = 0, order = 0, insert = 0, build = 0, build_cpu = 0, extract = 0, check = 0, write = 0,
+         total = 0, child = 0;
 };
 
 /// Where and with what a record was made.
 struct Provenance {
-  std::string commit;       ///< git commit of the source tree at build time ("unknown" outside git)
-  bool dirty = false;       ///< the tree had uncommitted changes
-  std::string compiler;     ///< e.g. "GCC 12.2.0"
-  std::string flags;        ///< build type and compile flags
-  bool statistics = true;   ///< MOLAR_STATS
-  std::string cpu;          ///< /proc/cpuinfo model name
+  std::string commit;      ///< git commit of the source tree at build time ("unknown" outside git)
+  bool dirty = false;      ///< the tree had uncommitted changes
+  std::string compiler;    ///< e.g. "GCC 12.2.0"
+  std::string flags;       ///< build type and compile flags
+  bool statistics = true;  ///< MOLAR_STATS
+  std::string cpu;         ///< /proc/cpuinfo model name
   std::string host;
-  std::string date;         ///< UTC, ISO 8601
+  std::string date;  ///< UTC, ISO 8601
 };
 Provenance current_provenance();
 

@@ -264,7 +264,8 @@ template <bool DoubleWord>
 struct AdaptiveT {
   static constexpr std::string_view name = DoubleWord ? "adaptive" : "adaptive-shewchuk";
   static constexpr std::string_view description =
-      DoubleWord ? "Shewchuk's adaptive-precision stages A-D (1997) plus a double-word stage, exact at every magnitude"
+      DoubleWord ? "Shewchuk's adaptive-precision stages A-D (1997) plus a double-word stage, exact at every "
+                   "magnitude"
                  : "Shewchuk's four stages A-D alone (a test configuration of adaptive)";
   static constexpr bool is_exact = true;
   static constexpr StageNames stage_names{{"A", "B", "C", "D", "W", "B-double", "B-int128", "scaled", "gmp"},

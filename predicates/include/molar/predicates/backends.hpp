@@ -36,7 +36,8 @@ inline constexpr std::size_t backend_count = std::tuple_size_v<Backends>;
 /// the only list of backends).
 inline constexpr auto backend_names = []<std::size_t... I>(std::index_sequence<I...>) {
   return std::array<std::string_view, sizeof...(I)>{std::tuple_element_t<I, Backends>::name...};
-}(std::make_index_sequence<backend_count>{});
+}
+(std::make_index_sequence<backend_count>{});
 
 /// "floating|adaptive|exact|cgal", for --help texts and error messages.
 inline std::string backend_names_joined(std::string_view sep = "|") {

@@ -21,7 +21,8 @@ struct Cgal {
   using P3 = Kernel::Point_3;
 
   static constexpr std::string_view name = "cgal";
-  static constexpr std::string_view description = "CGAL's Epick filtered predicates (interval filter, exact fallback): the reference";
+  static constexpr std::string_view description =
+      "CGAL's Epick filtered predicates (interval filter, exact fallback): the reference";
   static constexpr bool is_exact = true;
   static constexpr StageNames stage_names{{"epick"}, 1};
 

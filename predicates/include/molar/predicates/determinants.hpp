@@ -26,8 +26,7 @@ T incircle(const double* a, const double* b, const double* c, const double* d) {
   const T alift = adx * adx + ady * ady;
   const T blift = bdx * bdx + bdy * bdy;
   const T clift = cdx * cdx + cdy * cdy;
-  return alift * (bdx * cdy - cdx * bdy) + blift * (cdx * ady - adx * cdy) +
-         clift * (adx * bdy - bdx * ady);
+  return alift * (bdx * cdy - cdx * bdy) + blift * (cdx * ady - adx * cdy) + clift * (adx * bdy - bdx * ady);
 }
 
 /// Shewchuk's orient3d, det[a−d, b−d, c−d] (the negative of molar's orient3d).
@@ -36,8 +35,7 @@ T orient3d(const double* a, const double* b, const double* c, const double* d) {
   const T adx = T(a[0]) - T(d[0]), ady = T(a[1]) - T(d[1]), adz = T(a[2]) - T(d[2]);
   const T bdx = T(b[0]) - T(d[0]), bdy = T(b[1]) - T(d[1]), bdz = T(b[2]) - T(d[2]);
   const T cdx = T(c[0]) - T(d[0]), cdy = T(c[1]) - T(d[1]), cdz = T(c[2]) - T(d[2]);
-  return adx * (bdy * cdz - bdz * cdy) + bdx * (cdy * adz - cdz * ady) +
-         cdx * (ady * bdz - adz * bdy);
+  return adx * (bdy * cdz - bdz * cdy) + bdx * (cdy * adz - cdz * ady) + cdx * (ady * bdz - adz * bdy);
 }
 
 /// Shewchuk's insphere (the negative of molar's insphere): positive when e is inside the sphere
@@ -76,8 +74,7 @@ T lifted_incircle(const double* a, const double* b, const double* c, const doubl
   const T alift = adx * adx + ady * ady + adz * adz;
   const T blift = bdx * bdx + bdy * bdy + bdz * bdz;
   const T clift = cdx * cdx + cdy * cdy + cdz * cdz;
-  return alift * (bdx * cdy - cdx * bdy) + blift * (cdx * ady - adx * cdy) +
-         clift * (adx * bdy - bdx * ady);
+  return alift * (bdx * cdy - cdx * bdy) + blift * (cdx * ady - adx * cdy) + clift * (adx * bdy - bdx * ady);
 }
 
 }  // namespace molar::predicates::det

@@ -21,7 +21,8 @@ Sign lifted_incircle(const double* a, const double* b, const double* c, const do
 
 struct Exact {
   static constexpr std::string_view name = "exact";
-  static constexpr std::string_view description = "exact GMP rational evaluation of every determinant: slow, the oracle";
+  static constexpr std::string_view description =
+      "exact GMP rational evaluation of every determinant: slow, the oracle";
   static constexpr bool is_exact = true;
   static constexpr StageNames stage_names{{"gmp"}, 1};
 

@@ -149,8 +149,7 @@ inline int grow_expansion_zeroelim(int elen, const double* e, double b, double* 
 /// round-to-nearest-even and strongly nonoverlapping inputs (which every routine here produces);
 /// the output is strongly nonoverlapping. h has room for elen + flen; returns its length. h may
 /// not alias e or f.
-inline int expansion_sum_zeroelim(int elen, const double* e, int flen, const double* f,
-                                  double* h) noexcept {
+inline int expansion_sum_zeroelim(int elen, const double* e, int flen, const double* f, double* h) noexcept {
   int ei = 0, fi = 0;
   // next(): the next merged component, smaller magnitude first.
   auto next = [&]() noexcept -> double {

@@ -10,7 +10,8 @@ namespace molar::predicates {
 
 struct Floating {
   static constexpr std::string_view name = "floating";
-  static constexpr std::string_view description = "plain double determinants: fast and wrong near degeneracies, the one expected to break";
+  static constexpr std::string_view description =
+      "plain double determinants: fast and wrong near degeneracies, the one expected to break";
   static constexpr bool is_exact = false;
   static constexpr StageNames stage_names{{"double"}, 1};
 

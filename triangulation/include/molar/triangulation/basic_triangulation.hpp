@@ -32,7 +32,7 @@ inline void append_box(std::vector<double>& coords, const BoundingBox& box, doub
 }
 
 template <class B, class S>
-  requires DegeneracyStrategy<S, B>
+requires DegeneracyStrategy<S, B>
 class BasicTriangulation final : public Triangulation {
  public:
   BasicTriangulation(const DelaunayOptions& options, S strategy)
@@ -357,7 +357,8 @@ class BasicTriangulation final : public Triangulation {
     const Index* v = mesh.vertices(Index(t));
     if (v[0] == no_index) return false;
     for (int i = 0; i < 4; ++i)
-      if (v[i] == infinite_vertex || (name_[v[i]] >= box_vertex && name_[v[i]] < steiner_marker)) return false;
+      if (v[i] == infinite_vertex || (name_[v[i]] >= box_vertex && name_[v[i]] < steiner_marker))
+        return false;
     return true;
   }
 
@@ -410,7 +411,8 @@ class BasicTriangulation final : public Triangulation {
     DelaunayResult r;
     r.stats = stats_;
     const DelaunayStats& cs = core_.stats();
-    r.stats.vertices = cs.vertices - (options_.hull == HullMode::box ? std::min<std::size_t>(cs.vertices, 8) : 0);
+    r.stats.vertices =
+        cs.vertices - (options_.hull == HullMode::box ? std::min<std::size_t>(cs.vertices, 8) : 0);
     r.stats.duplicates = cs.duplicates;
     r.stats.walk_steps = cs.walk_steps;
     r.stats.conflict_tests = cs.conflict_tests;
@@ -451,15 +453,17 @@ class BasicTriangulation final : public Triangulation {
       for (const Tet& t : r.tets)
         for (Index x : t)
           if (x < inputs_) used[x] = 1;
-      for (std::size_t i = 0; i < inputs_; ++i) r.stats.box_lost_points += (r.duplicate_of[i] == i && !used[i]);
+      for (std::size_t i = 0; i < inputs_; ++i)
+        r.stats.box_lost_points += (r.duplicate_of[i] == i && !used[i]);
     }
   }
 
   DelaunayOptions options_;
   S strategy_;
-  std::vector<double> local_;  ///< the core's coordinates: box corners, points in insertion order, Steiner points
-  std::vector<Index> name_;    ///< per local id: input index, box_vertex + c, or steiner_marker
-  std::vector<Index> steiner_; ///< local ids of the Steiner points, in creation order
+  std::vector<double>
+      local_;  ///< the core's coordinates: box corners, points in insertion order, Steiner points
+  std::vector<Index> name_;     ///< per local id: input index, box_vertex + c, or steiner_marker
+  std::vector<Index> steiner_;  ///< local ids of the Steiner points, in creation order
   std::size_t inputs_ = 0;
   DelaunayStats stats_;
   predicates::PredicateStats predicate_stats_;

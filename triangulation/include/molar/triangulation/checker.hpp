@@ -9,7 +9,8 @@
 /// - indices in range, four distinct vertices per tetrahedron (`bad_tets`);
 /// - each face shared by at most two tetrahedra (`overshared_faces`), the two inducing opposite
 ///   orientations (`overlapping` otherwise: both apexes on one side);
-/// - if the builder's adjacency is given: it is symmetric and agrees with the faces (`asymmetric_neighbours`);
+/// - if the builder's adjacency is given: it is symmetric and agrees with the faces
+/// (`asymmetric_neighbours`);
 /// - every tetrahedron exactly positively oriented (`flat`, `inverted`);
 /// - when `require_convex_hull`: the boundary faces form a closed surface (`open_boundary_edges`)
 ///   that is connected (`extra_boundary_components`) and locally convex at its edges
@@ -24,9 +25,8 @@
 /// Outcome: `invalid` if any structural or orientation count is non-zero, else `valid-not-delaunay`
 /// if a face is not locally Delaunay, else `valid-delaunay`.
 #include <cstddef>
-#include <span>
-
 #include <nlohmann/json.hpp>
+#include <span>
 
 #include "molar/triangulation/mesh_data.hpp"
 #include "molar/triangulation/outcome.hpp"
@@ -43,11 +43,11 @@ struct CheckOptions {
 };
 
 struct CheckCounts {
-  std::size_t vertices = 0;             ///< distinct vertices used by tetrahedra
+  std::size_t vertices = 0;  ///< distinct vertices used by tetrahedra
   std::size_t tetrahedra = 0;
-  std::size_t missing_points = 0;       ///< input points neither vertex nor duplicate of a vertex
-  std::size_t duplicates = 0;           ///< input points not used but equal to a vertex
-  std::size_t bad_tets = 0;             ///< index out of range or repeated vertex
+  std::size_t missing_points = 0;  ///< input points neither vertex nor duplicate of a vertex
+  std::size_t duplicates = 0;      ///< input points not used but equal to a vertex
+  std::size_t bad_tets = 0;        ///< index out of range or repeated vertex
   std::size_t flat = 0;
   std::size_t inverted = 0;
   std::size_t overshared_faces = 0;
@@ -59,17 +59,18 @@ struct CheckCounts {
   std::size_t winding_errors = 0;
   std::size_t boundary_faces = 0;
   std::size_t non_delaunay_faces = 0;
-  std::size_t interior_faces = 0;       ///< faces shared by exactly two tetrahedra
+  std::size_t interior_faces = 0;  ///< faces shared by exactly two tetrahedra
   /// Boundary surface components (connected through edges) beyond the first; checked with
   /// `require_convex_hull` only: the convex hull's boundary is one sphere.
   std::size_t extra_boundary_components = 0;
 };
 
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CheckCounts, vertices, tetrahedra, missing_points, duplicates, bad_tets,
-                                                flat, inverted, overshared_faces, overlapping, asymmetric_neighbours,
-                                                open_boundary_edges, nonconvex_boundary_edges,
-                                                nonconvex_boundary_vertices, winding_errors, boundary_faces,
-                                                non_delaunay_faces, interior_faces, extra_boundary_components)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CheckCounts, vertices, tetrahedra, missing_points, duplicates,
+                                                bad_tets, flat, inverted, overshared_faces, overlapping,
+                                                asymmetric_neighbours, open_boundary_edges,
+                                                nonconvex_boundary_edges, nonconvex_boundary_vertices,
+                                                winding_errors, boundary_faces, non_delaunay_faces,
+                                                interior_faces, extra_boundary_components)
 
 struct CheckReport {
   Outcome outcome = Outcome::failed;

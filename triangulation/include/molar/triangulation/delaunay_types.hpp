@@ -4,10 +4,9 @@
 /// the command line.
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "molar/triangulation/mesh_data.hpp"
 #include "molar/triangulation/outcome.hpp"
@@ -66,8 +65,8 @@ struct DelaunayStats {
   std::size_t max_cavity = 0;
   std::size_t huge_cavities = 0;  ///< cavities with more than 63 boundary vertices (linked by rotation)
   std::size_t inconsistent_cavities = 0;
-  std::size_t refused = 0;   ///< refusals (by `accept` or an inconsistent cavity), retries included
-  std::size_t deferred = 0;  ///< points put on the deferred queue
+  std::size_t refused = 0;         ///< refusals (by `accept` or an inconsistent cavity), retries included
+  std::size_t deferred = 0;        ///< points put on the deferred queue
   std::size_t steiner_points = 0;  ///< Steiner points appended by the strategy
   std::size_t box_lost_points = 0;
   double seconds_order = 0;
@@ -101,9 +100,9 @@ NLOHMANN_JSON_SERIALIZE_ENUM(InsertionOrder, {{InsertionOrder::brio, "brio"},
                                               {InsertionOrder::input, "input"}})
 
 // The core's counts at the top level of a record (the times are the record's `seconds`).
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(DelaunayStats, points, vertices, duplicates, tetrahedra, unresolved,
-                                                walk_steps, conflict_tests, cavity_tets, max_cavity, huge_cavities,
-                                                inconsistent_cavities, refused, deferred, steiner_points,
-                                                box_lost_points, mesh_bytes)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(DelaunayStats, points, vertices, duplicates, tetrahedra,
+                                                unresolved, walk_steps, conflict_tests, cavity_tets,
+                                                max_cavity, huge_cavities, inconsistent_cavities, refused,
+                                                deferred, steiner_points, box_lost_points, mesh_bytes)
 
 }  // namespace molar::triangulation

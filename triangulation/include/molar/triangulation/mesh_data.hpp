@@ -1,8 +1,8 @@
 #pragma once
 /// \file mesh_data.hpp
 /// The plain data every part exchanges: a point set (flat xyz), tetrahedra as 4 input indices,
-/// and optional per-point (in PointSet) and per-tetrahedron fields. Indices are the input's (DESIGN.md): vertex i
-/// is input point i; Steiner points follow the input points.
+/// and optional per-point (in PointSet) and per-tetrahedron fields. Indices are the input's (DESIGN.md):
+/// vertex i is input point i; Steiner points follow the input points.
 #include <array>
 #include <cstddef>
 #include <cstdint>

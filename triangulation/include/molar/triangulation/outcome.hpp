@@ -10,8 +10,8 @@ namespace molar::triangulation {
 enum class Outcome { valid_delaunay, valid_not_delaunay, invalid, failed, crashed, timeout, unchecked };
 
 constexpr std::string_view to_string(Outcome o) noexcept {
-  constexpr std::string_view names[] = {"valid-delaunay", "valid-not-delaunay", "invalid",
-                                        "failed",         "crashed",            "timeout",  "unchecked"};
+  constexpr std::string_view names[] = {
+      "valid-delaunay", "valid-not-delaunay", "invalid", "failed", "crashed", "timeout", "unchecked"};
   return names[static_cast<int>(o)];
 }
 

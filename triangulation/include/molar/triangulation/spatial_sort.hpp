@@ -29,6 +29,7 @@ std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order,
 
 /// Reorders `indices` (into `points`) in place for `order`: the insertion order of a batch of points
 /// added to an existing triangulation.
-void order_indices(const PointSet& points, std::span<Index> indices, InsertionOrder order, std::uint64_t seed);
+void order_indices(const PointSet& points, std::span<Index> indices, InsertionOrder order,
+                   std::uint64_t seed);
 
 }  // namespace molar::triangulation

@@ -23,10 +23,9 @@
 /// an ordinary unused function.
 #include <concepts>
 #include <cstddef>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "molar/triangulation/mesh_data.hpp"
 
@@ -89,23 +88,22 @@ constexpr bool hook_agrees() {
 
 /// A degeneracy strategy for predicate backend B.
 template <class S, class B>
-concept DegeneracyStrategy =
-    std::derived_from<S, StrategyBase> && std::move_constructible<S> &&
+concept DegeneracyStrategy = std::derived_from<S, StrategyBase> && std::move_constructible<S> &&
     requires(S& s, const S& cs, const double* p, const CavityView& view) {
-      { S::name } -> std::convertible_to<const char*>;
-      { S::description } -> std::convertible_to<const char*>;
-      { S::overrides } -> std::convertible_to<StrategyHooks>;
-      { s.template sphere_tie<B>(p, p, p, p, p) } -> std::same_as<bool>;
-      { s.template circle_tie<B>(p, p, p, p) } -> std::same_as<bool>;
-      { s.accept(view) } -> std::same_as<bool>;
-      { cs.stats() } -> std::same_as<nlohmann::json>;
-      // Exact signatures of the optional hooks, whether the strategy's own or the base's.
-      requires strategy_detail::hook_agrees<S, S::overrides.prepare, strategy_detail::PrepareHook<S>,
-                                            strategy_detail::PrepareHook<StrategyBase>,
-                                            decltype(&S::prepare)>();
-      requires strategy_detail::hook_agrees<S, S::overrides.recover, strategy_detail::RecoverHook<S>,
-                                            strategy_detail::RecoverHook<StrategyBase>,
-                                            decltype(&S::recover)>();
-    };
+  { S::name } -> std::convertible_to<const char*>;
+  { S::description } -> std::convertible_to<const char*>;
+  { S::overrides } -> std::convertible_to<StrategyHooks>;
+  { s.template sphere_tie<B>(p, p, p, p, p) } -> std::same_as<bool>;
+  { s.template circle_tie<B>(p, p, p, p) } -> std::same_as<bool>;
+  { s.accept(view) } -> std::same_as<bool>;
+  { cs.stats() } -> std::same_as<nlohmann::json>;
+  // Exact signatures of the optional hooks, whether the strategy's own or the base's.
+  requires strategy_detail::hook_agrees < S, S::overrides.prepare, strategy_detail::PrepareHook<S>,
+      strategy_detail::PrepareHook<StrategyBase>,
+  decltype(&S::prepare) > ();
+  requires strategy_detail::hook_agrees < S, S::overrides.recover, strategy_detail::RecoverHook<S>,
+      strategy_detail::RecoverHook<StrategyBase>,
+  decltype(&S::recover) > ();
+};
 
 }  // namespace molar::triangulation

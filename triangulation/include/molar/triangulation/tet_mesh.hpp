@@ -56,7 +56,7 @@ class TetMesh {
   /// Slot of the ghost vertex in t, or 4 for a finite tetrahedron.
   int ghost_slot(Index t) const noexcept {
     const Index* v = vertices(t);
-    return v[0] == infinite_vertex ? 0
+    return v[0] == infinite_vertex   ? 0
            : v[1] == infinite_vertex ? 1
            : v[2] == infinite_vertex ? 2
            : v[3] == infinite_vertex ? 3
@@ -84,7 +84,8 @@ class TetMesh {
 
   /// Bytes held by the arrays (capacity, not size): the mesh's share of peak memory.
   std::size_t bytes() const noexcept {
-    return v_.capacity() * sizeof(Tet) + (n_.capacity() + mark_.capacity() + free_.capacity()) * sizeof(Index);
+    return v_.capacity() * sizeof(Tet) +
+           (n_.capacity() + mark_.capacity() + free_.capacity()) * sizeof(Index);
   }
 
   std::vector<Tet>& vertex_array() noexcept { return v_; }

@@ -18,11 +18,10 @@
 #include <array>
 #include <cstddef>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "molar/triangulation/delaunay_types.hpp"
 #include "molar/triangulation/mesh_data.hpp"

@@ -19,16 +19,16 @@
 ///   (positively oriented because p sees the face from c's side); the new tetrahedra are linked
 ///   to each other through the cavity-boundary edges they share, found in a table indexed by
 ///   local numbers of the boundary vertices (or, for huge cavities, by turning around each edge
-///   inside the old cavity). Everything is computed into reused buffers first and committed only if consistent and
-///   accepted by the strategy, so an inexact backend can make the core refuse a point but never
-///   corrupt the mesh.
+///   inside the old cavity). Everything is computed into reused buffers first and committed only if
+///   consistent and accepted by the strategy, so an inexact backend can make the core refuse a point but
+///   never corrupt the mesh.
 /// - refusal path (DESIGN.md's `recover` hook; taken only when `accept` or the consistency check
 ///   refuses): a strategy with `recover` answers defer (the point joins a deferred queue processed in
 ///   rounds after the main loop), retry (it has moved the point), steiner (it has appended points to
 ///   the coordinates; they are inserted first, then the point is deferred) or give up; without
-///   `recover` (none, symbolic: the default hook of strategy.hpp) the point is reported as unresolved. At most `max_refusals` refusals
-///   per point, so every run terminates whatever the strategy does. The success path is unchanged:
-///   for `none`/`symbolic` `accept` is an inline `return true`.
+///   `recover` (none, symbolic: the default hook of strategy.hpp) the point is reported as unresolved. At
+///   most `max_refusals` refusals per point, so every run terminates whatever the strategy does. The success
+///   path is unchanged: for `none`/`symbolic` `accept` is an inline `return true`.
 /// - the problem is bounded by a ghost vertex (`infinite_vertex`): a ghost tetrahedron is a hull
 ///   face plus the ghost; it conflicts with p when p is strictly beyond the face, or in the face's
 ///   plane and inside its circumcircle (CGAL's Delaunay_triangulation_3::side_of_sphere). Box mode
@@ -56,7 +56,7 @@ namespace molar::triangulation {
 inline constexpr std::size_t max_refusals = 64;
 
 template <class B, class S>
-  requires DegeneracyStrategy<S, B>
+requires DegeneracyStrategy<S, B>
 class Watson {
  public:
   using Sign = predicates::Sign;
@@ -176,7 +176,9 @@ class Watson {
       }
     }
     if (id == n) {
-      failure_ = ib == n ? "all points coincide" : ic == n ? "all points are collinear" : "all points are coplanar";
+      failure_ = ib == n   ? "all points coincide"
+                 : ic == n ? "all points are collinear"
+                           : "all points are coplanar";
       degenerate_input_ = true;
       return false;
     }
@@ -639,7 +641,7 @@ class Watson {
   std::uint32_t stamp_ = 1;
   std::uint32_t base_ = 0;
   std::vector<Index> cavity_, boundary_, new_v_, new_outer_, links_, slot_, face_new_;
-  std::vector<Index> edge_table_;            ///< edge_table_side² first faces, no_index = empty
+  std::vector<Index> edge_table_;  ///< edge_table_side² first faces, no_index = empty
   std::vector<std::size_t> used_edges_;
   std::vector<std::uint64_t> vertex_local_;  ///< per vertex: (insertion tag << 8) | local number
 
