@@ -10,9 +10,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/families.hpp"
 #include "molar/experiments/isolation.hpp"
+#include "molar/experiments/run.hpp"
 #include "molar/triangulation/clock.hpp"
 
 namespace molar::experiments {
@@ -56,17 +56,19 @@ ChildResult run_child(const BenchCase& c, bool cgal, const std::string& backend,
           r.seconds = clock.seconds();
           r.tetrahedra = dt.number_of_finite_cells();
         } else {
-          triangulation::DelaunayOptions o;
-          o.predicates = backend;
-          o.strategy = strategy;
-          o.seed = seed;
+          RunOptions o;  // the pipeline, unchecked: the bench times the build
+          o.delaunay.predicates = backend;
+          o.delaunay.strategy = strategy;
+          o.delaunay.seed = seed;
+          o.check = false;
           r.base_bytes = current_rss_bytes();
-          const auto res = degeneracy::triangulate(pts, o);
+          const RunRecord rec = run_delaunay(std::move(pts), c.family, o);
+          if (rec.outcome == triangulation::Outcome::failed) throw std::runtime_error(rec.failure);
           // CPU time of ordering + insertion, as CGAL's is of its constructor (which sorts and
           // inserts): the robust figure on a busy machine.
-          r.cpu_seconds = res.stats.cpu_seconds_build;
-          r.seconds = res.stats.seconds_order + res.stats.seconds_insert;
-          r.tetrahedra = res.stats.tetrahedra;
+          r.cpu_seconds = rec.seconds.build_cpu;
+          r.seconds = rec.seconds.build;
+          r.tetrahedra = rec.counts.tetrahedra;
         }
         payload = nlohmann::json(r).dump();
         return 0;

@@ -92,7 +92,8 @@ BoxComparison compare_box(const PointSet& points, const RunOptions& o, const Del
 }
 
 /// The run itself, in this process.
-RunRecord run_here(PointSet points, const std::string& source, const RunOptions& o) {
+RunRecord run_here(PointSet points, const std::string& source, const RunOptions& o,
+                   DelaunayResult* mesh_out) {
   const Stopwatch total;
   RunRecord rec;
   rec.input = source;
@@ -120,6 +121,7 @@ RunRecord run_here(PointSet points, const std::string& source, const RunOptions&
   if (r.outcome == Outcome::failed) {
     rec.seconds.total = total.seconds();
     rec.peak_rss_bytes = peak_rss_bytes();
+    if (mesh_out) *mesh_out = std::move(r);
     return rec;
   }
 
@@ -145,7 +147,7 @@ RunRecord run_here(PointSet points, const std::string& source, const RunOptions&
     const Stopwatch clock;
     MeshData mesh;
     mesh.points = std::move(points);
-    mesh.tets = std::move(r.tets);
+    mesh.tets = mesh_out ? r.tets : std::move(r.tets);
     if (steiner) {
       mesh.points.steiner.assign(n + steiner, 0);
       std::fill(mesh.points.steiner.begin() + std::ptrdiff_t(n), mesh.points.steiner.end(), 1);
@@ -157,6 +159,7 @@ RunRecord run_here(PointSet points, const std::string& source, const RunOptions&
   }
   rec.seconds.total = total.seconds();
   rec.peak_rss_bytes = peak_rss_bytes();
+  if (mesh_out) *mesh_out = std::move(r);
   return rec;
 }
 
@@ -170,7 +173,7 @@ RunRecord run_isolated_record(const PointSet& points, const std::string& source,
   const IsolatedRun run = run_isolated(
       [&](std::string& payload) {
         try {
-          RunRecord rec = run_here(points, source, inner);
+          RunRecord rec = run_here(points, source, inner, nullptr);
           rec.options = o;
           payload = nlohmann::json(rec).dump();
           return 0;
@@ -330,9 +333,13 @@ std::string summary_text(const RunRecord& r) {
   return out.str();
 }
 
-RunRecord run_delaunay(PointSet points, const std::string& source, const RunOptions& options) {
-  if (options.isolated()) return run_isolated_record(points, source, options);
-  return run_here(std::move(points), source, options);
+RunRecord run_delaunay(PointSet points, const std::string& source, const RunOptions& options,
+                       DelaunayResult* mesh) {
+  if (options.isolated()) {
+    if (mesh) throw std::invalid_argument("run_delaunay: an isolated run cannot hand back its mesh");
+    return run_isolated_record(points, source, options);
+  }
+  return run_here(std::move(points), source, options, mesh);
 }
 
 }  // namespace molar::experiments

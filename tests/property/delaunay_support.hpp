@@ -37,6 +37,7 @@
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/generators.hpp"
 #include "molar/experiments/isolation.hpp"
+#include "molar/experiments/run.hpp"
 #include "molar/io/io.hpp"
 #include "molar/triangulation/checker.hpp"
 
@@ -207,23 +208,26 @@ struct RunResult {
   triangulation::CheckReport report;
 };
 
+/// The run pipeline (experiments/run.hpp) unchecked, then this suite's own verdict: the checker on
+/// the input points alone (a Steiner point's tetrahedra count against the mesh here), which the
+/// brute-force verdict below mirrors.
 inline RunResult run(const PointSet& points, const std::string& backend, const std::string& strategy,
                      triangulation::InsertionOrder order = triangulation::InsertionOrder::brio) {
-  DelaunayOptions o;
-  o.predicates = backend;
-  o.strategy = strategy;
-  o.order = order;
+  experiments::RunOptions o;
+  o.delaunay.predicates = backend;
+  o.delaunay.strategy = strategy;
+  o.delaunay.order = order;
+  o.check = false;
   RunResult x;
-  try {
-    x.result = degeneracy::triangulate(points, o);
-  } catch (const degeneracy::DegenerateInput& e) {
+  const experiments::RunRecord rec = experiments::run_delaunay(points, "property", o, &x.result);
+  if (rec.input_error) {
     x.degenerate = true;
-    x.message = e.what();
+    x.message = rec.input_error->reason;
     return x;
   }
-  if (x.result.outcome == Outcome::failed) {
+  if (rec.outcome == Outcome::failed) {
     x.outcome = Outcome::failed;
-    x.message = x.result.failure;
+    x.message = rec.failure;
     return x;
   }
   x.report = triangulation::check_mesh(points, x.result.tets, {}, x.result.neighbours);

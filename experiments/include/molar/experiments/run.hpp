@@ -94,8 +94,11 @@ void from_json(const nlohmann::json& j, RunRecord& r);
 /// triangulation, writes options.output, and returns the record. Never throws for a weak
 /// combination (its failure is the outcome); an input with no 3D triangulation is returned as
 /// `input_error`. Runs in an isolated child when options.isolated(): a crash or a timeout is then
-/// the outcome.
-RunRecord run_delaunay(triangulation::PointSet points, const std::string& source, const RunOptions& options);
+/// the outcome. `mesh`, when given (in-process runs only: std::invalid_argument otherwise),
+/// receives the mesh itself, for callers that judge it further (the property tests' brute-force
+/// verdicts).
+RunRecord run_delaunay(triangulation::PointSet points, const std::string& source, const RunOptions& options,
+                       triangulation::DelaunayResult* mesh = nullptr);
 
 /// The record for a person: counts, build time, memory per point, box comparison, failure or
 /// signal, the checker's violations (never its sizes) and the outcome, a few lines.
