@@ -1,0 +1,165 @@
+// `molar mesh`: slices (a slice file, or the built-in phantom) to a labelled, carved, repaired
+// multi-material tetrahedral mesh, written in the FEM formats the extensions name.
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "molar/degeneracy/registry.hpp"
+#include "molar/io/atomic.hpp"
+#include "molar/io/mesh.hpp"
+#include "molar/tooth/phantom.hpp"
+#include "molar/tooth/slices.hpp"
+#include "molar/tooth/tooth_mesher.hpp"
+#include "molar/triangulation/checker.hpp"
+
+namespace molar::apps {
+namespace {
+
+struct MeshArgs {
+  std::string input;
+  std::string materials = "enamel,dentine,pulp";
+  std::string predicates = "adaptive";
+  std::string strategy = "symbolic";
+  double point_spacing = 0.25;
+  double tolerance = 0.05;
+  std::string interior = "auto";
+  std::string repair = "on";
+  std::string labels = "auto";
+  int phantom_slices = 12;
+  double phantom_spacing = 1.0;
+  std::vector<std::string> outputs;
+  std::string stats;
+};
+
+constexpr const char* mesh_description = R"(Mesh a tooth into labelled tetrahedra (enamel 1, dentine 2, pulp 3).
+
+INPUT is a slice file (.json, `molar slices`), or nothing: the built-in lower molar phantom cut into
+12 slices 1 mm apart (the published method's set-up). Stages (tooth/README.md, "The tooth mesh"):
+  1 points     the contours' B-spline points (--point-spacing) and, with --interior auto, a grid on
+               each cut inside the tooth, as fine as the cuts are apart, kept half a spacing off the
+               contours;
+  2 delaunay   the chosen --predicates x --strategy (default adaptive/symbolic);
+  3 conformity every tetrahedron between two adjacent cuts (a point on the crossed cut kills each
+               one that spans a cut) and every contour segment a mesh edge (encroached segments
+               split at their midpoints), each point inserted through the core;
+  4 labels     a tetrahedron with a face in a cut takes that face's region in the slice; the others
+               the shape-based interpolation of the slices' signed distances at their centroid, or,
+               for the phantom, its true solids (--labels slices forces the slice rule);
+  5 carving    the outside removed; detached pieces and islands of a material below 0.1 % of the
+               tooth's volume removed or absorbed by their surroundings;
+  6 repair     tetrahedra whose label disagrees with the field at an edge midpoint or face centroid by
+               more than 0.05 mm, and material surfaces with non-manifold edges, repaired by inserting
+               the zero crossing (or midpoint) of the longest offending edge, at most 8 rounds, no
+               edge shorter than 0.2 x the point spacing; what is left is reported.
+Outputs (-o, several allowed, format by extension): .vtu, .msh (4.1), .mesh (Medit), .node (+.ele),
+.tets. --stats writes the report as JSON. Exit codes: 0 success, 1 the exact checker found the mesh
+invalid, 2 bad input or usage (nothing is written).)";
+
+}  // namespace
+
+void add_mesh_command(CLI::App& app, int& exit_code) {
+  auto a = std::make_shared<MeshArgs>();
+  auto* sub = app.add_subcommand("mesh", "Labelled multi-material tetrahedral mesh of a tooth");
+  sub->description(mesh_description);
+  sub->add_option("input", a->input, "slice file (.json); none: the built-in phantom")->check(CLI::ExistingFile);
+  sub->add_option("--materials", a->materials,
+                  "enamel,dentine,pulp (three tissues) or enamel (the tooth as one solid, the paper's "
+                  "enamel-only mesh)")
+      ->check(CLI::IsMember({"enamel,dentine,pulp", "enamel"}))
+      ->capture_default_str();
+  sub->add_option("--predicates", a->predicates, "predicate backend")
+      ->check(CLI::IsMember(degeneracy::backend_names()))
+      ->capture_default_str();
+  sub->add_option("--strategy", a->strategy, "degeneracy strategy")
+      ->check(CLI::IsMember(degeneracy::strategy_names()))
+      ->capture_default_str();
+  sub->add_option("--point-spacing", a->point_spacing, "arc length between contour points (mm)")
+      ->check(finite_positive)
+      ->capture_default_str();
+  sub->add_option("--tolerance", a->tolerance, "B-spline fit tolerance (mm)")
+      ->check(finite_positive)
+      ->capture_default_str();
+  sub->add_option("--interior", a->interior, "interior points on each cut: auto or none")
+      ->check(CLI::IsMember({"auto", "none"}))
+      ->capture_default_str();
+  sub->add_option("--repair", a->repair, "interface repair: on or off")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  sub->add_option("--labels", a->labels,
+                  "between cuts: auto (the true solids where the input has them, else the slices) or "
+                  "slices")
+      ->check(CLI::IsMember({"auto", "slices"}))
+      ->capture_default_str();
+  sub->add_option("--phantom-slices", a->phantom_slices, "phantom: number of cuts")
+      ->check(CLI::Range(2, 10000))
+      ->capture_default_str();
+  sub->add_option("--phantom-spacing", a->phantom_spacing, "phantom: distance between cuts (mm)")
+      ->check(finite_positive)
+      ->capture_default_str();
+  sub->add_option("-o,--output", a->outputs, "mesh files to write (.vtu .msh .mesh .node .tets)");
+  sub->add_option("--stats", a->stats, "write the report as JSON");
+  sub->callback([a, &exit_code] {
+    std::vector<std::filesystem::path> inputs, outputs;
+    if (!a->input.empty()) inputs.emplace_back(a->input);
+    for (const auto& o : a->outputs) {
+      if (!io::is_mesh_extension(o))
+        throw UsageError("mesh: " + o + ": unknown mesh extension (.vtu .msh .mesh .node .tets)");
+      outputs.emplace_back(o);
+    }
+    if (!a->stats.empty()) outputs.emplace_back(a->stats);
+    io::require_distinct_files(inputs, outputs);
+
+    tooth::SliceSet set;
+    tooth::SolidOracle solid;
+    std::string file = a->input;
+    if (a->input.empty()) {
+      file = "phantom";
+      const auto heights = tooth::phantom_heights(a->phantom_slices, a->phantom_spacing);
+      if (stderr_is_terminal()) std::cerr << "cutting the phantom at " << heights.size() << " heights...\n";
+      auto phantom = std::make_shared<tooth::MolarPhantom>();
+      set = tooth::phantom_slices(*phantom, heights);
+      solid = [phantom](double x, double y, double h) {
+        const double d = phantom->dentine(x, y, h);
+        return std::array<double, 3>{std::min(phantom->enamel(x, y, h), d), d, phantom->pulp(x, y, h)};
+      };
+    } else {
+      set = tooth::read_slices(a->input);
+    }
+    tooth::ToothMeshOptions o;
+    o.enamel_only = a->materials == "enamel";
+    o.predicates = a->predicates;
+    o.strategy = a->strategy;
+    o.points.point_spacing = a->point_spacing;
+    o.points.fit.tolerance = a->tolerance;
+    o.interior_spacing = a->interior == "auto" ? -1.0 : 0.0;
+    o.repair = a->repair == "on";
+    o.slice_labels = a->labels == "slices";
+    if (stderr_is_terminal()) o.progress = [](const std::string& stage) { std::cerr << "mesh: " << stage << "...\n"; };
+    tooth::ToothMeshReport report;
+    const tooth::MaterialMesh mesh = tooth::mesh_slices(set, o, report, solid, file);
+
+    triangulation::CheckOptions co;
+    co.require_convex_hull = false;
+    const auto check = triangulation::check_mesh(mesh.mesh.points, mesh.mesh.tets, co);
+    const bool valid = check.outcome != triangulation::Outcome::invalid && check.outcome != triangulation::Outcome::failed;
+    for (const auto& out : a->outputs) io::write_mesh(out, mesh.mesh);
+    if (!a->stats.empty()) {
+      nlohmann::json j = tooth::to_json(report);
+      j["source"] = file;
+      j["check"] = triangulation::to_json(check);
+      io::write_atomically(a->stats, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
+    }
+    std::cout << "mesh of " << file << " (" << report.slices << " slices, " << a->predicates << "/"
+              << a->strategy << ")\n"
+              << tooth::summary_text(report) << "exact check: " << to_string(check.outcome) << "\n";
+    for (const auto& out : a->outputs) std::cout << "wrote " << out << "\n";
+    exit_code = valid ? 0 : 1;
+  });
+}
+
+}  // namespace molar::apps

@@ -1,0 +1,893 @@
+#include "molar/tooth/tooth_mesher.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "molar/degeneracy/registry.hpp"
+#include "molar/io/error.hpp"
+#include "molar/tooth/slice_fields.hpp"
+#include "molar/triangulation/clock.hpp"
+
+namespace molar::tooth {
+
+namespace {
+
+using triangulation::Index;
+using triangulation::no_index;
+using triangulation::Tet;
+using Vec3 = std::array<double, 3>;
+
+/// Which vertex pairs of a tetrahedron are its six edges, and which vertices its four faces (face f
+/// opposite vertex f).
+constexpr int edge_ends[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+constexpr int face_verts[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+
+std::uint64_t edge_key(Index a, Index b) noexcept {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) | b;
+}
+
+Vec3 mid(const Vec3& a, const Vec3& b) { return {(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2}; }
+double dist(const Vec3& a, const Vec3& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
+double tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+  const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+  const double wx = d[0] - a[0], wy = d[1] - a[1], wz = d[2] - a[2];
+  return (ux * (vy * wz - vz * wy) - uy * (vx * wz - vz * wx) + uz * (vx * wy - vy * wx)) / 6.0;
+}
+
+/// The sign pattern a material has in the three nested fields (negative = inside).
+std::array<bool, 3> inside_pattern(Material m) {
+  switch (m) {
+    case Material::pulp:
+      return {true, true, true};
+    case Material::dentine:
+      return {true, true, false};
+    case Material::enamel:
+      return {true, false, false};
+    case Material::outside:
+      break;
+  }
+  return {false, false, false};
+}
+
+/// The vertices of the mesh being built, in the slice frame: input points of the core in the order
+/// inserted. `cut` is the slice index of a vertex that lies exactly on a cut (its z is that cut's
+/// height), else -1.
+struct Vertices {
+  std::vector<Vec3> xyz;
+  std::vector<std::int32_t> cut;
+  std::vector<std::uint8_t> added;  ///< inserted by the mesher (not a contour or interior point)
+  void add(const Vec3& p, std::int32_t c, bool by_mesher) {
+    xyz.push_back(p);
+    cut.push_back(c);
+    added.push_back(by_mesher ? 1 : 0);
+  }
+};
+
+/// One contour as a cycle of vertex names; the mesher splits its segments.
+struct Loop {
+  std::uint32_t slice;
+  std::vector<Index> verts;
+};
+
+class Mesher {
+ public:
+  Mesher(const SliceSet& set, const ToothMeshOptions& options, ToothMeshReport& report,
+         const SolidOracle& solid, const std::string& file)
+      : set_(set), opt_(options), rep_(report), solid_(solid), file_(file) {}
+
+  MaterialMesh run();
+
+ private:
+  void progress(const std::string& stage) const {
+    if (opt_.progress) opt_.progress(stage);
+  }
+  void make_points();
+  void add_scaffold(const std::vector<std::vector<Contour>>& contours);
+  void insert(const std::vector<Vec3>& pts, const std::vector<std::int32_t>& cuts);
+  /// The current mesh: tets (names), neighbours, and positions of every name (strategy Steiner
+  /// points appended to the vertex table as they appear).
+  void refresh();
+  const Vec3& pos(Index v) const { return all_[v]; }
+  bool conform();
+  /// The fields at p: on a cut (`cut` ≥ 0) the slice's own, whatever the solids say (the slices are
+  /// the data there, and the mesh reproduces their regions); between cuts the solids' when there are
+  /// some, else the interpolated slices'.
+  std::array<double, 3> sample(const Vec3& p, std::int32_t cut) const;
+  std::array<double, 3> solid_fields(const Vec3& p) const;
+  std::int32_t common_cut(Index a, Index b) const { return cuts_[a] >= 0 && cuts_[a] == cuts_[b] ? cuts_[a] : -1; }
+  Material slice_rule_label(std::size_t t) const;
+  void label();
+  void absorb_islands();
+  std::size_t find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32_t>& cuts);
+  std::size_t nonmanifold_edges(std::vector<Vec3>* pts, std::vector<std::int32_t>* cuts);
+  bool far_enough(const Vec3& p, const Tet& tet) const;
+  MaterialMesh finish();
+
+  const SliceSet& set_;
+  const ToothMeshOptions& opt_;
+  ToothMeshReport& rep_;
+  const SolidOracle& solid_;
+  std::string file_;
+
+  std::vector<double> heights_;
+  std::unique_ptr<SliceFields> fields_;
+  Vertices v_;
+  std::vector<Loop> loops_;
+  std::unique_ptr<triangulation::Triangulation> tri_;
+  triangulation::DelaunayResult mesh_;
+  std::vector<Vec3> all_;           // positions of every vertex name of mesh_
+  std::vector<std::int32_t> cuts_;  // cut of every name, -1 off the cuts
+  std::vector<Material> labels_;
+  double min_edge_ = 0.0;
+  double tooth_volume_ = 0.0;
+};
+
+void Mesher::make_points() {
+  PointCloudOptions po = opt_.points;
+  po.world = false;
+  const PointCloud cloud = contours_to_points(set_, po, file_);
+  rep_.contour_points = cloud.points.size();
+  std::vector<std::vector<Contour>> contours(set_.slices.size());
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const auto& p = cloud.points[i];
+    const bool starts = i == 0 || cloud.points[i - 1].slice != p.slice || cloud.points[i - 1].contour != p.contour;
+    if (starts) {
+      loops_.push_back({p.slice, {}});
+      contours[p.slice].push_back({p.boundary, {}});
+    }
+    loops_.back().verts.push_back(static_cast<Index>(v_.xyz.size()));
+    contours[p.slice].back().points.push_back({p.xyz[0], p.xyz[1]});
+    v_.add({p.xyz[0], p.xyz[1], set_.slices[p.slice].height}, static_cast<std::int32_t>(p.slice), false);
+  }
+  fields_ = std::make_unique<SliceFields>(contours, heights_);
+  add_scaffold(contours);
+  // Trapezoid-rule volumes over the regions' areas (enamel = tooth − dentine, dentine = dentine − pulp).
+  std::vector<std::array<double, 4>> areas(contours.size());
+  for (std::size_t s = 0; s < contours.size(); ++s) {
+    std::array<double, 3> region{};  // tooth, dentine, pulp
+    bool has_enamel = false;
+    for (const auto& c : contours[s]) has_enamel |= c.boundary == Boundary::enamel;
+    for (const auto& c : contours[s]) {
+      const double a = std::abs(signed_area(c.points));
+      // Even–odd: a contour inside another of its boundary is a hole.
+      int depth = 0;
+      for (const auto& o : contours[s])
+        if (&o != &c && o.boundary == c.boundary) {
+          bool in = false;  // c's first vertex in o (crossing number)
+          const auto& q = c.points[0];
+          for (std::size_t i = 0, j = o.points.size() - 1; i < o.points.size(); j = i++) {
+            const auto& pa = o.points[i];
+            const auto& pb = o.points[j];
+            if ((pa[1] > q[1]) != (pb[1] > q[1]) &&
+                q[0] < (pb[0] - pa[0]) * (q[1] - pa[1]) / (pb[1] - pa[1]) + pa[0])
+              in = !in;
+          }
+          depth += in;
+        }
+      const double signed_a = depth % 2 ? -a : a;
+      if (c.boundary == Boundary::pulp) region[2] += signed_a;
+      if (c.boundary == Boundary::dentine) region[1] += signed_a;
+      if (c.boundary == Boundary::enamel || (!has_enamel && c.boundary == Boundary::dentine))
+        region[0] += signed_a;
+    }
+    areas[s] = {0.0, region[0] - region[1], region[1] - region[2], region[2]};
+  }
+  for (std::size_t s = 0; s + 1 < contours.size(); ++s)
+    for (int m = 1; m < 4; ++m)
+      rep_.trapezoid_volume[m] += (areas[s][m] + areas[s + 1][m]) / 2 * (heights_[s + 1] - heights_[s]);
+}
+
+void Mesher::add_scaffold(const std::vector<std::vector<Contour>>& contours) {
+  // The frame: the same rectangle around every slice's contours on every cut, its sides sampled at
+  // the grid spacing at the same positions on each cut. The hull of all points is then the prism
+  // over the rectangle, whose side faces join adjacent cuts only; without it the convex hull's faces
+  // join far-apart cuts, and a hull face can never be removed by inserting points inside the hull.
+  // (The published method's bounding box plays the same part for Watson's algorithm.)
+  const double slab = (heights_.back() - heights_.front()) / static_cast<double>(heights_.size() - 1);
+  const double g = opt_.interior_spacing > 0 ? opt_.interior_spacing : slab;
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  for (const auto& slice : contours)
+    for (const auto& c : slice)
+      for (const auto& p : c.points) {
+        x0 = std::min(x0, p[0]);
+        y0 = std::min(y0, p[1]);
+        x1 = std::max(x1, p[0]);
+        y1 = std::max(y1, p[1]);
+      }
+  const auto nx = static_cast<long long>(std::ceil((x1 - x0) / g)) + 2;
+  const auto ny = static_cast<long long>(std::ceil((y1 - y0) / g)) + 2;
+  const double fx0 = x0 - g, fy0 = y0 - g;
+  const auto frame_x = [&](long long i) { return i == nx ? x1 + g : fx0 + static_cast<double>(i) * ((x1 + g - fx0) / static_cast<double>(nx)); };
+  const auto frame_y = [&](long long j) { return j == ny ? y1 + g : fy0 + static_cast<double>(j) * ((y1 + g - fy0) / static_cast<double>(ny)); };
+  for (std::size_t s = 0; s < contours.size(); ++s) {
+    const double h = heights_[s];
+    for (long long i = 0; i < nx; ++i) {
+      v_.add({frame_x(i), fy0, h}, static_cast<std::int32_t>(s), false);
+      v_.add({frame_x(i + 1), y1 + g, h}, static_cast<std::int32_t>(s), false);
+    }
+    for (long long j = 0; j < ny; ++j) {
+      v_.add({x1 + g, frame_y(j), h}, static_cast<std::int32_t>(s), false);
+      v_.add({fx0, frame_y(j + 1), h}, static_cast<std::int32_t>(s), false);
+    }
+    rep_.frame_points += static_cast<std::size_t>(2 * (nx + ny));
+    if (opt_.interior_spacing == 0.0) continue;
+    // Interior grid: nodes at integer multiples of g, staggered by half a spacing on odd cuts so
+    // that the nodes of adjacent cuts do not stack into cospherical cubes; inside the frame by half a
+    // spacing and half a spacing off every contour (no encroached contour segment, no sliver
+    // against the contour points). Outside the tooth they are scaffolding that carving removes.
+    const double shift = (s % 2) ? g / 2 : 0.0;
+    const auto i0 = static_cast<long long>(std::ceil((fx0 + g / 2 - shift) / g));
+    const auto i1 = static_cast<long long>(std::floor((x1 + g / 2 - shift) / g));
+    const auto j0 = static_cast<long long>(std::ceil((fy0 + g / 2 - shift) / g));
+    const auto j1 = static_cast<long long>(std::floor((y1 + g / 2 - shift) / g));
+    for (long long i = i0; i <= i1; ++i)
+      for (long long j = j0; j <= j1; ++j) {
+        const double x = shift + static_cast<double>(i) * g, y = shift + static_cast<double>(j) * g;
+        const auto phi = fields_->slice_fields(s, x, y);
+        if (std::abs(phi[0]) < g / 2 || std::abs(phi[1]) < g / 2 || std::abs(phi[2]) < g / 2) continue;
+        v_.add({x, y, h}, static_cast<std::int32_t>(s), false);
+        if (phi[0] < 0) ++rep_.interior_points;
+        else ++rep_.scaffold_points;
+      }
+  }
+}
+
+void Mesher::insert(const std::vector<Vec3>& pts, const std::vector<std::int32_t>& cuts) {
+  if (v_.xyz.size() + pts.size() > opt_.max_points)
+    throw io::InputError(file_, 0,
+                         "meshing would need more than " + std::to_string(opt_.max_points) +
+                             " points (max_points); the slices are too sparse or too irregular to mesh");
+  triangulation::PointSet ps;
+  ps.reserve(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    ps.push_back(pts[i][0], pts[i][1], pts[i][2]);
+    v_.add(pts[i], cuts[i], true);
+  }
+  if (!tri_->insert(ps)) throw std::runtime_error("the Delaunay core gave up: " + tri_->failure());
+}
+
+void Mesher::refresh() {
+  mesh_ = tri_->extract();
+  all_.assign(v_.xyz.begin(), v_.xyz.end());
+  cuts_.assign(v_.cut.begin(), v_.cut.end());
+  for (std::size_t k = 0; k * 3 < mesh_.steiner_points.size(); ++k) {
+    const Vec3 p{mesh_.steiner_points[3 * k], mesh_.steiner_points[3 * k + 1], mesh_.steiner_points[3 * k + 2]};
+    all_.push_back(p);
+    const auto it = std::find(heights_.begin(), heights_.end(), p[2]);
+    cuts_.push_back(it == heights_.end() ? -1 : static_cast<std::int32_t>(it - heights_.begin()));
+  }
+}
+
+bool Mesher::conform() {
+  for (std::size_t round = 0;; ++round) {
+    refresh();
+    std::vector<Vec3> pts;
+    std::vector<std::int32_t> cuts;
+    // Tetrahedra spanning a cut: one point on the crossed cut, the centroid of the tetrahedron's
+    // section by that plane — inside the tetrahedron, hence inside its empty circumsphere, so the
+    // insertion destroys it.
+    std::unordered_set<std::uint64_t> taken;  // one point per cut and cell of a min_edge grid
+    std::size_t spanning = 0;
+    for (const Tet& t : mesh_.tets) {
+      double z0 = INFINITY, z1 = -INFINITY;
+      for (Index v : t) {
+        z0 = std::min(z0, pos(v)[2]);
+        z1 = std::max(z1, pos(v)[2]);
+      }
+      const std::size_t k = fields_->slab_of(z0);
+      if (!(z1 > heights_[k + 1])) continue;
+      ++spanning;
+      // Cuts strictly between z0 and z1: k+1 .. last; take the middle one.
+      std::size_t last = k + 1;
+      while (last + 1 < heights_.size() && heights_[last + 1] < z1) ++last;
+      const std::size_t m = (k + 1 + last) / 2;
+      const double h = heights_[m];
+      double cx = 0, cy = 0;
+      int count = 0;
+      for (const auto& e : edge_ends) {
+        const Vec3& a = pos(t[e[0]]);
+        const Vec3& b = pos(t[e[1]]);
+        if ((a[2] - h) * (b[2] - h) < 0) {
+          const double s = (h - a[2]) / (b[2] - a[2]);
+          cx += a[0] + s * (b[0] - a[0]);
+          cy += a[1] + s * (b[1] - a[1]);
+          ++count;
+        }
+      }
+      for (Index v : t)
+        if (pos(v)[2] == h) {
+          cx += pos(v)[0];
+          cy += pos(v)[1];
+          ++count;
+        }
+      cx /= count;
+      cy /= count;
+      const auto cell = [&](double c) { return static_cast<std::int64_t>(std::floor(c / min_edge_)) & 0xFFFFF; };
+      const std::uint64_t key = (static_cast<std::uint64_t>(m) << 40) | (static_cast<std::uint64_t>(cell(cx)) << 20) |
+                                static_cast<std::uint64_t>(cell(cy));
+      if (!taken.insert(key).second) continue;
+      pts.push_back({cx, cy, h});
+      cuts.push_back(static_cast<std::int32_t>(m));
+    }
+    const std::size_t slab_points = pts.size();
+    // Contour segments that are not edges: their midpoints (the segment is split in its loop).
+    std::unordered_set<std::uint64_t> edges;
+    edges.reserve(mesh_.tets.size() * 7);
+    for (const Tet& t : mesh_.tets)
+      for (const auto& e : edge_ends) edges.insert(edge_key(t[e[0]], t[e[1]]));
+    std::size_t missing = 0;
+    const Index next_name = static_cast<Index>(v_.xyz.size());
+    for (auto& loop : loops_) {
+      std::vector<Index> split;
+      split.reserve(loop.verts.size());
+      for (std::size_t i = 0; i < loop.verts.size(); ++i) {
+        const Index a = loop.verts[i];
+        const Index b = loop.verts[(i + 1) % loop.verts.size()];
+        split.push_back(a);
+        const Index da = mesh_.duplicate_of.empty() ? a : mesh_.duplicate_of[a];
+        const Index db = mesh_.duplicate_of.empty() ? b : mesh_.duplicate_of[b];
+        if (edges.count(edge_key(da, db))) continue;
+        ++missing;
+        Vec3 p = mid(v_.xyz[a], v_.xyz[b]);
+        p[2] = heights_[loop.slice];
+        split.push_back(next_name + static_cast<Index>(pts.size()));
+        pts.push_back(p);
+        cuts.push_back(static_cast<std::int32_t>(loop.slice));
+      }
+      loop.verts = std::move(split);
+    }
+    rep_.spanning_left = spanning;
+    rep_.missing_segments_left = missing;
+    progress("conformity round " + std::to_string(round + 1) + ": " + std::to_string(spanning) +
+             " tetrahedra span a cut, " + std::to_string(missing) + " contour segments missing, " +
+             std::to_string(v_.xyz.size()) + " points");
+    rep_.conformity_rounds = std::max(rep_.conformity_rounds, round + 1);
+    if (pts.empty()) return true;
+    if (round >= opt_.max_conformity_rounds) {
+      // Undo the loop splits that were planned for this round: they are not inserted.
+      for (auto& loop : loops_)
+        loop.verts.erase(std::remove_if(loop.verts.begin(), loop.verts.end(),
+                                        [&](Index v) { return v >= next_name; }),
+                         loop.verts.end());
+      return false;
+    }
+    rep_.slab_points += slab_points;
+    rep_.segment_points += pts.size() - slab_points;
+    insert(pts, cuts);
+  }
+}
+
+std::array<double, 3> Mesher::sample(const Vec3& p, std::int32_t cut) const {
+  if (cut >= 0) return fields_->fields(p[0], p[1], heights_[static_cast<std::size_t>(cut)]);
+  if (solid_ && !opt_.slice_labels) return solid_fields(p);
+  return fields_->fields(p[0], p[1], p[2]);
+}
+
+std::array<double, 3> Mesher::solid_fields(const Vec3& p) const {
+  // The solids between the cuts, corrected by the linear interpolation of their discrepancy from the
+  // slices at the two cuts: the field is continuous, equals the slices' on every cut (where the
+  // slices are the data and the mesh reproduces their regions) and follows the solids in between.
+  const std::size_t k = fields_->slab_of(p[2]);
+  const double h0 = heights_[k], h1 = heights_[k + 1], thickness = h1 - h0;
+  const double t = std::clamp((p[2] - h0) / thickness, 0.0, 1.0);
+  const auto at = solid_(p[0], p[1], p[2]);
+  const auto s0 = solid_(p[0], p[1], h0), s1 = solid_(p[0], p[1], h1);
+  auto c0 = fields_->slice_fields(k, p[0], p[1]), c1 = fields_->slice_fields(k + 1, p[0], p[1]);
+  std::array<double, 3> phi{};
+  for (int r = 0; r < region_count; ++r) {
+    if (std::isinf(c0[r])) c0[r] = thickness;
+    if (std::isinf(c1[r])) c1[r] = thickness;
+    phi[r] = at[r] + (1 - t) * (c0[r] - s0[r]) + t * (c1[r] - s1[r]);
+  }
+  for (int r = 1; r < region_count; ++r) phi[r] = std::max(phi[r], phi[r - 1]);
+  return phi;
+}
+
+Material Mesher::slice_rule_label(std::size_t ti) const {
+  const Tet& t = mesh_.tets[ti];
+  for (int f = 0; f < 4; ++f) {
+    const Index a = t[face_verts[f][0]], b = t[face_verts[f][1]], c = t[face_verts[f][2]];
+    const std::int32_t s = cuts_[a];
+    if (s >= 0 && cuts_[b] == s && cuts_[c] == s) {
+      const Vec3& pa = pos(a);
+      const Vec3& pb = pos(b);
+      const Vec3& pc = pos(c);
+      return fields_->slice_material(static_cast<std::size_t>(s), (pa[0] + pb[0] + pc[0]) / 3,
+                                     (pa[1] + pb[1] + pc[1]) / 3);
+    }
+  }
+  return Material::outside;  // not a face-in-cut tetrahedron: the caller uses the fields
+}
+
+void Mesher::label() {
+  labels_.assign(mesh_.tets.size(), Material::outside);
+  rep_.slice_vs_solid_disagreements = 0;
+  rep_.labelled_by_solid = 0;
+  for (std::size_t ti = 0; ti < mesh_.tets.size(); ++ti) {
+    const Tet& t = mesh_.tets[ti];
+    bool face_in_cut = false;
+    for (int f = 0; f < 4 && !face_in_cut; ++f) {
+      const std::int32_t s = cuts_[t[face_verts[f][0]]];
+      face_in_cut = s >= 0 && cuts_[t[face_verts[f][1]]] == s && cuts_[t[face_verts[f][2]]] == s;
+    }
+    Material m;
+    if (face_in_cut) {
+      m = slice_rule_label(ti);
+    } else {
+      Vec3 c{0, 0, 0};
+      for (Index v : t)
+        for (int i = 0; i < 3; ++i) c[i] += pos(v)[i] / 4;
+      const Material by_slices = material_of_fields(fields_->fields(c[0], c[1], c[2]));
+      if (solid_ && !opt_.slice_labels) {
+        m = material_of_fields(solid_fields(c));
+        ++rep_.labelled_by_solid;
+        rep_.slice_vs_solid_disagreements += m != by_slices;
+      } else {
+        m = by_slices;
+      }
+    }
+    if (opt_.enamel_only && m != Material::outside) m = Material::enamel;
+    labels_[ti] = m;
+  }
+}
+
+void Mesher::absorb_islands() {
+  // Face-connected components of equal label; a component of less than min_fragment_fraction of the
+  // tooth's volume that is not its material's largest takes the label its boundary faces meet most
+  // (a tissue piece surrounded by the outside is thereby carved). The outside's components that
+  // touch the hull are never islands.
+  const std::size_t n = mesh_.tets.size();
+  std::vector<double> vol(n);
+  tooth_volume_ = 0;
+  for (std::size_t t = 0; t < n; ++t) {
+    const Tet& q = mesh_.tets[t];
+    vol[t] = tet_volume(pos(q[0]), pos(q[1]), pos(q[2]), pos(q[3]));
+    if (labels_[t] != Material::outside) tooth_volume_ += vol[t];
+  }
+  const double threshold = opt_.min_fragment_fraction * tooth_volume_;
+  std::vector<Index> comp(n, no_index);
+  std::vector<std::vector<Index>> members;
+  std::vector<double> comp_volume;
+  std::vector<bool> touches_hull;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (comp[s] != no_index) continue;
+    const Index id = static_cast<Index>(members.size());
+    members.emplace_back();
+    comp_volume.push_back(0);
+    touches_hull.push_back(false);
+    std::vector<Index> stack{static_cast<Index>(s)};
+    comp[s] = id;
+    while (!stack.empty()) {
+      const Index t = stack.back();
+      stack.pop_back();
+      members[id].push_back(t);
+      comp_volume[id] += vol[t];
+      for (int f = 0; f < 4; ++f) {
+        const Index nb = mesh_.neighbours[4 * t + f];
+        if (nb == no_index) {
+          touches_hull[id] = true;
+          continue;
+        }
+        const Index u = nb / 4;
+        if (comp[u] == no_index && labels_[u] == labels_[t]) {
+          comp[u] = id;
+          stack.push_back(u);
+        }
+      }
+    }
+  }
+  std::array<double, 4> largest{};
+  for (std::size_t c = 0; c < members.size(); ++c) {
+    const int m = static_cast<int>(labels_[members[c][0]]);
+    largest[m] = std::max(largest[m], comp_volume[c]);
+  }
+  for (std::size_t c = 0; c < members.size(); ++c) {
+    const Material m = labels_[members[c][0]];
+    if (comp_volume[c] >= threshold || comp_volume[c] >= largest[static_cast<int>(m)]) continue;
+    if (m == Material::outside && touches_hull[c]) continue;
+    std::array<double, 4> meet{};
+    for (Index t : members[c])
+      for (int f = 0; f < 4; ++f) {
+        const Index nb = mesh_.neighbours[4 * t + f];
+        if (nb == no_index) {
+          meet[0] += 1;
+        } else if (comp[nb / 4] != c) {
+          meet[static_cast<int>(labels_[nb / 4])] += 1;
+        }
+      }
+    const auto to = static_cast<Material>(std::max_element(meet.begin(), meet.end()) - meet.begin());
+    if (to == m) continue;
+    for (Index t : members[c]) labels_[t] = to;
+    if (to == Material::outside)
+      rep_.carved_fragments += members[c].size();
+    else
+      rep_.relabelled_islands += members[c].size();
+  }
+}
+
+bool Mesher::far_enough(const Vec3& p, const Tet& tet) const {
+  for (Index v : tet)
+    if (dist(p, pos(v)) < min_edge_) return false;
+  return true;
+}
+
+std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32_t>& cuts) {
+  // A rupture: a tetrahedron whose label's sign pattern disagrees with the fields at one of its edge
+  // midpoints or face centroids by more than the tolerance. The label was decided at an anchor (the
+  // centroid, or for a face-in-cut tetrahedron its face's centroid in the cut); the interface passes
+  // between the anchor and the worst offending sample, and its zero crossing there (bisection on the
+  // segment, which lies in the tetrahedron) is the repair point: each one samples the interface, so
+  // rounds refine the interface only, until its piecewise-linear form is within the tolerance.
+  std::size_t ruptures = 0;
+  std::unordered_set<std::uint64_t> taken;
+  const int regions = opt_.enamel_only ? 1 : region_count;
+  const auto cell_key = [&](const Vec3& p) {
+    std::uint64_t k = 0;
+    for (int i = 0; i < 3; ++i)
+      k = k * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(p[i] / min_edge_)));
+    return k;
+  };
+  for (std::size_t ti = 0; ti < mesh_.tets.size(); ++ti) {
+    const Tet& t = mesh_.tets[ti];
+    const auto want = inside_pattern(labels_[ti]);
+    struct Sample {
+      Vec3 p;
+      std::int32_t cut;
+    };
+    std::array<Sample, 10> samples;
+    for (int e = 0; e < 6; ++e)
+      samples[e] = {mid(pos(t[edge_ends[e][0]]), pos(t[edge_ends[e][1]])),
+                    common_cut(t[edge_ends[e][0]], t[edge_ends[e][1]])};
+    Sample anchor{{0, 0, 0}, -1};
+    for (Index v : t)
+      for (int i = 0; i < 3; ++i) anchor.p[i] += pos(v)[i] / 4;
+    for (int f = 0; f < 4; ++f) {
+      const Index a = t[face_verts[f][0]], b = t[face_verts[f][1]], c = t[face_verts[f][2]];
+      const std::int32_t cut = common_cut(a, b) == common_cut(b, c) ? common_cut(a, b) : -1;
+      Vec3 g{(pos(a)[0] + pos(b)[0] + pos(c)[0]) / 3, (pos(a)[1] + pos(b)[1] + pos(c)[1]) / 3,
+             (pos(a)[2] + pos(b)[2] + pos(c)[2]) / 3};
+      if (cut >= 0) {
+        g[2] = heights_[static_cast<std::size_t>(cut)];
+        anchor = {g, cut};
+      }
+      samples[6 + f] = {g, cut};
+    }
+    double worst = opt_.repair_tolerance;
+    int worst_sample = -1, worst_region = -1;
+    for (int k = 0; k < 10; ++k) {
+      const auto phi = sample(samples[k].p, samples[k].cut);
+      for (int r = 0; r < regions; ++r)
+        if ((phi[r] < 0) != want[r] && std::abs(phi[r]) > worst) {
+          worst = std::abs(phi[r]);
+          worst_sample = k;
+          worst_region = r;
+        }
+    }
+    if (worst_sample < 0) continue;
+    ++ruptures;
+    const Sample& q = samples[worst_sample];
+    const std::int32_t cut = anchor.cut >= 0 && anchor.cut == q.cut ? anchor.cut : -1;
+    const auto at = [&](double u) {
+      Vec3 p{anchor.p[0] + u * (q.p[0] - anchor.p[0]), anchor.p[1] + u * (q.p[1] - anchor.p[1]),
+             anchor.p[2] + u * (q.p[2] - anchor.p[2])};
+      if (cut >= 0) p[2] = heights_[static_cast<std::size_t>(cut)];
+      return p;
+    };
+    const auto phi_at = [&](double u) { return sample(at(u), u == 0 ? anchor.cut : u == 1 ? q.cut : cut)[worst_region]; };
+    double u = 0.5;
+    const bool neg0 = phi_at(0) < 0;
+    if (neg0 != (phi_at(1) < 0)) {
+      double lo = 0, hi = 1;
+      for (int it = 0; it < 40; ++it) {
+        u = (lo + hi) / 2;
+        if ((phi_at(u) < 0) == neg0)
+          lo = u;
+        else
+          hi = u;
+      }
+      u = (lo + hi) / 2;
+    }
+    const Vec3 p = at(u);
+    if (!far_enough(p, t) || !taken.insert(cell_key(p)).second) continue;
+    pts.push_back(p);
+    cuts.push_back(cut);
+  }
+  return ruptures;
+}
+
+std::size_t Mesher::nonmanifold_edges(std::vector<Vec3>* pts, std::vector<std::int32_t>* cuts) {
+  // The surface of each material: faces between a tetrahedron of it and one of another label (or
+  // the hull). A closed manifold surface has every edge in exactly two of its faces.
+  std::size_t bad = 0;
+  for (Material m : tissues) {
+    if (opt_.enamel_only && m != Material::enamel) continue;
+    std::unordered_map<std::uint64_t, std::pair<int, std::size_t>> count;  // edge → (faces, a tet)
+    for (std::size_t t = 0; t < mesh_.tets.size(); ++t) {
+      if (labels_[t] != m) continue;
+      for (int f = 0; f < 4; ++f) {
+        const Index nb = mesh_.neighbours[4 * t + f];
+        if (nb != no_index && labels_[nb / 4] == m) continue;
+        const Tet& q = mesh_.tets[t];
+        for (int i = 0; i < 3; ++i) {
+          auto& c = count[edge_key(q[face_verts[f][i]], q[face_verts[f][(i + 1) % 3]])];
+          ++c.first;
+          c.second = t;
+        }
+      }
+    }
+    for (const auto& [key, c] : count) {
+      if (c.first == 2) continue;
+      ++bad;
+      if (!pts) continue;
+      const Index a = static_cast<Index>(key >> 32), b = static_cast<Index>(key & 0xFFFFFFFFu);
+      Vec3 p = mid(pos(a), pos(b));
+      std::int32_t cut = -1;
+      if (cuts_[a] >= 0 && cuts_[a] == cuts_[b]) {
+        cut = cuts_[a];
+        p[2] = heights_[static_cast<std::size_t>(cut)];
+      }
+      if (dist(p, pos(a)) < min_edge_) continue;
+      pts->push_back(p);
+      cuts->push_back(cut);
+    }
+  }
+  return bad;
+}
+
+MaterialMesh Mesher::finish() {
+  MaterialMesh out;
+  out.source = set_.source;
+  std::vector<Index> rename(all_.size(), no_index);
+  auto& pts = out.mesh.points;
+  pts.steiner.clear();
+  const auto& fr = set_.frame;
+  const bool identity = fr.origin == Vec3{0, 0, 0} && fr.u == Vec3{1, 0, 0} && fr.v == Vec3{0, 1, 0} &&
+                        fr.axis == Vec3{0, 0, 1};
+  for (std::size_t t = 0; t < mesh_.tets.size(); ++t) {
+    if (labels_[t] == Material::outside) {
+      ++rep_.carved_outside;
+      continue;
+    }
+    Tet q = mesh_.tets[t];
+    for (Index& v : q) {
+      if (rename[v] == no_index) {
+        rename[v] = static_cast<Index>(pts.size());
+        const Vec3& p = pos(v);
+        const Vec3 w = identity ? p : fr.to_world(p[0], p[1], p[2]);
+        pts.push_back(w[0], w[1], w[2]);
+        pts.steiner.push_back(v >= v_.added.size() || v_.added[v] ? 1 : 0);
+      }
+      v = rename[v];
+    }
+    out.mesh.tets.push_back(q);
+    out.mesh.labels.push_back(static_cast<int>(labels_[t]));
+  }
+  rep_.carved_outside -= rep_.carved_fragments;
+  // Interface flags: vertices of faces between two labels (the outside included).
+  out.interface.assign(pts.size(), 0);
+  for (std::size_t t = 0; t < mesh_.tets.size(); ++t) {
+    if (labels_[t] == Material::outside) continue;
+    for (int f = 0; f < 4; ++f) {
+      const Index nb = mesh_.neighbours[4 * t + f];
+      if (nb != no_index && labels_[nb / 4] == labels_[t]) continue;
+      for (int i = 0; i < 3; ++i) out.interface[rename[mesh_.tets[t][face_verts[f][i]]]] = 1;
+    }
+  }
+  // Orientation in world coordinates: a rotation keeps it exactly only in exact arithmetic.
+  if (!identity) {
+    using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+    for (auto& q : out.mesh.tets) {
+      const auto P = [&](Index v) { return K::Point_3(pts[v][0], pts[v][1], pts[v][2]); };
+      if (CGAL::orientation(P(q[0]), P(q[1]), P(q[2]), P(q[3])) == CGAL::NEGATIVE) std::swap(q[0], q[1]);
+    }
+  }
+  // Per material: counts, volumes, components.
+  rep_.tets_per_material = {};
+  rep_.volume_per_material = {};
+  rep_.components_per_material = {};
+  for (std::size_t t = 0; t < out.mesh.tets.size(); ++t) {
+    const auto& q = out.mesh.tets[t];
+    const auto P = [&](Index v) { return Vec3{pts[v][0], pts[v][1], pts[v][2]}; };
+    ++rep_.tets_per_material[static_cast<std::size_t>(out.mesh.labels[t])];
+    rep_.volume_per_material[static_cast<std::size_t>(out.mesh.labels[t])] +=
+        tet_volume(P(q[0]), P(q[1]), P(q[2]), P(q[3]));
+  }
+  {
+    std::vector<bool> seen(mesh_.tets.size(), false);
+    for (std::size_t s = 0; s < mesh_.tets.size(); ++s) {
+      if (seen[s] || labels_[s] == Material::outside) continue;
+      ++rep_.components_per_material[static_cast<std::size_t>(labels_[s])];
+      std::vector<Index> stack{static_cast<Index>(s)};
+      seen[s] = true;
+      while (!stack.empty()) {
+        const Index t = stack.back();
+        stack.pop_back();
+        for (int f = 0; f < 4; ++f) {
+          const Index nb = mesh_.neighbours[4 * t + f];
+          if (nb != no_index && !seen[nb / 4] && labels_[nb / 4] == labels_[t]) {
+            seen[nb / 4] = true;
+            stack.push_back(nb / 4);
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+MaterialMesh Mesher::run() {
+  triangulation::Stopwatch total;
+  rep_ = {};
+  rep_.slices = set_.slices.size();
+  if (set_.slices.size() < 2)
+    throw io::InputError(file_, 0,
+                         "a single slice cannot be meshed: the tooth mesh fills the slabs between "
+                         "adjacent cuts, so at least two slices are needed");
+  for (const auto& s : set_.slices) heights_.push_back(s.height);
+  progress("points");
+  make_points();
+  for (std::size_t s = 0; s < set_.slices.size(); ++s)
+    if (set_.slices[s].contours.empty())
+      throw io::InputError(file_, 0,
+                           "slice " + std::to_string(s) + " (height " + std::to_string(heights_[s]) +
+                               ") has no contour: the tooth cannot be meshed across it");
+  min_edge_ = opt_.min_edge_fraction * opt_.points.point_spacing;
+
+  progress("delaunay");
+  triangulation::DelaunayOptions dopt;
+  dopt.predicates = opt_.predicates;
+  dopt.strategy = opt_.strategy;
+  tri_ = degeneracy::make_triangulation(dopt);
+  {
+    triangulation::Stopwatch sw;
+    triangulation::PointSet ps;
+    ps.reserve(v_.xyz.size());
+    for (const auto& p : v_.xyz) ps.push_back(p[0], p[1], p[2]);
+    if (!tri_->build(ps)) throw std::runtime_error("the Delaunay core gave up: " + tri_->failure());
+    rep_.seconds_delaunay = sw.seconds();
+  }
+  progress("slab conformity");
+  {
+    triangulation::Stopwatch sw;
+    conform();
+    rep_.seconds_conformity = sw.seconds();
+  }
+  rep_.delaunay_tetrahedra = mesh_.tets.size();
+  progress("labels");
+  {
+    triangulation::Stopwatch sw;
+    label();
+    rep_.seconds_labels = sw.seconds();
+  }
+  {
+    triangulation::Stopwatch sw;
+    for (std::size_t round = 0;; ++round) {
+      std::vector<Vec3> pts;
+      std::vector<std::int32_t> cuts;
+      const bool want_points = opt_.repair && round < opt_.max_repair_rounds;
+      const std::size_t ruptures = find_ruptures(pts, cuts);
+      const std::size_t nonmanifold = nonmanifold_edges(want_points ? &pts : nullptr, &cuts);
+      if (round == 0) {
+        rep_.ruptures_found = ruptures;
+        rep_.nonmanifold_found = nonmanifold;
+      }
+      rep_.ruptures_left = ruptures;
+      rep_.nonmanifold_left = nonmanifold;
+      if (!want_points || pts.empty()) break;
+      progress("interface repair, round " + std::to_string(round + 1) + ": " + std::to_string(ruptures) +
+               " ruptures, " + std::to_string(nonmanifold) + " non-manifold edges, " +
+               std::to_string(pts.size()) + " points");
+      rep_.repair_points += pts.size();
+      rep_.repair_rounds = round + 1;
+      insert(pts, cuts);
+      conform();
+      label();
+    }
+    rep_.seconds_repair = sw.seconds();
+  }
+  progress("carving");
+  // Islands last: absorbing them during repair would relabel tetrahedra against the field, which the
+  // next round would then count as ruptures.
+  absorb_islands();
+  MaterialMesh out = finish();
+  rep_.seconds_total = total.seconds();
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const ToothMeshReport& r) {
+  nlohmann::json j;
+  j["slices"] = r.slices;
+  j["points"] = {{"contour", r.contour_points},
+                 {"interior", r.interior_points},
+                 {"scaffold", r.scaffold_points},
+                 {"frame", r.frame_points},
+                 {"slab", r.slab_points},
+                 {"segment", r.segment_points},
+                 {"repair", r.repair_points}};
+  j["conformity"] = {{"rounds", r.conformity_rounds},
+                     {"spanning_left", r.spanning_left},
+                     {"missing_segments_left", r.missing_segments_left}};
+  j["delaunay_tetrahedra"] = r.delaunay_tetrahedra;
+  j["carving"] = {{"outside", r.carved_outside},
+                  {"fragments", r.carved_fragments},
+                  {"relabelled_islands", r.relabelled_islands}};
+  j["repair"] = {{"rounds", r.repair_rounds},
+                 {"ruptures_found", r.ruptures_found},
+                 {"ruptures_left", r.ruptures_left},
+                 {"nonmanifold_found", r.nonmanifold_found},
+                 {"nonmanifold_left", r.nonmanifold_left}};
+  j["labels"] = {{"by_solid", r.labelled_by_solid}, {"slice_vs_solid_disagreements", r.slice_vs_solid_disagreements}};
+  nlohmann::json mats = nlohmann::json::object();
+  for (Material m : tissues) {
+    const auto i = static_cast<std::size_t>(m);
+    mats[std::string(material_name(m))] = {{"tetrahedra", r.tets_per_material[i]},
+                                           {"components", r.components_per_material[i]},
+                                           {"volume", r.volume_per_material[i]},
+                                           {"trapezoid_volume", r.trapezoid_volume[i]}};
+  }
+  j["materials"] = mats;
+  j["seconds"] = {{"delaunay", r.seconds_delaunay},
+                  {"conformity", r.seconds_conformity},
+                  {"labels", r.seconds_labels},
+                  {"repair", r.seconds_repair},
+                  {"total", r.seconds_total}};
+  return j;
+}
+
+std::string summary_text(const ToothMeshReport& r) {
+  std::ostringstream os;
+  os << std::setprecision(4);
+  std::size_t total = 0;
+  for (Material m : tissues) total += r.tets_per_material[static_cast<std::size_t>(m)];
+  os << "tetrahedra " << total;
+  for (Material m : tissues) {
+    const auto i = static_cast<std::size_t>(m);
+    if (r.tets_per_material[i]) os << ", " << material_name(m) << " " << r.tets_per_material[i];
+  }
+  os << "\npoints: " << r.contour_points << " on contours, " << r.interior_points << " interior, "
+     << r.scaffold_points + r.frame_points << " scaffold outside the tooth, "
+     << r.slab_points << " slab, " << r.segment_points << " segment, " << r.repair_points << " repair\n";
+  os << "volume (mm^3, mesh / trapezoid rule):";
+  for (Material m : tissues) {
+    const auto i = static_cast<std::size_t>(m);
+    if (r.tets_per_material[i])
+      os << " " << material_name(m) << " " << r.volume_per_material[i] << " / " << r.trapezoid_volume[i];
+  }
+  os << "\ncomponents:";
+  for (Material m : tissues) {
+    const auto i = static_cast<std::size_t>(m);
+    if (r.tets_per_material[i]) os << " " << material_name(m) << " " << r.components_per_material[i];
+  }
+  os << "\nrepair: " << r.ruptures_found << " ruptures and " << r.nonmanifold_found
+     << " non-manifold edges found, " << r.repair_points << " points in " << r.repair_rounds << " rounds, "
+     << r.ruptures_left << " ruptures and " << r.nonmanifold_left << " non-manifold edges left\n";
+  if (r.spanning_left || r.missing_segments_left)
+    os << "conformity NOT reached: " << r.spanning_left << " tetrahedra span a cut, "
+       << r.missing_segments_left << " contour segments are not edges\n";
+  if (r.labelled_by_solid)
+    os << "labels: " << r.labelled_by_solid << " tetrahedra between cuts labelled by the solids, "
+       << r.slice_vs_solid_disagreements << " of them differ from the slice rule\n";
+  os << "time (s): total " << r.seconds_total << ", delaunay " << r.seconds_delaunay << ", conformity "
+     << r.seconds_conformity << ", labels " << r.seconds_labels << ", repair " << r.seconds_repair << "\n";
+  return os.str();
+}
+
+MaterialMesh mesh_slices(const SliceSet& set, const ToothMeshOptions& options, ToothMeshReport& report,
+                         const SolidOracle& solid, const std::string& file) {
+  Mesher m(set, options, report, solid, file);
+  return m.run();
+}
+
+}  // namespace molar::tooth
