@@ -46,7 +46,7 @@ void write_tets_file(std::ostream& os, const MeshData& mesh) {
 }
 
 /// VTK XML UnstructuredGrid, ASCII ("VTK User's Guide", 11th ed., "VTK File Formats": XML formats).
-void write_vtu(std::ostream& os, const MeshData& mesh) {
+void write_vtu(std::ostream& os, const MeshData& mesh, const WriteOptions& options) {
   detail::OutBuffer out(os);
   const std::size_t n = mesh.points.size();
   out.text("<?xml version=\"1.0\"?>\n")
@@ -60,14 +60,16 @@ void write_vtu(std::ostream& os, const MeshData& mesh) {
       .integer(static_cast<std::int64_t>(mesh.tets.size()))
       .text("\">\n");
   const PointSet& points = mesh.points;
-  if (!points.steiner.empty() || !points.labels.empty()) {
+  auto flags = [&](std::string_view name, const std::vector<std::uint8_t>& values) {
+    out.text("        <DataArray type=\"UInt8\" Name=\"").text(name).text("\" format=\"ascii\">\n");
+    for (std::uint8_t s : values) out.integer(s).ch('\n');
+    out.text("        </DataArray>\n");
+  };
+  if (!points.steiner.empty() || !points.labels.empty() || !options.point_flags.empty()) {
     out.text(points.steiner.empty() ? "      <PointData Scalars=\"label\">\n"
                                     : "      <PointData Scalars=\"steiner\">\n");
-    if (!points.steiner.empty()) {
-      out.text("        <DataArray type=\"UInt8\" Name=\"steiner\" format=\"ascii\">\n");
-      for (std::uint8_t s : points.steiner) out.integer(s).ch('\n');
-      out.text("        </DataArray>\n");
-    }
+    if (!points.steiner.empty()) flags("steiner", points.steiner);
+    for (const auto& [name, values] : options.point_flags) flags(name, values);
     if (!points.labels.empty()) {
       out.text("        <DataArray type=\"Int32\" Name=\"label\" format=\"ascii\">\n");
       for (std::int32_t l : points.labels) out.integer(l).ch('\n');
@@ -76,8 +78,11 @@ void write_vtu(std::ostream& os, const MeshData& mesh) {
     out.text("      </PointData>\n");
   }
   if (!mesh.labels.empty()) {
-    out.text("      <CellData Scalars=\"label\">\n")
-        .text("        <DataArray type=\"Int32\" Name=\"label\" format=\"ascii\">\n");
+    out.text("      <CellData Scalars=\"")
+        .text(options.cell_label_name)
+        .text("\">\n        <DataArray type=\"Int32\" Name=\"")
+        .text(options.cell_label_name)
+        .text("\" format=\"ascii\">\n");
     for (int l : mesh.labels) out.integer(l).ch('\n');
     out.text("        </DataArray>\n      </CellData>\n");
   }
@@ -103,9 +108,9 @@ void write_vtu(std::ostream& os, const MeshData& mesh) {
 /// TetGen .node, 0-based (TetGen manual, section 5.2.1). Point labels and Steiner flags are point
 /// attributes, named on a comment line (TetGen skips '#' lines) so that they read back as what
 /// they are.
-void write_node(std::ostream& os, const PointSet& points) {
+void write_node(std::ostream& os, const PointSet& points, bool attributes) {
   detail::OutBuffer out(os);
-  const bool labels = !points.labels.empty(), steiner = !points.steiner.empty();
+  const bool labels = attributes && !points.labels.empty(), steiner = attributes && !points.steiner.empty();
   out.integer(static_cast<std::int64_t>(points.size()))
       .text(" 3 ")
       .integer(int(labels) + int(steiner))
@@ -143,7 +148,7 @@ void write_ele(std::ostream& os, const MeshData& mesh) {
 /// Gmsh MSH 4.1 ASCII (Gmsh reference manual, section "MSH file format"). All nodes lie in volume
 /// entity 1; without labels there is that one entity, with labels one volume entity per distinct
 /// label whose physical tag is the label, since MSH attaches physical tags to entities, not elements.
-void write_msh(std::ostream& os, const MeshData& mesh) {
+void write_msh(std::ostream& os, const MeshData& mesh, const WriteOptions& options) {
   detail::OutBuffer out(os);
   const std::size_t n = mesh.points.size();
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
@@ -159,9 +164,14 @@ void write_msh(std::ostream& os, const MeshData& mesh) {
   const bool labels = !mesh.labels.empty();
   const std::size_t entities = labels ? std::max<std::size_t>(distinct.size(), 1) : 1;
 
-  out.text("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Entities\n0 0 0 ")
-      .integer(static_cast<std::int64_t>(entities))
-      .ch('\n');
+  out.text("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n");
+  if (!options.physical_names.empty()) {
+    out.text("$PhysicalNames\n").integer(static_cast<std::int64_t>(options.physical_names.size())).ch('\n');
+    for (const auto& [tag, name] : options.physical_names)
+      out.text("3 ").integer(tag).text(" \"").text(name).text("\"\n");
+    out.text("$EndPhysicalNames\n");
+  }
+  out.text("$Entities\n0 0 0 ").integer(static_cast<std::int64_t>(entities)).ch('\n');
   for (std::size_t e = 0; e < entities; ++e) {
     out.integer(static_cast<std::int64_t>(e + 1));
     for (int a = 0; a < 3; ++a) out.ch(' ').real(lo[a]);
@@ -231,6 +241,7 @@ void write_msh(std::ostream& os, const MeshData& mesh) {
   };
   if (!mesh.points.labels.empty()) node_data("label", mesh.points.labels);
   if (!mesh.points.steiner.empty()) node_data("steiner", mesh.points.steiner);
+  for (const auto& [name, values] : options.point_flags) node_data(name.c_str(), values);
   out.flush();
 }
 
@@ -263,18 +274,28 @@ bool is_mesh_extension(const std::filesystem::path& file) {
 }
 
 void write_mesh(const std::filesystem::path& file, const MeshData& mesh) {
+  write_mesh(file, mesh, WriteOptions{});
+}
+
+void write_mesh(const std::filesystem::path& file, const MeshData& mesh, const WriteOptions& options) {
   check_mesh_fields(file, mesh);
+  for (const auto& [name, values] : options.point_flags)
+    if (values.size() != mesh.points.size())
+      throw std::invalid_argument(file.string() + ": point flag " + name + " has " +
+                                  std::to_string(values.size()) + " entries for " +
+                                  std::to_string(mesh.points.size()) + " points");
   std::string e = detail::normalized_format(file.extension().string());
   if (e == ".tets") return write_atomically(file, [&](std::ostream& os) { write_tets_file(os, mesh); });
-  if (e == ".vtu") return write_atomically(file, [&](std::ostream& os) { write_vtu(os, mesh); });
-  if (e == ".msh") return write_atomically(file, [&](std::ostream& os) { write_msh(os, mesh); });
+  if (e == ".vtu") return write_atomically(file, [&](std::ostream& os) { write_vtu(os, mesh, options); });
+  if (e == ".msh") return write_atomically(file, [&](std::ostream& os) { write_msh(os, mesh, options); });
   if (e == ".mesh") return write_atomically(file, [&](std::ostream& os) { write_medit(os, mesh); });
   if (e == ".node" || e == ".ele") {
     std::filesystem::path node = file, ele = file;
     node.replace_extension(".node");
     ele.replace_extension(".ele");
-    return write_files_atomically({{node, [&](std::ostream& os) { write_node(os, mesh.points); }},
-                                   {ele, [&](std::ostream& os) { write_ele(os, mesh); }}});
+    return write_files_atomically(
+        {{node, [&](std::ostream& os) { write_node(os, mesh.points, options.node_point_attributes); }},
+         {ele, [&](std::ostream& os) { write_ele(os, mesh); }}});
   }
   throw InputError(file.string(), 0,
                    "unknown mesh format '" + file.extension().string() +

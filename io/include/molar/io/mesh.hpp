@@ -24,8 +24,12 @@
 ///   reference. On reading, all-zero references mean "no labels". No Steiner flags.
 /// - `.tets`: tetrahedra only.
 /// Numbers are written with std::to_chars (shortest round-trip form), so doubles read back bit-exact.
+#include <cstdint>
 #include <filesystem>
+#include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "molar/io/error.hpp"
 #include "molar/triangulation/mesh_data.hpp"
@@ -39,6 +43,23 @@ MeshData read_mesh(const std::filesystem::path& file, ReadReport* report = nullp
 
 /// Writes by extension (see the file comment); the format's companion files too (.node → .ele).
 void write_mesh(const std::filesystem::path& file, const MeshData& mesh);
+
+/// What a caller may add to the generic fields (used by the FEM exports, tooth/fem_export.hpp).
+struct WriteOptions {
+  /// `.vtu`: the name of the tetrahedron-label cell data ("label" is what read_mesh reads back).
+  std::string cell_label_name = "label";
+  /// `.msh`: `$PhysicalNames` entries (dimension 3, tag = label, name), written before `$Entities`.
+  std::vector<std::pair<int, std::string>> physical_names;
+  /// Further per-point 0/1 flags, each exactly one per point: `.vtu` point data (UInt8) and `.msh`
+  /// `$NodeData` views of that name; the other formats do not carry them.
+  std::vector<std::pair<std::string, std::vector<std::uint8_t>>> point_flags;
+  /// `.node`: write point labels and Steiner flags as named point attributes. meshio 7's TetGen
+  /// reader stops at the naming comment line after the header, so a file for it goes without.
+  bool node_point_attributes = true;
+};
+
+/// write_mesh with names and fields added by `options` (see WriteOptions).
+void write_mesh(const std::filesystem::path& file, const MeshData& mesh, const WriteOptions& options);
 
 /// True when the extension names a format write_mesh knows.
 bool is_mesh_extension(const std::filesystem::path& file);
