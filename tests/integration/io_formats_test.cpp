@@ -36,16 +36,6 @@ using molar::test_support::CommandResult;
 using molar::test_support::quote;
 CommandResult run(const std::string& command) { return molar::test_support::run_shell(command); }
 
-/// A reader this test needs is missing: skipped on a developer's machine, a failure where the tools
-/// are meant to be installed (MOLAR_REQUIRE_TOOLS=1, e.g. CI after scripts/setup).
-#define MOLAR_NEED_TOOL(present, message)                                        \
-  do {                                                                           \
-    if (!(present)) {                                                            \
-      if (std::getenv("MOLAR_REQUIRE_TOOLS")) FAIL() << message;                 \
-      GTEST_SKIP() << message << " (set MOLAR_REQUIRE_TOOLS=1 to make it fail)"; \
-    }                                                                            \
-  } while (0)
-
 bool have_meshio() { return run("/usr/bin/python3 -c 'import meshio'").status == 0; }
 
 using Dir = molar::test_support::TempDir;

@@ -3,8 +3,19 @@
 /// Running the real tools (python3 with meshio, gmsh, tetgen) from a test: a shell command with its
 /// output and exit status.
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
+
+/// A tool a test needs is missing: skipped on a developer's machine, a failure where the tools
+/// are meant to be installed (MOLAR_REQUIRE_TOOLS=1, e.g. CI after scripts/setup).
+#define MOLAR_NEED_TOOL(present, message)                                        \
+  do {                                                                           \
+    if (!(present)) {                                                            \
+      if (std::getenv("MOLAR_REQUIRE_TOOLS")) FAIL() << message;                 \
+      GTEST_SKIP() << message << " (set MOLAR_REQUIRE_TOOLS=1 to make it fail)"; \
+    }                                                                            \
+  } while (0)
 
 namespace molar::test_support {
 
