@@ -24,9 +24,11 @@ using tooth::Material;
 
 namespace {
 
-/// [0,1]^2 x [0,2] in 2 x 2 x 2 cells (48 tetrahedra, 27 points): dentine below z = 1, enamel above.
+/// [0,1]^2 x [0,2] in 2 x 2 x 3 cells (72 tetrahedra, 36 points): dentine below z = 1 (two cell
+/// layers, 48 tetrahedra), enamel above (24). One point, (0.5, 0.5, 0.5), lies inside the dentine
+/// and is the only one not flagged interface; one point is flagged Steiner.
 tooth::MaterialMesh cube() {
-  return ts::layered_column(1.0, 1.0, 2, 2, {{Material::dentine, 1, 1.0}, {Material::enamel, 1, 1.0}}).mesh;
+  return ts::layered_column(1.0, 1.0, 2, 2, {{Material::dentine, 2, 1.0}, {Material::enamel, 1, 1.0}}).mesh;
 }
 
 std::string slurp(const fs::path& p) {
@@ -69,6 +71,16 @@ std::vector<long> ids_of(const std::vector<std::string>& lines) {
   return ids;
 }
 
+/// The first `n` values of the ASCII `.vtu` DataArray named `name`.
+std::vector<int> vtu_array(const std::string& text, const std::string& name, std::size_t n) {
+  const auto at = text.find("Name=\"" + name + "\"");
+  if (at == std::string::npos) return {};
+  std::istringstream values(text.substr(text.find('\n', at) + 1));
+  std::vector<int> v(n, -1);
+  for (int& x : v) values >> x;
+  return v;
+}
+
 std::vector<long> tets_with(const tooth::MaterialMesh& m, Material t) {
   std::vector<long> ids;
   for (std::size_t c = 0; c < m.tet_count(); ++c)
@@ -78,11 +90,12 @@ std::vector<long> tets_with(const tooth::MaterialMesh& m, Material t) {
 
 TEST(FemCube, FixtureHasBothMaterialsAndFlags) {
   const tooth::MaterialMesh m = cube();
-  ASSERT_EQ(m.tet_count(), 48u);
+  ASSERT_EQ(m.tet_count(), 72u);
   EXPECT_EQ(tets_with(m, Material::enamel).size(), 24u);
-  EXPECT_EQ(tets_with(m, Material::dentine).size(), 24u);
+  EXPECT_EQ(tets_with(m, Material::dentine).size(), 48u);
   EXPECT_EQ(std::count(m.mesh.points.steiner.begin(), m.mesh.points.steiner.end(), 1), 1);
-  EXPECT_EQ(std::count(m.interface.begin(), m.interface.end(), 0), 0);  // 27 points, all on a surface
+  EXPECT_EQ(std::count(m.interface.begin(), m.interface.end(), 0), 1);
+  EXPECT_EQ(m.interface[13], 0);
   for (const auto& t : m.mesh.tets) EXPECT_GT(ts::signed_volume6(m.mesh.points, t), 0);
 }
 
@@ -108,7 +121,7 @@ TEST(FemExport, RefusesMeshesThatDoNotMatch) {
   EXPECT_THROW(tooth::write_material_mesh(dir / "a.msh", m, {}), std::invalid_argument);
   tooth::FemOptions o;
   o.load_case = tooth::FemLoadCase{};
-  o.load_case->fixed_nodes = {27};
+  o.load_case->fixed_nodes = {36};
   EXPECT_THROW(tooth::write_material_mesh(dir / "a.inp", cube(), o), std::invalid_argument);
   o.load_case->fixed_nodes = {0};
   o.load_case->total_force = {0, 0, 1};  // a force with nowhere to go
@@ -125,14 +138,11 @@ TEST(FemExport, VtuHasMaterialSteinerAndInterface) {
   EXPECT_NE(text.find("<DataArray type=\"UInt8\" Name=\"steiner\""), std::string::npos);
   EXPECT_NE(text.find("<DataArray type=\"UInt8\" Name=\"interface\""), std::string::npos);
   EXPECT_EQ(text.find("Name=\"label\""), std::string::npos);
-  // The material array holds the codes in tetrahedron order.
-  const auto at = text.find('\n', text.find("Name=\"material\""));
-  std::istringstream values(text.substr(at + 1));
-  for (std::size_t c = 0; c < m.tet_count(); ++c) {
-    int v = -1;
-    values >> v;
-    ASSERT_EQ(v, m.mesh.labels[c]) << c;
-  }
+  // The arrays hold the codes in tetrahedron order and the flags in point order.
+  EXPECT_EQ(vtu_array(text, "material", m.tet_count()), m.mesh.labels);
+  EXPECT_EQ(vtu_array(text, "interface", 36), std::vector<int>(m.interface.begin(), m.interface.end()));
+  EXPECT_EQ(vtu_array(text, "steiner", 36),
+            std::vector<int>(m.mesh.points.steiner.begin(), m.mesh.points.steiner.end()));
   const io::MeshData back = io::read_mesh(dir / "c.vtu");
   EXPECT_EQ(back.tets, m.mesh.tets);
   EXPECT_EQ(back.points.xyz, m.mesh.points.xyz);
@@ -148,7 +158,7 @@ TEST(FemExport, VtuWithoutFlagsWritesZeros) {
   const std::string text = slurp(dir / "c.vtu");
   EXPECT_NE(text.find("Name=\"steiner\""), std::string::npos);
   EXPECT_NE(text.find("Name=\"interface\""), std::string::npos);
-  EXPECT_EQ(io::read_mesh(dir / "c.vtu").points.steiner, std::vector<std::uint8_t>(27, 0));
+  EXPECT_EQ(io::read_mesh(dir / "c.vtu").points.steiner, std::vector<std::uint8_t>(36, 0));
 }
 
 TEST(FemExport, MshHasNamedPhysicalGroups) {
@@ -159,7 +169,17 @@ TEST(FemExport, MshHasNamedPhysicalGroups) {
   EXPECT_NE(text.find("$PhysicalNames\n2\n3 1 \"enamel\"\n3 2 \"dentine\"\n$EndPhysicalNames\n"),
             std::string::npos)
       << text.substr(0, 200);
-  EXPECT_NE(text.find("\"interface\""), std::string::npos);
+  // $NodeData "interface": "tag value" per node after the 3 integer tags (step, 1 component, 36 nodes).
+  const auto at = text.find("\"interface\"\n1\n0\n3\n0\n1\n36\n");
+  ASSERT_NE(at, std::string::npos);
+  std::istringstream lines(text.substr(text.find("36\n", at) + 3));
+  for (std::size_t i = 0; i < 36; ++i) {
+    long tag = 0;
+    int v = -1;
+    lines >> tag >> v;
+    EXPECT_EQ(tag, static_cast<long>(i) + 1);
+    EXPECT_EQ(v, m.interface[i]) << "node " << i + 1;
+  }
   const io::MeshData back = io::read_mesh(dir / "c.msh");
   // The reader returns the tetrahedra grouped by entity: compare per-material counts and sets.
   std::multiset<std::pair<int, std::array<unsigned, 4>>> want, got;
@@ -179,7 +199,7 @@ TEST(FemExport, MeditAndTetgenKeepTheMaterial) {
     EXPECT_EQ(back.labels, m.mesh.labels) << name;
   }
   EXPECT_TRUE(fs::exists(dir / "c.ele"));
-  EXPECT_EQ(slurp(dir / "c.node").substr(0, 10), "27 3 0 0\n0");  // no point attributes (meshio)
+  EXPECT_EQ(slurp(dir / "c.node").substr(0, 10), "36 3 0 0\n0");  // no point attributes (meshio)
 }
 
 TEST(FemExport, InpLinear) {
@@ -197,15 +217,15 @@ TEST(FemExport, InpLinear) {
     EXPECT_EQ(elements[5 * c], static_cast<long>(c) + 1);
     for (int k = 0; k < 4; ++k) EXPECT_EQ(elements[5 * c + 1 + k], static_cast<long>(m.mesh.tets[c][k]) + 1);
   }
-  EXPECT_EQ(inp_block(text, "*NODE, NSET=NALL").size(), 27u);
-  EXPECT_EQ(inp_block(text, "*NODE, NSET=NALL")[26], "27, 1, 1, 2");
+  EXPECT_EQ(inp_block(text, "*NODE, NSET=NALL").size(), 36u);
+  EXPECT_EQ(inp_block(text, "*NODE, NSET=NALL")[35], "36, 1, 1, 2");
   // Sets: the right elements, at most 16 a line; no pulp set, since there is no pulp.
   for (Material t : {Material::enamel, Material::dentine}) {
     const std::string name = t == Material::enamel ? "ENAMEL" : "DENTINE";
     const auto lines = inp_block(text, "*ELSET, ELSET=" + name);
     EXPECT_EQ(ids_of(lines), tets_with(m, t)) << name;
     for (const auto& l : lines) EXPECT_LE(std::count(l.begin(), l.end(), ',') + 1, 16) << l;
-    EXPECT_EQ(lines.size(), 2u);  // 24 ids: 16 + 8
+    EXPECT_EQ(lines.size(), (tets_with(m, t).size() + 15) / 16);  // full lines of 16
     EXPECT_NE(text.find("*SOLID SECTION, ELSET=" + name + ", MATERIAL=" + name + "\n"), std::string::npos);
   }
   EXPECT_EQ(text.find("PULP"), std::string::npos);
@@ -228,8 +248,9 @@ TEST(FemExport, InpQuadraticSharesStraightMidEdgeNodes) {
     w >> id >> p[0] >> p[1] >> p[2];
     xyz[id] = p;
   }
-  // A 2 x 2 x 2 Kuhn grid of 27 points has 98 edges: 27 + 98 nodes.
-  EXPECT_EQ(xyz.size(), 27u + 98u);
+  // A 2 x 2 x 3 Kuhn grid of 36 points has 139 edges (75 along the axes, 52 face diagonals, 12
+  // cell diagonals): 36 + 139 nodes.
+  EXPECT_EQ(xyz.size(), 36u + 139u);
   const std::vector<long> e = ids_of(inp_block(text, "*ELEMENT, TYPE=C3D10, ELSET=EALL"));
   ASSERT_EQ(e.size(), 11 * m.tet_count());
   const int ends[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
@@ -244,7 +265,7 @@ TEST(FemExport, InpQuadraticSharesStraightMidEdgeNodes) {
       if (!fresh) EXPECT_EQ(it->second, mid);
     }
   }
-  EXPECT_EQ(mid_of_edge.size(), 98u);
+  EXPECT_EQ(mid_of_edge.size(), 139u);
 }
 
 TEST(FemExport, InpLoadCase) {
