@@ -12,6 +12,7 @@
 #include "molar/degeneracy/registry.hpp"
 #include "molar/io/atomic.hpp"
 #include "molar/io/mesh.hpp"
+#include "molar/tooth/fem_export.hpp"
 #include "molar/tooth/phantom.hpp"
 #include "molar/tooth/slices.hpp"
 #include "molar/tooth/tooth_mesher.hpp"
@@ -34,7 +35,24 @@ struct MeshArgs {
   double phantom_spacing = 1.0;
   std::vector<std::string> outputs;
   std::string stats;
+  std::string element = "C3D4";
+  std::string materials_file;
+  std::optional<double> load;
 };
+
+/// Nodes whose height along the slicing axis is that of the lowest or the highest cut.
+std::vector<triangulation::Index> nodes_at_height(const tooth::MaterialMesh& mesh, const tooth::SliceFrame& frame,
+                                                  double height) {
+  std::vector<triangulation::Index> out;
+  const double tolerance = 1e-9 * std::max(1.0, std::abs(height));
+  const auto& p = mesh.mesh.points;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double h = 0;
+    for (int k = 0; k < 3; ++k) h += (p[i][k] - frame.origin[k]) * frame.axis[k];
+    if (std::abs(h - height) <= tolerance) out.push_back(static_cast<triangulation::Index>(i));
+  }
+  return out;
+}
 
 constexpr const char* mesh_description = R"(Mesh a tooth into labelled tetrahedra (enamel 1, dentine 2, pulp 3).
 
@@ -56,8 +74,13 @@ INPUT is a slice file (.json, `molar slices`), or nothing: the built-in lower mo
                more than 0.05 mm, and material surfaces with non-manifold edges, repaired by inserting
                the zero crossing (or midpoint) of the longest offending edge, at most 8 rounds, no
                edge shorter than 0.2 x the point spacing; what is left is reported.
-Outputs (-o, several allowed, format by extension): .vtu, .msh (4.1), .mesh (Medit), .node (+.ele),
-.tets. --stats writes the report as JSON. Exit codes: 0 success, 1 the exact checker found the mesh
+Outputs (-o, several allowed, format by extension; tooth/README.md, "FEM exports"): .vtu (cell
+data "material", point data "steiner" and "interface"), .msh (Gmsh 4.1, one physical group per
+material with its name), .inp (Abaqus/CalculiX: C3D4 or --element C3D10, one *ELSET per material,
+*MATERIAL/*ELASTIC/*SOLID SECTION in mm-N-MPa from the defaults or --materials-file; with --load F a
+static step: the lowest cut's nodes fixed, a total force F (N) along -axis shared by the highest
+cut's nodes), .mesh (Medit, material as reference), .node (+.ele, region attribute), .tets.
+--stats writes the report as JSON. Exit codes: 0 success, 1 the exact checker found the mesh
 invalid, 2 bad input or usage (nothing is written).)";
 
 }  // namespace
@@ -101,15 +124,27 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
   sub->add_option("--phantom-spacing", a->phantom_spacing, "phantom: distance between cuts (mm)")
       ->check(finite_positive)
       ->capture_default_str();
-  sub->add_option("-o,--output", a->outputs, "mesh files to write (.vtu .msh .mesh .node .tets)");
+  sub->add_option("-o,--output", a->outputs, "mesh files to write (.vtu .msh .inp .mesh .node .tets)");
+  sub->add_option("--element", a->element, ".inp element: C3D4 or C3D10 (straight-sided mid-edge nodes)")
+      ->check(CLI::IsMember({"C3D4", "C3D10"}))
+      ->capture_default_str();
+  sub->add_option("--materials-file", a->materials_file,
+                  "elastic constants (JSON: {\"enamel\": {\"E\": 84100, \"nu\": 0.33}, ...}, MPa)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--load", a->load,
+                  ".inp: a static step, the lowest cut fixed and this total force (N) on the highest cut")
+      ->check(finite_positive);
   sub->add_option("--stats", a->stats, "write the report as JSON");
   sub->callback([a, &exit_code] {
     std::vector<std::filesystem::path> inputs, outputs;
     if (!a->input.empty()) inputs.emplace_back(a->input);
+    if (!a->materials_file.empty()) inputs.emplace_back(a->materials_file);
     for (const auto& o : a->outputs) {
-      if (!io::is_mesh_extension(o))
-        throw UsageError("mesh: " + o + ": unknown mesh extension (.vtu .msh .mesh .node .tets)");
+      const std::filesystem::path path(o);
+      if (!tooth::is_fem_extension(path) && path.extension() != ".tets")
+        throw UsageError("mesh: " + o + ": unknown mesh extension (.vtu .msh .inp .mesh .node .tets)");
       outputs.emplace_back(o);
+      if (path.extension() == ".node") outputs.emplace_back(std::filesystem::path(o).replace_extension(".ele"));
     }
     if (!a->stats.empty()) outputs.emplace_back(a->stats);
     io::require_distinct_files(inputs, outputs);
@@ -130,6 +165,9 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
     } else {
       set = tooth::read_slices(a->input);
     }
+    tooth::FemOptions fem;
+    if (!a->materials_file.empty()) fem.materials = tooth::read_material_table(a->materials_file);
+    fem.order = a->element == "C3D10" ? tooth::ElementOrder::quadratic : tooth::ElementOrder::linear;
     tooth::ToothMeshOptions o;
     o.enamel_only = a->materials == "enamel";
     o.predicates = a->predicates;
@@ -147,7 +185,19 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
     co.require_convex_hull = false;
     const auto check = triangulation::check_mesh(mesh.mesh.points, mesh.mesh.tets, co);
     const bool valid = check.outcome != triangulation::Outcome::invalid && check.outcome != triangulation::Outcome::failed;
-    for (const auto& out : a->outputs) io::write_mesh(out, mesh.mesh);
+    if (a->load) {
+      tooth::FemLoadCase load;
+      load.fixed_nodes = nodes_at_height(mesh, set.frame, set.slices.front().height);
+      load.loaded_nodes = nodes_at_height(mesh, set.frame, set.slices.back().height);
+      for (int k = 0; k < 3; ++k) load.total_force[k] = -*a->load * set.frame.axis[k];
+      fem.load_case = load;
+    }
+    for (const auto& out : a->outputs) {
+      if (std::filesystem::path(out).extension() == ".tets")
+        io::write_mesh(out, mesh.mesh);
+      else
+        tooth::write_material_mesh(out, mesh, fem);
+    }
     if (!a->stats.empty()) {
       nlohmann::json j = tooth::to_json(report);
       j["source"] = file;

@@ -150,12 +150,19 @@ class InpText {
     buf_.append(tmp, std::to_chars(tmp, tmp + sizeof tmp, v).ptr);
     return *this;
   }
-  /// Shortest form that reads back as the same double.
+  /// Shortest form that reads back as the same double when it fits in 20 characters, else the most
+  /// significant digits that fit: CalculiX reads every real of a data line through a 20-character
+  /// Fortran field (`f20.0`), so "-9.046255866951823E-05" (22 characters) is a fatal "*ERROR reading
+  /// *NODE" there.
   InpText& real(double v) {
     char tmp[64];
-    buf_.append(tmp, std::to_chars(tmp, tmp + sizeof tmp, v).ptr);
+    char* end = std::to_chars(tmp, tmp + sizeof tmp, v).ptr;
+    for (int digits = 16; end - tmp > max_real_width && digits > 1; --digits)
+      end = std::to_chars(tmp, tmp + sizeof tmp, v, std::chars_format::general, digits).ptr;
+    buf_.append(tmp, end);
     return *this;
   }
+  static constexpr std::ptrdiff_t max_real_width = 20;
   void flush() {
     os_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
     buf_.clear();
