@@ -15,6 +15,11 @@ if(MOLAR_BUILD_BENCHMARKS)
   endforeach()
 endif()
 
+# CGAL Mesh_3's reference mesh of the phantom molar (mesh3_reference.hpp); not a Google Benchmark, so
+# built whatever MOLAR_BUILD_BENCHMARKS says.
+add_executable(molar-mesh3-phantom ${CMAKE_CURRENT_SOURCE_DIR}/bench/mesh3_phantom.cpp)
+target_link_libraries(molar-mesh3-phantom PRIVATE molar::all CLI11::CLI11)
+
 # Provenance of every run record: the commit and dirty flag of the tree at build time (refreshed at
 # every build), compiler and flags.
 set(build_info_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)

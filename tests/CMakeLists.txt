@@ -26,3 +26,10 @@ molar_add_test_dir(unit)
 molar_add_test_dir(property)
 molar_add_test_dir(regression)
 molar_add_test_dir(integration)
+
+# The Mesh_3 reference's end-to-end test runs its program (experiments/CMakeLists.txt).
+if(TARGET integration_mesh3_phantom AND TARGET molar-mesh3-phantom)
+  target_compile_definitions(integration_mesh3_phantom PRIVATE
+    MOLAR_MESH3_PHANTOM="$<TARGET_FILE:molar-mesh3-phantom>")
+  add_dependencies(integration_mesh3_phantom molar-mesh3-phantom)
+endif()
