@@ -27,6 +27,9 @@ struct FromStlArgs {
   double min_area = 0.01;
   std::size_t max_slices = 10000;
   bool allow_empty = false;
+  std::string convention = "auto";
+  double gap_tolerance = 0.2;
+  bool strict = false;
   std::string output;
 };
 
@@ -77,6 +80,18 @@ void add_slices_from_stl(CLI::App& cmd, int& exit_code) {
   sub->add_option("--min-area", a->min_area, "drop contours smaller than this (mm²)")
       ->check(finite_non_negative)
       ->capture_default_str();
+  sub->add_option("--convention", a->convention,
+                  "how the surfaces describe the tooth: nested (enamel = outer surface, dentine = its "
+                  "outer boundary, pulp), tissue (each surface bounds its own tissue: enamel cap, "
+                  "dentine with the pulp's tunnel, pulp; converted to nested), auto (detected per slice)")
+      ->check(CLI::IsMember({"nested", "tissue", "auto"}))
+      ->capture_default_str();
+  sub->add_option("--gap-tolerance", a->gap_tolerance,
+                  "tissue convention: close gaps between surfaces narrower than this (mm; 0: none)")
+      ->check(finite_non_negative)
+      ->capture_default_str();
+  sub->add_flag("--strict", a->strict,
+                "no detection or conversion: refuse surfaces whose cuts are not already nested and valid");
   sub->add_option("-o,--output", a->output, "slice file to write (.json)")->required();
   sub->callback([a, &exit_code] {
     if (!a->materials.empty() && a->materials.size() != a->surfaces.size())
@@ -87,6 +102,8 @@ void add_slices_from_stl(CLI::App& cmd, int& exit_code) {
     std::vector<std::string> inputs = a->surfaces;
     if (!a->axes_file.empty()) inputs.push_back(a->axes_file);
     require_output_not_input(inputs, a->output);
+    if (a->strict && a->convention == "tissue")
+      throw UsageError("from-stl: --strict takes the surfaces as nested; it excludes --convention tissue");
     std::vector<tooth::Surface> surfaces;
     std::vector<tooth::Boundary> boundaries;
     for (std::size_t i = 0; i < a->surfaces.size(); ++i) {
@@ -116,9 +133,13 @@ void add_slices_from_stl(CLI::App& cmd, int& exit_code) {
     o.min_area = a->min_area;
     o.max_slices = a->max_slices;
     o.allow_empty = a->allow_empty;
-    const auto set = tooth::slice_surfaces(surfaces, boundaries, frame, o);
-    tooth::write_slices(a->output, set);
-    summarise_slices(set, a->output);
+    o.convention = *tooth::parse_convention(a->convention);
+    o.gap_tolerance = a->gap_tolerance;
+    o.strict = a->strict;
+    const auto result = tooth::slice_surfaces_with_report(surfaces, boundaries, frame, o);
+    tooth::write_slices(a->output, result.slices);
+    std::cout << result.report.to_text();
+    summarise_slices(result.slices, a->output);
     exit_code = 0;
   });
 }

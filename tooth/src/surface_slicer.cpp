@@ -344,8 +344,12 @@ void orient_by_depth(std::vector<Contour>& contours) {
 
 }  // namespace
 
-SliceSet slice_surfaces(const std::vector<Surface>& surfaces, const std::vector<Boundary>& boundaries,
-                        const SliceFrame& frame, const SlicingOptions& options) {
+SlicingResult slice_surfaces_with_report(const std::vector<Surface>& surfaces,
+                                         const std::vector<Boundary>& boundaries, const SliceFrame& frame,
+                                         const SlicingOptions& options) {
+  if (options.strict && options.convention == Convention::tissue)
+    throw std::invalid_argument(
+        "slice_surfaces: strict slicing takes the input as nested; it cannot be tissue");
   if (surfaces.empty() || surfaces.size() != boundaries.size())
     throw std::invalid_argument("slice_surfaces: one boundary per surface");
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -386,8 +390,43 @@ SliceSet slice_surfaces(const std::vector<Surface>& surfaces, const std::vector<
        << " mm); an empty slice file is written only when asked for (--allow-empty)";
     throw InputError(names, 0, os.str());
   }
+  SlicingReport report;
+  report.requested = options.convention;
+  report.strict = options.strict;
+  report.used = options.strict ? Convention::nested : options.convention;
+  std::vector<std::optional<Convention>> votes(set.slices.size());
+  if (!options.strict) {
+    for (std::size_t i = 0; i < set.slices.size(); ++i) {
+      votes[i] = judge_slice(set, i, names);
+      if (votes[i] == Convention::tissue) ++report.tissue_votes;
+      if (votes[i] == Convention::nested) ++report.nested_votes;
+    }
+    if (options.convention == Convention::automatic)
+      report.used = report.tissue_votes > 0 ? Convention::tissue : Convention::nested;
+  }
+  TissueOptions t;
+  t.gap_tolerance = options.gap_tolerance;
+  t.margin = options.margin;
+  t.min_area = options.min_area;
+  report.slices.resize(set.slices.size());
+  for (std::size_t i = 0; i < set.slices.size(); ++i) {
+    auto& r = report.slices[i];
+    if (report.used == Convention::tissue) {
+      set.slices[i] = reconcile_slice(set, i, t, r, names);
+      orient_by_depth(set.slices[i].contours);
+    } else {
+      r.slice = i;
+      r.height = set.slices[i].height;
+    }
+    r.vote = votes[i];
+  }
   validate_slices(set, names);
-  return set;
+  return {std::move(set), std::move(report)};
+}
+
+SliceSet slice_surfaces(const std::vector<Surface>& surfaces, const std::vector<Boundary>& boundaries,
+                        const SliceFrame& frame, const SlicingOptions& options) {
+  return slice_surfaces_with_report(surfaces, boundaries, frame, options).slices;
 }
 
 }  // namespace molar::tooth

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "molar/tooth/slices.hpp"
+#include "molar/tooth/tissue_convention.hpp"
 
 namespace molar::tooth {
 
@@ -78,6 +79,15 @@ struct SlicingOptions {
   std::optional<double> cej;
   /// Without it, cuts that find no contour at all (every loop under `min_area`) are an InputError.
   bool allow_empty = false;
+  /// How the surfaces describe the tooth (tissue_convention.hpp). `automatic`: tissue when any slice
+  /// votes tissue (judge_slice), else nested. Nested cuts are validated as they are; tissue cuts are
+  /// converted slice by slice (reconcile_slice) and then validated.
+  Convention convention = Convention::automatic;
+  /// Today's behaviour: no detection and no conversion; anything not already nested and valid is an
+  /// InputError. (With `convention == tissue` an std::invalid_argument.)
+  bool strict = false;
+  double gap_tolerance = 0.2;  ///< see TissueOptions::gap_tolerance (mm)
+  double margin = 0.02;        ///< see TissueOptions::margin (mm)
 };
 
 /// Why cut_heights refused: more cuts than `max_slices`, a non-finite extent, or a spacing below the
@@ -92,8 +102,21 @@ class SlicingError : public std::invalid_argument {
 /// strictly inside (lo, hi), strictly increasing. Throws SlicingError (see above).
 std::vector<double> cut_heights(double lo, double hi, const SlicingOptions& options);
 
-/// Cuts every surface at common heights (over the union of their extents) into a validated slice set.
-/// Contours are oriented counter-clockwise when outer and clockwise when holes (even–odd depth).
+/// A validated slice set and what was done to make it one.
+struct SlicingResult {
+  SliceSet slices;
+  SlicingReport report;
+};
+
+/// Cuts every surface at common heights (over the union of their extents) into a validated slice set,
+/// converting tissue-convention cuts into nested ones (see SlicingOptions::convention). Contours are
+/// oriented counter-clockwise when outer and clockwise when holes (even–odd depth). Nested input comes
+/// out exactly as cut.
+SlicingResult slice_surfaces_with_report(const std::vector<Surface>& surfaces,
+                                         const std::vector<Boundary>& boundaries, const SliceFrame& frame,
+                                         const SlicingOptions& options = {});
+
+/// slice_surfaces_with_report without the report.
 SliceSet slice_surfaces(const std::vector<Surface>& surfaces, const std::vector<Boundary>& boundaries,
                         const SliceFrame& frame, const SlicingOptions& options = {});
 
