@@ -14,6 +14,7 @@
 #include "molar/io/mesh.hpp"
 #include "molar/tooth/fem_export.hpp"
 #include "molar/tooth/phantom.hpp"
+#include "molar/tooth/quality.hpp"
 #include "molar/tooth/slices.hpp"
 #include "molar/tooth/tooth_mesher.hpp"
 #include "molar/triangulation/checker.hpp"
@@ -184,6 +185,7 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
     triangulation::CheckOptions co;
     co.require_convex_hull = false;
     const auto check = triangulation::check_mesh(mesh.mesh.points, mesh.mesh.tets, co);
+    const tooth::QualityReport quality = tooth::quality(mesh);
     const bool valid = check.outcome != triangulation::Outcome::invalid && check.outcome != triangulation::Outcome::failed;
     if (a->load) {
       tooth::FemLoadCase load;
@@ -202,11 +204,15 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
       nlohmann::json j = tooth::to_json(report);
       j["source"] = file;
       j["check"] = triangulation::to_json(check);
+      j["quality"] = tooth::to_json(quality);
+      j["options"] = {{"materials", a->materials}, {"predicates", a->predicates}, {"strategy", a->strategy},
+                      {"point_spacing", a->point_spacing}, {"tolerance", a->tolerance},
+                      {"interior", a->interior}, {"repair", a->repair}, {"labels", a->labels}};
       io::write_atomically(a->stats, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
     }
     std::cout << "mesh of " << file << " (" << report.slices << " slices, " << a->predicates << "/"
               << a->strategy << ")\n"
-              << tooth::summary_text(report) << "exact check: " << to_string(check.outcome) << "\n";
+              << tooth::summary_text(report) << tooth::quality_table(quality) << "exact check: " << to_string(check.outcome) << "\n";
     for (const auto& out : a->outputs) std::cout << "wrote " << out << "\n";
     exit_code = valid ? 0 : 1;
   });

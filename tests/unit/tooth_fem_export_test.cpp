@@ -262,7 +262,9 @@ TEST(FemExport, InpQuadraticSharesStraightMidEdgeNodes) {
       for (int d = 0; d < 3; ++d) EXPECT_EQ(xyz[mid][d], 0.5 * (xyz[a][d] + xyz[b][d]));
       // One node per edge, whichever element names it.
       auto [it, fresh] = mid_of_edge.emplace(std::minmax(a, b), mid);
-      if (!fresh) EXPECT_EQ(it->second, mid);
+      if (!fresh) {
+        EXPECT_EQ(it->second, mid);
+      }
     }
   }
   EXPECT_EQ(mid_of_edge.size(), 139u);
