@@ -108,6 +108,7 @@ class Mesher {
   Material slice_rule_label(std::size_t t) const;
   void label();
   void absorb_islands();
+  void relabel_nonmanifold();
   std::size_t find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32_t>& cuts);
   std::size_t nonmanifold_edges(std::vector<Vec3>* pts, std::vector<std::int32_t>* cuts);
   bool far_enough(const Vec3& p, const Tet& tet) const;
@@ -130,6 +131,20 @@ class Mesher {
   std::vector<Material> labels_;
   double min_edge_ = 0.0;
   double tooth_volume_ = 0.0;
+  struct TetKeyHash {
+    std::size_t operator()(const std::array<Index, 4>& k) const noexcept {
+      std::uint64_t h = 0xcbf29ce484222325ull;
+      for (Index v : k) h = (h ^ v) * 0x100000001b3ull;
+      return static_cast<std::size_t>(h);
+    }
+  };
+  using TetKey = std::array<Index, 4>;
+  static TetKey tet_key(const Tet& t) {
+    TetKey k = t;
+    std::sort(k.begin(), k.end());
+    return k;
+  }
+  std::unordered_set<TetKey, TetKeyHash> passed_;  // tetrahedra that passed the rupture test
 };
 
 void Mesher::make_points() {
@@ -539,6 +554,10 @@ std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32
   };
   for (std::size_t ti = 0; ti < mesh_.tets.size(); ++ti) {
     const Tet& t = mesh_.tets[ti];
+    // A tetrahedron's verdict depends on its vertices only (its label and samples are functions of
+    // them): one that passed in an earlier round is not sampled again.
+    const TetKey key = tet_key(t);
+    if (passed_.count(key)) continue;
     const auto want = inside_pattern(labels_[ti]);
     struct Sample {
       Vec3 p;
@@ -573,7 +592,10 @@ std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32
           worst_region = r;
         }
     }
-    if (worst_sample < 0) continue;
+    if (worst_sample < 0) {
+      passed_.insert(key);
+      continue;
+    }
     ++ruptures;
     const Sample& q = samples[worst_sample];
     const std::int32_t cut = anchor.cut >= 0 && anchor.cut == q.cut ? anchor.cut : -1;
@@ -642,6 +664,64 @@ std::size_t Mesher::nonmanifold_edges(std::vector<Vec3>* pts, std::vector<std::i
     }
   }
   return bad;
+}
+
+void Mesher::relabel_nonmanifold() {
+  // What insertion left: an edge where a material's surface meets itself (two pieces of it touching
+  // along the edge only). Around such an edge the smaller side, by volume, takes the other's label:
+  // the material's tetrahedra there take the label most of the others have, or the others become
+  // that material. A few passes, since a relabelling can move the defect to a neighbouring edge.
+  for (int pass = 0; pass < 6; ++pass) {
+    std::unordered_map<std::uint64_t, std::vector<Index>> around;  // edge → tetrahedra
+    std::vector<std::pair<std::uint64_t, Material>> bad;
+    for (Material m : tissues) {
+      if (opt_.enamel_only && m != Material::enamel) continue;
+      std::unordered_map<std::uint64_t, int> count;
+      for (std::size_t t = 0; t < mesh_.tets.size(); ++t) {
+        if (labels_[t] != m) continue;
+        for (int f = 0; f < 4; ++f) {
+          const Index nb = mesh_.neighbours[4 * t + f];
+          if (nb != no_index && labels_[nb / 4] == m) continue;
+          const Tet& q = mesh_.tets[t];
+          for (int i = 0; i < 3; ++i) ++count[edge_key(q[face_verts[f][i]], q[face_verts[f][(i + 1) % 3]])];
+        }
+      }
+      for (const auto& [key, c] : count)
+        if (c != 2) bad.emplace_back(key, m);
+    }
+    if (bad.empty()) return;
+    for (const auto& [key, m] : bad) around[key];
+    for (std::size_t t = 0; t < mesh_.tets.size(); ++t)
+      for (const auto& e : edge_ends) {
+        const auto it = around.find(edge_key(mesh_.tets[t][e[0]], mesh_.tets[t][e[1]]));
+        if (it != around.end()) it->second.push_back(static_cast<Index>(t));
+      }
+    for (const auto& [key, m] : bad) {
+      const auto& tets = around[key];
+      double in = 0, out = 0;
+      std::array<double, 4> others{};
+      for (Index t : tets) {
+        const Tet& q = mesh_.tets[t];
+        const double v = tet_volume(pos(q[0]), pos(q[1]), pos(q[2]), pos(q[3]));
+        if (labels_[t] == m) {
+          in += v;
+        } else {
+          out += v;
+          others[static_cast<int>(labels_[t])] += v;
+        }
+      }
+      const auto majority = static_cast<Material>(std::max_element(others.begin(), others.end()) - others.begin());
+      for (Index t : tets) {
+        if (in < out && labels_[t] == m) {
+          labels_[t] = majority;
+          ++rep_.relabelled_nonmanifold;
+        } else if (in >= out && labels_[t] != m) {
+          labels_[t] = m;
+          ++rep_.relabelled_nonmanifold;
+        }
+      }
+    }
+  }
 }
 
 MaterialMesh Mesher::finish() {
@@ -799,6 +879,14 @@ MaterialMesh Mesher::run() {
   // Islands last: absorbing them during repair would relabel tetrahedra against the field, which the
   // next round would then count as ruptures.
   absorb_islands();
+  if (opt_.repair) relabel_nonmanifold();
+  {
+    std::vector<Vec3> none;
+    std::vector<std::int32_t> no_cuts;
+    passed_.clear();
+    rep_.ruptures_left = find_ruptures(none, no_cuts);
+    rep_.nonmanifold_left = nonmanifold_edges(nullptr, nullptr);
+  }
   MaterialMesh out = finish();
   rep_.seconds_total = total.seconds();
   return out;
@@ -827,7 +915,8 @@ nlohmann::json to_json(const ToothMeshReport& r) {
                  {"ruptures_found", r.ruptures_found},
                  {"ruptures_left", r.ruptures_left},
                  {"nonmanifold_found", r.nonmanifold_found},
-                 {"nonmanifold_left", r.nonmanifold_left}};
+                 {"nonmanifold_left", r.nonmanifold_left},
+                 {"relabelled_nonmanifold", r.relabelled_nonmanifold}};
   j["labels"] = {{"by_solid", r.labelled_by_solid}, {"slice_vs_solid_disagreements", r.slice_vs_solid_disagreements}};
   nlohmann::json mats = nlohmann::json::object();
   for (Material m : tissues) {
@@ -872,7 +961,8 @@ std::string summary_text(const ToothMeshReport& r) {
   }
   os << "\nrepair: " << r.ruptures_found << " ruptures and " << r.nonmanifold_found
      << " non-manifold edges found, " << r.repair_points << " points in " << r.repair_rounds << " rounds, "
-     << r.ruptures_left << " ruptures and " << r.nonmanifold_left << " non-manifold edges left\n";
+     << r.relabelled_nonmanifold << " tetrahedra relabelled at non-manifold edges, " << r.ruptures_left
+     << " ruptures and " << r.nonmanifold_left << " non-manifold edges left\n";
   if (r.spanning_left || r.missing_segments_left)
     os << "conformity NOT reached: " << r.spanning_left << " tetrahedra span a cut, "
        << r.missing_segments_left << " contour segments are not edges\n";

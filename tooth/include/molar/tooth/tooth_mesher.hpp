@@ -89,6 +89,7 @@ struct ToothMeshReport {
   std::size_t ruptures_left = 0;           ///< after the last
   std::size_t nonmanifold_found = 0;       ///< non-manifold edges and vertices of material surfaces, first round
   std::size_t nonmanifold_left = 0;
+  std::size_t relabelled_nonmanifold = 0;  ///< tetrahedra relabelled around non-manifold edges at the end
   std::size_t repair_rounds = 0;
   std::size_t slice_vs_solid_disagreements = 0;  ///< tetrahedra whose slice label differs from the solid's
   std::size_t labelled_by_solid = 0;
