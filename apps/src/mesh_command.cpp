@@ -42,8 +42,8 @@ struct MeshArgs {
 };
 
 /// Nodes whose height along the slicing axis is that of the lowest or the highest cut.
-std::vector<triangulation::Index> nodes_at_height(const tooth::MaterialMesh& mesh, const tooth::SliceFrame& frame,
-                                                  double height) {
+std::vector<triangulation::Index> nodes_at_height(const tooth::MaterialMesh& mesh,
+                                                  const tooth::SliceFrame& frame, double height) {
   std::vector<triangulation::Index> out;
   const double tolerance = 1e-9 * std::max(1.0, std::abs(height));
   const auto& p = mesh.mesh.points;
@@ -55,7 +55,8 @@ std::vector<triangulation::Index> nodes_at_height(const tooth::MaterialMesh& mes
   return out;
 }
 
-constexpr const char* mesh_description = R"(Mesh a tooth into labelled tetrahedra (enamel 1, dentine 2, pulp 3).
+constexpr const char* mesh_description =
+    R"(Mesh a tooth into labelled tetrahedra (enamel 1, dentine 2, pulp 3).
 
 INPUT is a slice file (.json, `molar slices`), or nothing: the built-in lower molar phantom cut into
 12 slices 1 mm apart (the published method's set-up). Stages (tooth/README.md, "The tooth mesh"):
@@ -90,7 +91,8 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<MeshArgs>();
   auto* sub = app.add_subcommand("mesh", "Labelled multi-material tetrahedral mesh of a tooth");
   sub->description(mesh_description);
-  sub->add_option("input", a->input, "slice file (.json); none: the built-in phantom")->check(CLI::ExistingFile);
+  sub->add_option("input", a->input, "slice file (.json); none: the built-in phantom")
+      ->check(CLI::ExistingFile);
   sub->add_option("--materials", a->materials,
                   "enamel,dentine,pulp (three tissues) or enamel (the tooth as one solid, the paper's "
                   "enamel-only mesh)")
@@ -145,7 +147,8 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
       if (!tooth::is_fem_extension(path) && path.extension() != ".tets")
         throw UsageError("mesh: " + o + ": unknown mesh extension (.vtu .msh .inp .mesh .node .tets)");
       outputs.emplace_back(o);
-      if (path.extension() == ".node") outputs.emplace_back(std::filesystem::path(o).replace_extension(".ele"));
+      if (path.extension() == ".node")
+        outputs.emplace_back(std::filesystem::path(o).replace_extension(".ele"));
     }
     if (!a->stats.empty()) outputs.emplace_back(a->stats);
     io::require_distinct_files(inputs, outputs);
@@ -178,7 +181,8 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
     o.interior_spacing = a->interior == "auto" ? -1.0 : 0.0;
     o.repair = a->repair == "on";
     o.slice_labels = a->labels == "slices";
-    if (stderr_is_terminal()) o.progress = [](const std::string& stage) { std::cerr << "mesh: " << stage << "...\n"; };
+    if (stderr_is_terminal())
+      o.progress = [](const std::string& stage) { std::cerr << "mesh: " << stage << "...\n"; };
     tooth::ToothMeshReport report;
     const tooth::MaterialMesh mesh = tooth::mesh_slices(set, o, report, solid, file);
 
@@ -186,7 +190,8 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
     co.require_convex_hull = false;
     const auto check = triangulation::check_mesh(mesh.mesh.points, mesh.mesh.tets, co);
     const tooth::QualityReport quality = tooth::quality(mesh);
-    const bool valid = check.outcome != triangulation::Outcome::invalid && check.outcome != triangulation::Outcome::failed;
+    const bool valid =
+        check.outcome != triangulation::Outcome::invalid && check.outcome != triangulation::Outcome::failed;
     if (a->load) {
       tooth::FemLoadCase load;
       load.fixed_nodes = nodes_at_height(mesh, set.frame, set.slices.front().height);
@@ -205,14 +210,16 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
       j["source"] = file;
       j["check"] = triangulation::to_json(check);
       j["quality"] = tooth::to_json(quality);
-      j["options"] = {{"materials", a->materials}, {"predicates", a->predicates}, {"strategy", a->strategy},
-                      {"point_spacing", a->point_spacing}, {"tolerance", a->tolerance},
-                      {"interior", a->interior}, {"repair", a->repair}, {"labels", a->labels}};
+      j["options"] = {{"materials", a->materials}, {"predicates", a->predicates},
+                      {"strategy", a->strategy},   {"point_spacing", a->point_spacing},
+                      {"tolerance", a->tolerance}, {"interior", a->interior},
+                      {"repair", a->repair},       {"labels", a->labels}};
       io::write_atomically(a->stats, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
     }
     std::cout << "mesh of " << file << " (" << report.slices << " slices, " << a->predicates << "/"
               << a->strategy << ")\n"
-              << tooth::summary_text(report) << tooth::quality_table(quality) << "exact check: " << to_string(check.outcome) << "\n";
+              << tooth::summary_text(report) << tooth::quality_table(quality)
+              << "exact check: " << to_string(check.outcome) << "\n";
     for (const auto& out : a->outputs) std::cout << "wrote " << out << "\n";
     exit_code = valid ? 0 : 1;
   });

@@ -38,8 +38,7 @@ inline TriangleSurface revolved(const std::vector<std::array<double, 2>>& profil
   for (std::size_t j = 1; j + 1 < m; ++j)
     for (std::size_t i = 0; i < n; ++i) {
       const double t = 2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
-      s.points.push_back(
-          {cx + profile[j][0] * std::cos(t), cy + profile[j][0] * std::sin(t), profile[j][1]});
+      s.points.push_back({cx + profile[j][0] * std::cos(t), cy + profile[j][0] * std::sin(t), profile[j][1]});
     }
   s.points.push_back({cx, cy, profile.back()[1]});
   auto id = [&](std::size_t j, std::size_t i) { return 1 + (j - 1) * n + (i % n); };

@@ -127,7 +127,7 @@ TEST(ToothTissueConvention, TissueSurfacesAreDetectedAndGiveValidNestedSlices) {
   ASSERT_NEAR(crown.height, 1.2, 1e-9);
   EXPECT_EQ(crown.vote, Convention::tissue);
   const auto E = static_cast<std::size_t>(Material::enamel), D = static_cast<std::size_t>(Material::dentine);
-  EXPECT_GT(crown.moved[E][D], 0.5);  // a lune of 2·4·0.1 ≈ 0.8 mm²
+  EXPECT_GT(crown.moved[E][D], 0.5);          // a lune of 2·4·0.1 ≈ 0.8 mm²
   EXPECT_GT(crown.overlap_area, 0.5 + 0.15);  // and the pulp's lune into the tunnel wall, ≈ 0.24
   EXPECT_GT(crown.gap_area(), 0.5 + 0.15);
   EXPECT_GT(r.report.moved_area(), 0.0);

@@ -143,7 +143,8 @@ double SliceFields::distance(std::size_t s, Region r, double x, double y) const 
 }
 
 std::array<double, 3> SliceFields::slice_fields(std::size_t s, double x, double y) const {
-  return {distance(s, Region::tooth, x, y), distance(s, Region::dentine, x, y), distance(s, Region::pulp, x, y)};
+  return {distance(s, Region::tooth, x, y), distance(s, Region::dentine, x, y),
+          distance(s, Region::pulp, x, y)};
 }
 
 Material SliceFields::slice_material(std::size_t s, double x, double y) const {

@@ -14,8 +14,8 @@
 #include <iterator>
 #include <numbers>
 #include <sstream>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 
 #include "molar/io/io.hpp"
 

@@ -104,7 +104,18 @@ class Mesher {
   /// some, else the interpolated slices'.
   std::array<double, 3> sample(const Vec3& p, std::int32_t cut) const;
   std::array<double, 3> solid_fields(const Vec3& p) const;
-  std::int32_t common_cut(Index a, Index b) const { return cuts_[a] >= 0 && cuts_[a] == cuts_[b] ? cuts_[a] : -1; }
+  /// A tetrahedron with a face in a cut: the slice labels it, and no later rule may relabel it
+  /// (the mesh's faces in each cut reproduce that slice's regions exactly).
+  bool has_face_in_cut(const Tet& t) const {
+    for (int f = 0; f < 4; ++f) {
+      const std::int32_t s = cuts_[t[face_verts[f][0]]];
+      if (s >= 0 && cuts_[t[face_verts[f][1]]] == s && cuts_[t[face_verts[f][2]]] == s) return true;
+    }
+    return false;
+  }
+  std::int32_t common_cut(Index a, Index b) const {
+    return cuts_[a] >= 0 && cuts_[a] == cuts_[b] ? cuts_[a] : -1;
+  }
   Material slice_rule_label(std::size_t t) const;
   void label();
   void absorb_islands();
@@ -155,7 +166,8 @@ void Mesher::make_points() {
   std::vector<std::vector<Contour>> contours(set_.slices.size());
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     const auto& p = cloud.points[i];
-    const bool starts = i == 0 || cloud.points[i - 1].slice != p.slice || cloud.points[i - 1].contour != p.contour;
+    const bool starts =
+        i == 0 || cloud.points[i - 1].slice != p.slice || cloud.points[i - 1].contour != p.contour;
     if (starts) {
       loops_.push_back({p.slice, {}});
       contours[p.slice].push_back({p.boundary, {}});
@@ -222,8 +234,12 @@ void Mesher::add_scaffold(const std::vector<std::vector<Contour>>& contours) {
   const auto nx = static_cast<long long>(std::ceil((x1 - x0) / g)) + 2;
   const auto ny = static_cast<long long>(std::ceil((y1 - y0) / g)) + 2;
   const double fx0 = x0 - g, fy0 = y0 - g;
-  const auto frame_x = [&](long long i) { return i == nx ? x1 + g : fx0 + static_cast<double>(i) * ((x1 + g - fx0) / static_cast<double>(nx)); };
-  const auto frame_y = [&](long long j) { return j == ny ? y1 + g : fy0 + static_cast<double>(j) * ((y1 + g - fy0) / static_cast<double>(ny)); };
+  const auto frame_x = [&](long long i) {
+    return i == nx ? x1 + g : fx0 + static_cast<double>(i) * ((x1 + g - fx0) / static_cast<double>(nx));
+  };
+  const auto frame_y = [&](long long j) {
+    return j == ny ? y1 + g : fy0 + static_cast<double>(j) * ((y1 + g - fy0) / static_cast<double>(ny));
+  };
   for (std::size_t s = 0; s < contours.size(); ++s) {
     const double h = heights_[s];
     for (long long i = 0; i < nx; ++i) {
@@ -251,8 +267,10 @@ void Mesher::add_scaffold(const std::vector<std::vector<Contour>>& contours) {
         const auto phi = fields_->slice_fields(s, x, y);
         if (std::abs(phi[0]) < g / 2 || std::abs(phi[1]) < g / 2 || std::abs(phi[2]) < g / 2) continue;
         v_.add({x, y, h}, static_cast<std::int32_t>(s), false);
-        if (phi[0] < 0) ++rep_.interior_points;
-        else ++rep_.scaffold_points;
+        if (phi[0] < 0)
+          ++rep_.interior_points;
+        else
+          ++rep_.scaffold_points;
       }
   }
 }
@@ -276,7 +294,8 @@ void Mesher::refresh() {
   all_.assign(v_.xyz.begin(), v_.xyz.end());
   cuts_.assign(v_.cut.begin(), v_.cut.end());
   for (std::size_t k = 0; k * 3 < mesh_.steiner_points.size(); ++k) {
-    const Vec3 p{mesh_.steiner_points[3 * k], mesh_.steiner_points[3 * k + 1], mesh_.steiner_points[3 * k + 2]};
+    const Vec3 p{mesh_.steiner_points[3 * k], mesh_.steiner_points[3 * k + 1],
+                 mesh_.steiner_points[3 * k + 2]};
     all_.push_back(p);
     const auto it = std::find(heights_.begin(), heights_.end(), p[2]);
     cuts_.push_back(it == heights_.end() ? -1 : static_cast<std::int32_t>(it - heights_.begin()));
@@ -327,8 +346,11 @@ bool Mesher::conform() {
         }
       cx /= count;
       cy /= count;
-      const auto cell = [&](double c) { return static_cast<std::int64_t>(std::floor(c / min_edge_)) & 0xFFFFF; };
-      const std::uint64_t key = (static_cast<std::uint64_t>(m) << 40) | (static_cast<std::uint64_t>(cell(cx)) << 20) |
+      const auto cell = [&](double c) {
+        return static_cast<std::int64_t>(std::floor(c / min_edge_)) & 0xFFFFF;
+      };
+      const std::uint64_t key = (static_cast<std::uint64_t>(m) << 40) |
+                                (static_cast<std::uint64_t>(cell(cx)) << 20) |
                                 static_cast<std::uint64_t>(cell(cy));
       if (!taken.insert(key).second) continue;
       pts.push_back({cx, cy, h});
@@ -371,9 +393,9 @@ bool Mesher::conform() {
     if (round >= opt_.max_conformity_rounds) {
       // Undo the loop splits that were planned for this round: they are not inserted.
       for (auto& loop : loops_)
-        loop.verts.erase(std::remove_if(loop.verts.begin(), loop.verts.end(),
-                                        [&](Index v) { return v >= next_name; }),
-                         loop.verts.end());
+        loop.verts.erase(
+            std::remove_if(loop.verts.begin(), loop.verts.end(), [&](Index v) { return v >= next_name; }),
+            loop.verts.end());
       return false;
     }
     rep_.slab_points += slab_points;
@@ -430,11 +452,7 @@ void Mesher::label() {
   rep_.labelled_by_solid = 0;
   for (std::size_t ti = 0; ti < mesh_.tets.size(); ++ti) {
     const Tet& t = mesh_.tets[ti];
-    bool face_in_cut = false;
-    for (int f = 0; f < 4 && !face_in_cut; ++f) {
-      const std::int32_t s = cuts_[t[face_verts[f][0]]];
-      face_in_cut = s >= 0 && cuts_[t[face_verts[f][1]]] == s && cuts_[t[face_verts[f][2]]] == s;
-    }
+    const bool face_in_cut = has_face_in_cut(t);
     Material m;
     if (face_in_cut) {
       m = slice_rule_label(ti);
@@ -522,11 +540,11 @@ void Mesher::absorb_islands() {
       }
     const auto to = static_cast<Material>(std::max_element(meet.begin(), meet.end()) - meet.begin());
     if (to == m) continue;
-    for (Index t : members[c]) labels_[t] = to;
-    if (to == Material::outside)
-      rep_.carved_fragments += members[c].size();
-    else
-      rep_.relabelled_islands += members[c].size();
+    for (Index t : members[c]) {
+      if (has_face_in_cut(mesh_.tets[t])) continue;
+      labels_[t] = to;
+      ++(to == Material::outside ? rep_.carved_fragments : rep_.relabelled_islands);
+    }
   }
 }
 
@@ -549,7 +567,8 @@ std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32
   const auto cell_key = [&](const Vec3& p) {
     std::uint64_t k = 0;
     for (int i = 0; i < 3; ++i)
-      k = k * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(p[i] / min_edge_)));
+      k = k * 0x9E3779B97F4A7C15ull +
+          static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(p[i] / min_edge_)));
     return k;
   };
   for (std::size_t ti = 0; ti < mesh_.tets.size(); ++ti) {
@@ -605,7 +624,9 @@ std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32
       if (cut >= 0) p[2] = heights_[static_cast<std::size_t>(cut)];
       return p;
     };
-    const auto phi_at = [&](double u) { return sample(at(u), u == 0 ? anchor.cut : u == 1 ? q.cut : cut)[worst_region]; };
+    const auto phi_at = [&](double u) {
+      return sample(at(u), u == 0 ? anchor.cut : u == 1 ? q.cut : cut)[worst_region];
+    };
     double u = 0.5;
     const bool neg0 = phi_at(0) < 0;
     if (neg0 != (phi_at(1) < 0)) {
@@ -671,7 +692,8 @@ void Mesher::relabel_nonmanifold() {
   // along the edge only). Around such an edge the smaller side, by volume, takes the other's label:
   // the material's tetrahedra there take the label most of the others have, or the others become
   // that material. A few passes, since a relabelling can move the defect to a neighbouring edge.
-  for (int pass = 0; pass < 6; ++pass) {
+  std::unordered_set<Index> flipped;  // each tetrahedron is relabelled once at most: no oscillation
+  for (int pass = 0; pass < 12; ++pass) {
     std::unordered_map<std::uint64_t, std::vector<Index>> around;  // edge → tetrahedra
     std::vector<std::pair<std::uint64_t, Material>> bad;
     for (Material m : tissues) {
@@ -697,26 +719,66 @@ void Mesher::relabel_nonmanifold() {
         if (it != around.end()) it->second.push_back(static_cast<Index>(t));
       }
     for (const auto& [key, m] : bad) {
+      // The tetrahedra around the edge in turning order (across the faces that hold the edge).
+      const Index ea = static_cast<Index>(key >> 32), eb = static_cast<Index>(key & 0xFFFFFFFFu);
       const auto& tets = around[key];
-      double in = 0, out = 0;
-      std::array<double, 4> others{};
-      for (Index t : tets) {
-        const Tet& q = mesh_.tets[t];
-        const double v = tet_volume(pos(q[0]), pos(q[1]), pos(q[2]), pos(q[3]));
-        if (labels_[t] == m) {
-          in += v;
-        } else {
-          out += v;
-          others[static_cast<int>(labels_[t])] += v;
+      if (tets.empty()) continue;
+      std::vector<Index> ring{tets.front()};
+      Index prev = no_index;
+      bool closed = false;
+      for (std::size_t guard = 0; guard <= tets.size(); ++guard) {
+        const Index t = ring.back();
+        Index next = no_index;
+        for (int f = 0; f < 4; ++f) {
+          const Index v = mesh_.tets[t][f];
+          if (v == ea || v == eb) continue;  // face f holds the edge only if its opposite vertex is off it
+          const Index nb = mesh_.neighbours[4 * t + f];
+          if (nb != no_index && nb / 4 != prev) {
+            next = nb / 4;
+            break;
+          }
         }
+        if (next == no_index) break;
+        if (next == ring.front()) {
+          closed = true;
+          break;
+        }
+        prev = t;
+        ring.push_back(next);
       }
-      const auto majority = static_cast<Material>(std::max_element(others.begin(), others.end()) - others.begin());
-      for (Index t : tets) {
-        if (in < out && labels_[t] == m) {
-          labels_[t] = majority;
-          ++rep_.relabelled_nonmanifold;
-        } else if (in >= out && labels_[t] != m) {
-          labels_[t] = m;
+      if (!closed || ring.size() != tets.size()) continue;
+      // Runs of equal membership (in M or not) around the ring; merge by flipping the smallest run
+      // that holds no tetrahedron the slices label, until M forms one run.
+      for (int step = 0; step < 8; ++step) {
+        const std::size_t n = ring.size();
+        std::size_t start = 0;
+        while (start < n && (labels_[ring[start]] == m) == (labels_[ring[(start + n - 1) % n]] == m)) ++start;
+        if (start == n) break;  // all one membership
+        struct Run {
+          std::size_t first, length;
+          bool in, fixed;
+          double volume;
+        };
+        std::vector<Run> runs;
+        for (std::size_t i = 0; i < n; ++i) {
+          const Index t = ring[(start + i) % n];
+          const bool in = labels_[t] == m;
+          if (runs.empty() || runs.back().in != in) runs.push_back({(start + i) % n, 0, in, false, 0.0});
+          const Tet& q = mesh_.tets[t];
+          runs.back().length += 1;
+          runs.back().fixed |= has_face_in_cut(q) || flipped.count(t);
+          runs.back().volume += tet_volume(pos(q[0]), pos(q[1]), pos(q[2]), pos(q[3]));
+        }
+        if (runs.size() <= 2) break;  // M is one run: manifold here
+        const Run* best = nullptr;
+        for (const Run& r : runs)
+          if (!r.fixed && (!best || r.volume < best->volume)) best = &r;
+        if (!best) break;  // the slices decide every run: left, and reported
+        // An M run takes the label of the run before it; a non-M run becomes M.
+        const Material to = best->in ? labels_[ring[(best->first + n - 1) % n]] : m;
+        for (std::size_t i = 0; i < best->length; ++i) {
+          labels_[ring[(best->first + i) % n]] = to;
+          flipped.insert(ring[(best->first + i) % n]);
           ++rep_.relabelled_nonmanifold;
         }
       }
@@ -897,12 +959,9 @@ MaterialMesh Mesher::run() {
 nlohmann::json to_json(const ToothMeshReport& r) {
   nlohmann::json j;
   j["slices"] = r.slices;
-  j["points"] = {{"contour", r.contour_points},
-                 {"interior", r.interior_points},
-                 {"scaffold", r.scaffold_points},
-                 {"frame", r.frame_points},
-                 {"slab", r.slab_points},
-                 {"segment", r.segment_points},
+  j["points"] = {{"contour", r.contour_points},   {"interior", r.interior_points},
+                 {"scaffold", r.scaffold_points}, {"frame", r.frame_points},
+                 {"slab", r.slab_points},         {"segment", r.segment_points},
                  {"repair", r.repair_points}};
   j["conformity"] = {{"rounds", r.conformity_rounds},
                      {"spanning_left", r.spanning_left},
@@ -917,7 +976,8 @@ nlohmann::json to_json(const ToothMeshReport& r) {
                  {"nonmanifold_found", r.nonmanifold_found},
                  {"nonmanifold_left", r.nonmanifold_left},
                  {"relabelled_nonmanifold", r.relabelled_nonmanifold}};
-  j["labels"] = {{"by_solid", r.labelled_by_solid}, {"slice_vs_solid_disagreements", r.slice_vs_solid_disagreements}};
+  j["labels"] = {{"by_solid", r.labelled_by_solid},
+                 {"slice_vs_solid_disagreements", r.slice_vs_solid_disagreements}};
   nlohmann::json mats = nlohmann::json::object();
   for (Material m : tissues) {
     const auto i = static_cast<std::size_t>(m);
@@ -946,8 +1006,8 @@ std::string summary_text(const ToothMeshReport& r) {
     if (r.tets_per_material[i]) os << ", " << material_name(m) << " " << r.tets_per_material[i];
   }
   os << "\npoints: " << r.contour_points << " on contours, " << r.interior_points << " interior, "
-     << r.scaffold_points + r.frame_points << " scaffold outside the tooth, "
-     << r.slab_points << " slab, " << r.segment_points << " segment, " << r.repair_points << " repair\n";
+     << r.scaffold_points + r.frame_points << " scaffold outside the tooth, " << r.slab_points << " slab, "
+     << r.segment_points << " segment, " << r.repair_points << " repair\n";
   os << "volume (mm^3, mesh / trapezoid rule):";
   for (Material m : tissues) {
     const auto i = static_cast<std::size_t>(m);

@@ -58,10 +58,10 @@ struct SliceReconciliation {
   std::optional<Convention> vote;
   /// Area covered by two or more input regions, resolved by the precedence (mm²).
   double overlap_area = 0.0;
-  /// moved[from][to] (indices: the Material codes of material_mesh.hpp, 0 = outside), from ≠ to: area of the `from` surface's region (each
-  /// surface's own, overlaps counted for every surface claiming them) that ended up `to`, so an
-  /// enamel–dentine overlap is enamel → dentine. moved[outside][·]: gaps closed; moved[pulp][·] at an
-  /// opening: the canal clipped; moved[·][outside] is always zero.
+  /// moved[from][to] (indices: the Material codes of material_mesh.hpp, 0 = outside), from ≠ to: area of the
+  /// `from` surface's region (each surface's own, overlaps counted for every surface claiming them) that
+  /// ended up `to`, so an enamel–dentine overlap is enamel → dentine. moved[outside][·]: gaps closed;
+  /// moved[pulp][·] at an opening: the canal clipped; moved[·][outside] is always zero.
   std::array<std::array<double, 4>, 4> moved{};
   /// Pulp regions (connected components) that reach within `margin` of the tooth's outside.
   std::size_t canal_openings = 0;

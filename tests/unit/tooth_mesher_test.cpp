@@ -1,0 +1,285 @@
+// The tooth mesh of the phantom, judged independently of the mesher: the exact checker, the cuts,
+// the contour points, the regions of every slice, the volumes of the true solids, components and
+// closed manifold interfaces.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "molar/io/error.hpp"
+#include "molar/tooth/phantom.hpp"
+#include "molar/tooth/points.hpp"
+#include "molar/tooth/tooth_mesher.hpp"
+#include "molar/triangulation/checker.hpp"
+
+namespace molar::tooth {
+namespace {
+
+using triangulation::Index;
+using triangulation::Tet;
+using Vec3 = std::array<double, 3>;
+
+constexpr int faces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+
+struct Meshed {
+  SliceSet set;
+  MaterialMesh mesh;
+  ToothMeshReport report;
+  ToothMeshOptions options;
+};
+
+SolidOracle phantom_solids(const MolarPhantom& phantom) {
+  return [&phantom](double x, double y, double h) {
+    const double d = phantom.dentine(x, y, h);
+    return std::array<double, 3>{std::min(phantom.enamel(x, y, h), d), d, phantom.pulp(x, y, h)};
+  };
+}
+
+const MolarPhantom& phantom() {
+  static const MolarPhantom p;
+  return p;
+}
+
+/// The phantom at the paper's 12 cuts, labelled by the solids (default) or by the slices.
+const Meshed& phantom_mesh(bool slice_labels) {
+  static std::map<bool, Meshed> cache;
+  auto it = cache.find(slice_labels);
+  if (it != cache.end()) return it->second;
+  Meshed m;
+  m.set = phantom_slices(phantom(), phantom_heights());
+  m.options.slice_labels = slice_labels;
+  m.mesh = mesh_slices(m.set, m.options, m.report, phantom_solids(phantom()), "phantom");
+  return cache.emplace(slice_labels, std::move(m)).first->second;
+}
+
+Vec3 point(const MaterialMesh& m, Index v) { return {m.mesh.points[v][0], m.mesh.points[v][1], m.mesh.points[v][2]}; }
+
+double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double ux = b[0] - a[0], uy = b[1] - a[1], vx = c[0] - a[0], vy = c[1] - a[1];
+  return std::abs(ux * vy - uy * vx) / 2;
+}
+
+class PhantomMesh : public ::testing::TestWithParam<bool> {};
+
+TEST_P(PhantomMesh, IsValidAndPositivelyOrientedByTheExactChecker) {
+  const auto& m = phantom_mesh(GetParam());
+  triangulation::CheckOptions o;
+  o.require_convex_hull = false;  // carved: the boundary is the tooth's, not a convex hull
+  const auto r = triangulation::check_mesh(m.mesh.mesh.points, m.mesh.mesh.tets, o);
+  EXPECT_NE(r.outcome, triangulation::Outcome::invalid);
+  EXPECT_EQ(r.counts.flat, 0u);
+  EXPECT_EQ(r.counts.inverted, 0u);
+  EXPECT_EQ(r.counts.overlapping, 0u);
+  EXPECT_EQ(r.counts.winding_errors, 0u);
+  EXPECT_EQ(r.counts.missing_points, 0u);  // every point is a vertex of a kept tetrahedron
+  EXPECT_GT(m.mesh.tet_count(), 10000u);
+}
+
+TEST_P(PhantomMesh, EveryContourPointIsAVertex) {
+  const auto& m = phantom_mesh(GetParam());
+  const PointCloud cloud = contours_to_points(m.set, m.options.points, "phantom");
+  std::set<Vec3> vertices;
+  for (Index v = 0; v < m.mesh.mesh.points.size(); ++v) vertices.insert(point(m.mesh, v));
+  std::size_t missing = 0;
+  for (const auto& p : cloud.points) missing += !vertices.count(p.xyz);
+  EXPECT_EQ(missing, 0u) << "of " << cloud.points.size() << " contour points";
+}
+
+TEST_P(PhantomMesh, EveryTetrahedronLiesWithinOneSlab) {
+  const auto& m = phantom_mesh(GetParam());
+  std::vector<double> h;
+  for (const auto& s : m.set.slices) h.push_back(s.height);
+  std::size_t spanning = 0;
+  for (const Tet& t : m.mesh.mesh.tets) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (Index v : t) {
+      lo = std::min(lo, m.mesh.mesh.points[v][2]);
+      hi = std::max(hi, m.mesh.mesh.points[v][2]);
+    }
+    const auto k = std::upper_bound(h.begin(), h.end(), lo) - h.begin() - 1;
+    ASSERT_GE(k, 0);
+    spanning += static_cast<std::size_t>(k) + 1 >= h.size() || hi > h[static_cast<std::size_t>(k) + 1];
+  }
+  EXPECT_EQ(spanning, 0u);
+  EXPECT_EQ(m.report.spanning_left, 0u);
+  EXPECT_EQ(m.report.missing_segments_left, 0u);
+}
+
+/// Area of each material's region in a slice, from its contours: the contours' areas with the
+/// even–odd rule (the phantom's contours do not nest within one boundary except as holes).
+std::array<double, 4> region_areas(const Slice& slice) {
+  std::array<double, 4> boundary{};  // by Boundary code
+  bool has_enamel = false;
+  for (const auto& c : slice.contours) has_enamel |= c.boundary == Boundary::enamel;
+  for (const auto& c : slice.contours) boundary[static_cast<int>(c.boundary)] += signed_area(c.points);
+  for (auto& a : boundary) a = std::abs(a);
+  const double tooth = has_enamel ? boundary[1] : boundary[2];
+  return {0.0, tooth - boundary[2], boundary[2] - boundary[3], boundary[3]};
+}
+
+TEST_P(PhantomMesh, FacesInEachCutReproduceThatSlicesMaterialRegions) {
+  const auto& m = phantom_mesh(GetParam());
+  // The regions of the resampled contours (the polygons the mesh reproduces).
+  const PointCloud cloud = contours_to_points(m.set, m.options.points, "phantom");
+  SliceSet resampled = m.set;
+  for (auto& s : resampled.slices)
+    for (auto& c : s.contours) c.points.clear();
+  for (const auto& p : cloud.points) resampled.slices[p.slice].contours[p.contour].points.push_back({p.xyz[0], p.xyz[1]});
+  for (std::size_t k = 0; k < m.set.slices.size(); ++k) {
+    const double h = m.set.slices[k].height;
+    std::map<std::array<Index, 3>, int> face_label;
+    std::size_t disagreeing_sides = 0;
+    for (std::size_t t = 0; t < m.mesh.tet_count(); ++t) {
+      const Tet& q = m.mesh.mesh.tets[t];
+      for (const auto& f : faces) {
+        std::array<Index, 3> key{q[f[0]], q[f[1]], q[f[2]]};
+        if (m.mesh.mesh.points[key[0]][2] != h || m.mesh.mesh.points[key[1]][2] != h ||
+            m.mesh.mesh.points[key[2]][2] != h)
+          continue;
+        std::sort(key.begin(), key.end());
+        const auto [it, fresh] = face_label.emplace(key, m.mesh.mesh.labels[t]);
+        if (!fresh && it->second != m.mesh.mesh.labels[t]) ++disagreeing_sides;
+      }
+    }
+    EXPECT_EQ(disagreeing_sides, 0u) << "cut " << k << ": the two tetrahedra of a face in the cut differ";
+    std::array<double, 4> area{};
+    for (const auto& [key, label] : face_label)
+      area[static_cast<std::size_t>(label)] +=
+          triangle_area(point(m.mesh, key[0]), point(m.mesh, key[1]), point(m.mesh, key[2]));
+    const auto want = region_areas(resampled.slices[k]);
+    double total = 0;
+    for (int i = 1; i < 4; ++i) total += want[static_cast<std::size_t>(i)];
+    for (int i = 1; i < 4; ++i)
+      EXPECT_NEAR(area[static_cast<std::size_t>(i)], want[static_cast<std::size_t>(i)], 1e-9 * total)
+          << "cut " << k << " (height " << h << "), " << material_name(static_cast<Material>(i));
+  }
+}
+
+TEST_P(PhantomMesh, MaterialVolumesMatchTheSolidsBetweenTheFirstAndLastCut) {
+  const auto& m = phantom_mesh(GetParam());
+  const double z0 = m.set.slices.front().height, z1 = m.set.slices.back().height;
+  // Midpoint rule on a 0.1 mm grid over the phantom's box between the cuts.
+  const double step = 0.1;
+  std::array<double, 4> solid{};
+  for (double z = z0 + step / 2; z < z1; z += step)
+    for (double y = -7 + step / 2; y < 7; y += step)
+      for (double x = -7 + step / 2; x < 7; x += step) {
+        const auto phi = phantom_solids(phantom())(x, y, z);
+        const int mat = phi[2] < 0 ? 3 : phi[1] < 0 ? 2 : phi[0] < 0 ? 1 : 0;
+        solid[static_cast<std::size_t>(mat)] += step * step * step;
+      }
+  // Tolerances (tooth/README.md, "The tooth mesh"): the cuts are 1 mm apart and the occlusal surface
+  // and the pulp horns curve between them; the contours are B-spline fits within 0.05 mm. The slice
+  // rule cannot see a horn that ends between two cuts (the trapezoid rule over the slices' pulp
+  // areas is itself 16 % short of the solid's pulp), the solids can, down to the interface repair's
+  // tolerance.
+  const std::array<double, 4> tolerance{0, 0.03, 0.02, GetParam() ? 0.20 : 0.10};
+  for (int i = 1; i < 4; ++i) {
+    const double v = m.report.volume_per_material[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(v / solid[static_cast<std::size_t>(i)], 1.0, tolerance[static_cast<std::size_t>(i)])
+        << material_name(static_cast<Material>(i)) << ": mesh " << v << ", solid " << solid[static_cast<std::size_t>(i)];
+  }
+}
+
+TEST_P(PhantomMesh, EachMaterialIsOneComponentWithAClosedManifoldSurface) {
+  const auto& m = phantom_mesh(GetParam());
+  for (Material mat : tissues) {
+    const int code = static_cast<int>(mat);
+    // Boundary faces of the material: faces of its tetrahedra not shared with another of its own.
+    std::map<std::array<Index, 3>, int> count;
+    for (std::size_t t = 0; t < m.mesh.tet_count(); ++t) {
+      if (m.mesh.mesh.labels[t] != code) continue;
+      const Tet& q = m.mesh.mesh.tets[t];
+      for (const auto& f : faces) {
+        std::array<Index, 3> key{q[f[0]], q[f[1]], q[f[2]]};
+        std::sort(key.begin(), key.end());
+        ++count[key];
+      }
+    }
+    std::map<std::pair<Index, Index>, int> edges;
+    std::size_t surface_faces = 0;
+    for (const auto& [key, c] : count) {
+      if (c != 1) continue;
+      ++surface_faces;
+      ++edges[{key[0], key[1]}];
+      ++edges[{key[0], key[2]}];
+      ++edges[{key[1], key[2]}];
+    }
+    std::size_t bad_edges = 0;
+    for (const auto& [e, c] : edges) bad_edges += c != 2;
+    EXPECT_GT(surface_faces, 100u) << material_name(mat);
+    EXPECT_EQ(bad_edges, 0u) << material_name(mat) << ": surface edges not in exactly two faces";
+    EXPECT_EQ(m.report.components_per_material[static_cast<std::size_t>(code)], 1u) << material_name(mat);
+  }
+  EXPECT_EQ(m.report.nonmanifold_left, 0u);
+}
+
+TEST_P(PhantomMesh, ReportsTheRepairItDidAndLeft) {
+  const auto& r = phantom_mesh(GetParam()).report;
+  EXPECT_GT(r.ruptures_found, 0u);  // the Delaunay mesh of the slices is not conforming by itself
+  EXPECT_GT(r.repair_points, 0u);
+  EXPECT_LT(r.ruptures_left, r.ruptures_found / 10);
+  if (!GetParam()) {
+    EXPECT_GT(r.labelled_by_solid, 0u);
+    EXPECT_GT(r.slice_vs_solid_disagreements, 0u);
+    EXPECT_LT(r.slice_vs_solid_disagreements, r.labelled_by_solid);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Labels, PhantomMesh, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "BySlices" : "BySolids"; });
+
+TEST(ToothMesh, IsDeterministic) {
+  const SliceSet set = phantom_slices(phantom(), phantom_heights(4, 1.0, 0.0));
+  ToothMeshOptions o;
+  o.slice_labels = true;
+  ToothMeshReport r1, r2;
+  const auto a = mesh_slices(set, o, r1);
+  const auto b = mesh_slices(set, o, r2);
+  EXPECT_EQ(a.mesh.tets, b.mesh.tets);
+  EXPECT_EQ(a.mesh.labels, b.mesh.labels);
+  EXPECT_EQ(a.mesh.points.xyz, b.mesh.points.xyz);
+}
+
+TEST(ToothMesh, EnamelOnlyIsOneSolidWithTheToothsVolume) {
+  const auto& three = phantom_mesh(true);
+  ToothMeshOptions o;
+  o.enamel_only = true;
+  o.slice_labels = true;
+  ToothMeshReport r;
+  const auto m = mesh_slices(three.set, o, r);
+  for (int label : m.mesh.labels) ASSERT_EQ(label, static_cast<int>(Material::enamel));
+  const double whole = three.report.volume_per_material[1] + three.report.volume_per_material[2] +
+                       three.report.volume_per_material[3];
+  EXPECT_NEAR(r.volume_per_material[1] / whole, 1.0, 0.01);
+  EXPECT_EQ(r.components_per_material[1], 1u);
+}
+
+TEST(ToothMesh, ASingleSliceIsBadInputNamingTheFile) {
+  const SliceSet set = phantom_slices(phantom(), {0.0});
+  ToothMeshReport r;
+  try {
+    mesh_slices(set, {}, r, {}, "one.json");
+    FAIL() << "a single slice was meshed";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("one.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("single slice"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ToothMesh, ASliceWithoutContoursIsBadInputNamingTheSlice) {
+  SliceSet set = phantom_slices(phantom(), {0.0, 1.0, 2.0});
+  set.slices[1].contours.clear();
+  ToothMeshReport r;
+  try {
+    mesh_slices(set, {}, r, {}, "gap.json");
+    FAIL() << "a slice without contours was meshed";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("slice 1"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace molar::tooth
