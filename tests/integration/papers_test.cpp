@@ -2,38 +2,22 @@
 // Catches a script that crashes, skips a figure, or writes something that is not a picture.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <regex>
 #include <string>
 #include <vector>
 
+#include "png.hpp"
 #include "shell.hpp"
 #include "temp_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using molar::test_support::png_size;
 using molar::test_support::quote;
 using molar::test_support::run_shell;
-
-/// Width and height from a PNG's IHDR chunk (0, 0 when the file is not a PNG).
-std::pair<std::uint32_t, std::uint32_t> png_size(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  unsigned char h[24] = {};
-  in.read(reinterpret_cast<char*>(h), sizeof h);
-  const unsigned char magic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (!in || !std::equal(magic, magic + 8, h) || std::string(reinterpret_cast<char*>(h + 12), 4) != "IHDR")
-    return {0, 0};
-  auto be = [&](int o) {
-    return std::uint32_t(h[o]) << 24 | std::uint32_t(h[o + 1]) << 16 | std::uint32_t(h[o + 2]) << 8 |
-           h[o + 3];
-  };
-  return {be(16), be(20)};
-}
 
 TEST(Papers, SliceFiguresAreDrawnFromMolarsOutputs) {
   const molar::test_support::TempDir dir;
