@@ -355,7 +355,7 @@ def figure_vertical_cut(mesh, out_dir, pdf, written):
     set_equal_3d(ax3, mesh.points[np.unique(faces)])
     ax3.set_title(f"the {len(tets)} tetrahedra with centroid at y >= 0, seen from the cut", fontsize=10)
     fig.suptitle(f"{mesh.name}: vertical cut through the mesh, coloured by material")
-    fig.tight_layout(rect=(0, 0.07, 1, 0.95))
+    fig.subplots_adjust(left=0.05, right=0.97, bottom=0.13, top=0.9, wspace=0.1)  # tight_layout skips 3D axes
     save(fig, out_dir, "vertical_cut", pdf, written)
 
 
@@ -366,7 +366,8 @@ def figure_dihedral(meshes, out_dir, pdf, written):
     quality report), with the counts of tetrahedra having an angle below 5° and above 175° as the
     report counts them."""
     panels = [(mesh, c) for mesh in meshes for c in mesh.materials]
-    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 4.6), squeeze=False, sharey=True)
+    fig, axes = plt.subplots(1, len(panels), figsize=(max(4.2 * len(panels), 6.5), 4.6), squeeze=False,
+                             sharey=True)
     bins = np.arange(0, 180.001, 5.0)
     for ax, (mesh, c) in zip(axes[0], panels):
         tets, _ = mesh.subset(mesh.material == c)
@@ -385,7 +386,7 @@ def figure_dihedral(meshes, out_dir, pdf, written):
         ax.set_xlabel("dihedral angle (degrees, bins of 5°)")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("share of the material's angles (%)")
-    fig.suptitle("dihedral angles per material (dashed: the regular tetrahedron's 70.53°)")
+    fig.suptitle("dihedral angles per material (dashed: the regular tetrahedron's 70.53°)", fontsize=11)
     fig.tight_layout(rect=(0, 0, 1, 0.93))
     save(fig, out_dir, "dihedral_angles", pdf, written)
 
