@@ -1,6 +1,8 @@
 // The tooth mesh of the phantom, judged independently of the mesher: the exact checker, the cuts,
 // the contour points, the regions of every slice, the volumes of the true solids, components and
 // closed manifold interfaces.
+#include "molar/tooth/tooth_mesher.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include "molar/io/error.hpp"
 #include "molar/tooth/phantom.hpp"
 #include "molar/tooth/points.hpp"
-#include "molar/tooth/tooth_mesher.hpp"
 #include "molar/triangulation/checker.hpp"
 
 namespace molar::tooth {
@@ -54,7 +55,9 @@ const Meshed& phantom_mesh(bool slice_labels) {
   return cache.emplace(slice_labels, std::move(m)).first->second;
 }
 
-Vec3 point(const MaterialMesh& m, Index v) { return {m.mesh.points[v][0], m.mesh.points[v][1], m.mesh.points[v][2]}; }
+Vec3 point(const MaterialMesh& m, Index v) {
+  return {m.mesh.points[v][0], m.mesh.points[v][1], m.mesh.points[v][2]};
+}
 
 double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) {
   const double ux = b[0] - a[0], uy = b[1] - a[1], vx = c[0] - a[0], vy = c[1] - a[1];
@@ -126,7 +129,8 @@ TEST_P(PhantomMesh, FacesInEachCutReproduceThatSlicesMaterialRegions) {
   SliceSet resampled = m.set;
   for (auto& s : resampled.slices)
     for (auto& c : s.contours) c.points.clear();
-  for (const auto& p : cloud.points) resampled.slices[p.slice].contours[p.contour].points.push_back({p.xyz[0], p.xyz[1]});
+  for (const auto& p : cloud.points)
+    resampled.slices[p.slice].contours[p.contour].points.push_back({p.xyz[0], p.xyz[1]});
   for (std::size_t k = 0; k < m.set.slices.size(); ++k) {
     const double h = m.set.slices[k].height;
     std::map<std::array<Index, 3>, int> face_label;
@@ -179,7 +183,8 @@ TEST_P(PhantomMesh, MaterialVolumesMatchTheSolidsBetweenTheFirstAndLastCut) {
   for (int i = 1; i < 4; ++i) {
     const double v = m.report.volume_per_material[static_cast<std::size_t>(i)];
     EXPECT_NEAR(v / solid[static_cast<std::size_t>(i)], 1.0, tolerance[static_cast<std::size_t>(i)])
-        << material_name(static_cast<Material>(i)) << ": mesh " << v << ", solid " << solid[static_cast<std::size_t>(i)];
+        << material_name(static_cast<Material>(i)) << ": mesh " << v << ", solid "
+        << solid[static_cast<std::size_t>(i)];
   }
 }
 
