@@ -80,6 +80,20 @@ TEST_P(PhantomMesh, IsValidAndPositivelyOrientedByTheExactChecker) {
   EXPECT_GT(m.mesh.tet_count(), 10000u);
 }
 
+TEST_P(PhantomMesh, NoTwoVerticesAlmostCoincide) {
+  // gmsh -check calls vertices within its tolerance (1e-8 of the box) duplicates; the mesher refuses
+  // repair points within 0.2 point spacings of a vertex, so the closest pair is far above that.
+  const auto& m = phantom_mesh(GetParam());
+  std::vector<Vec3> p;
+  for (Index v = 0; v < m.mesh.mesh.points.size(); ++v) p.push_back(point(m.mesh, v));
+  std::sort(p.begin(), p.end());
+  double closest = INFINITY;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size() && p[j][0] - p[i][0] < closest; ++j)
+      closest = std::min(closest, std::hypot(p[j][0] - p[i][0], p[j][1] - p[i][1], p[j][2] - p[i][2]));
+  EXPECT_GT(closest, 1e-6);
+}
+
 TEST_P(PhantomMesh, EveryContourPointIsAVertex) {
   const auto& m = phantom_mesh(GetParam());
   const PointCloud cloud = contours_to_points(m.set, m.options.points, "phantom");

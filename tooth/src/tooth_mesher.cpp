@@ -123,6 +123,7 @@ class Mesher {
   std::size_t find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32_t>& cuts);
   std::size_t nonmanifold_edges(std::vector<Vec3>* pts, std::vector<std::int32_t>* cuts);
   bool far_enough(const Vec3& p, const Tet& tet) const;
+  bool isolated(const Vec3& p, const std::vector<Vec3>& pending);
   MaterialMesh finish();
 
   const SliceSet& set_;
@@ -155,7 +156,9 @@ class Mesher {
     std::sort(k.begin(), k.end());
     return k;
   }
-  std::unordered_set<TetKey, TetKeyHash> passed_;  // tetrahedra that passed the rupture test
+  std::unordered_set<TetKey, TetKeyHash> passed_;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid_;  // vertex hash for isolated()
+  std::size_t hashed_ = 0;  // tetrahedra that passed the rupture test
 };
 
 void Mesher::make_points() {
@@ -548,6 +551,34 @@ void Mesher::absorb_islands() {
   }
 }
 
+bool Mesher::isolated(const Vec3& p, const std::vector<Vec3>& pending) {
+  // Every vertex so far in a hash grid of min_edge cells (updated lazily): a repair point within
+  // min_edge of any vertex — an earlier round's point at almost the same zero crossing — is refused.
+  const auto cell = [&](const Vec3& q) {
+    std::array<std::int64_t, 3> c;
+    for (int i = 0; i < 3; ++i) c[i] = static_cast<std::int64_t>(std::floor(q[i] / min_edge_));
+    return c;
+  };
+  const auto key = [](const std::array<std::int64_t, 3>& c) {
+    return (static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ull) ^
+           (static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4Full) ^
+           (static_cast<std::uint64_t>(c[2]) * 0x165667B19E3779F9ull);
+  };
+  for (; hashed_ < v_.xyz.size(); ++hashed_) grid_[key(cell(v_.xyz[hashed_]))].push_back(hashed_);
+  const auto c = cell(p);
+  for (std::int64_t dx = -1; dx <= 1; ++dx)
+    for (std::int64_t dy = -1; dy <= 1; ++dy)
+      for (std::int64_t dz = -1; dz <= 1; ++dz) {
+        const auto it = grid_.find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
+        if (it == grid_.end()) continue;
+        for (std::size_t v : it->second)
+          if (dist(p, v_.xyz[v]) < min_edge_) return false;
+      }
+  for (const Vec3& q : pending)
+    if (dist(p, q) < min_edge_) return false;
+  return true;
+}
+
 bool Mesher::far_enough(const Vec3& p, const Tet& tet) const {
   for (Index v : tet)
     if (dist(p, pos(v)) < min_edge_) return false;
@@ -641,7 +672,7 @@ std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32
       u = (lo + hi) / 2;
     }
     const Vec3 p = at(u);
-    if (!far_enough(p, t) || !taken.insert(cell_key(p)).second) continue;
+    if (!far_enough(p, t) || !isolated(p, pts) || !taken.insert(cell_key(p)).second) continue;
     pts.push_back(p);
     cuts.push_back(cut);
   }
@@ -679,7 +710,7 @@ std::size_t Mesher::nonmanifold_edges(std::vector<Vec3>* pts, std::vector<std::i
         cut = cuts_[a];
         p[2] = heights_[static_cast<std::size_t>(cut)];
       }
-      if (dist(p, pos(a)) < min_edge_) continue;
+      if (dist(p, pos(a)) < min_edge_ || !isolated(p, *pts)) continue;
       pts->push_back(p);
       cuts->push_back(cut);
     }

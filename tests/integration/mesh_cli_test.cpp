@@ -1,0 +1,135 @@
+// `molar mesh` end to end: the phantom's three-material mesh written in every FEM format and read
+// back by the programs users open them in (meshio, VTK, gmsh), and solved by CalculiX.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "calculix.hpp"
+#include "cli.hpp"
+#include "shell.hpp"
+
+namespace molar::test_support {
+namespace {
+
+class MeshCli : public CliTest {};
+
+bool have_meshio() { return run_shell("/usr/bin/python3 -c 'import meshio' 2>/dev/null").status == 0; }
+
+/// Runs a Python script (written beside `file`, so no shell quoting is involved) on `file`.
+CommandResult python(const std::string& script, const std::string& file, const std::string& arg = {}) {
+  const auto py = std::filesystem::path(file).replace_extension(".check.py");
+  std::ofstream(py) << script;
+  return run_shell("/usr/bin/python3 " + quote(py) + " " + quote(file) + " " + arg);
+}
+
+/// Tetrahedra per material code as meshio reads `file` (the cell data named `field`).
+std::map<int, long> meshio_counts(const std::string& file, const std::string& field) {
+  const std::string script =
+      "import meshio, collections, sys\n"
+      "m = meshio.read(sys.argv[1])\n"
+      "c = collections.Counter()\n"
+      "for block, data in zip(m.cells, m.cell_data[sys.argv[2]]):\n"
+      "    if block.type == 'tetra':\n"
+      "        c.update(int(x) for x in data)\n"
+      "print(' '.join(f'{k}:{v}' for k, v in sorted(c.items())))\n";
+  const auto r = python(script, file, field);
+  EXPECT_EQ(r.status, 0) << r.out;
+  std::map<int, long> counts;
+  std::istringstream in(r.out);
+  std::string item;
+  while (in >> item) counts[std::stoi(item.substr(0, item.find(':')))] = std::stol(item.substr(item.find(':') + 1));
+  return counts;
+}
+
+TEST_F(MeshCli, EveryFormatReloadsWithItsRealReaderWithTheSameMaterialCounts) {
+  MOLAR_NEED_TOOL(have_meshio(), "python3-meshio not installed");
+  const auto r = run("mesh -o " + path("t.vtu") + " -o " + path("t.msh") + " -o " + path("t.mesh") + " -o " +
+                     path("t.inp") + " --stats " + path("t.json"));
+  ASSERT_EQ(r.code, 0) << r.text();
+  EXPECT_NE(r.out.find("exact check: valid"), std::string::npos) << r.out;
+  const auto stats = nlohmann::json::parse(slurp(path("t.json")));
+  const std::map<int, long> want{{1, stats["materials"]["enamel"]["tetrahedra"].get<long>()},
+                                 {2, stats["materials"]["dentine"]["tetrahedra"].get<long>()},
+                                 {3, stats["materials"]["pulp"]["tetrahedra"].get<long>()}};
+  for (const auto& [code, n] : want) EXPECT_GT(n, 1000) << code;
+  EXPECT_EQ(meshio_counts(path("t.vtu"), "material"), want);
+  EXPECT_EQ(meshio_counts(path("t.msh"), "gmsh:physical"), want);
+  EXPECT_EQ(meshio_counts(path("t.mesh"), "medit:ref"), want);
+  // The .inp's element sets, as meshio reads them.
+  const std::string sets =
+      "import meshio, sys\n"
+      "m = meshio.read(sys.argv[1])\n"
+      "print(' '.join(f'{k}:{sum(len(a) for a in v)}' for k, v in sorted(m.cell_sets.items())))\n";
+  const auto s = python(sets, path("t.inp"));
+  ASSERT_EQ(s.status, 0) << s.out;
+  EXPECT_NE(s.out.find("ENAMEL:" + std::to_string(want.at(1))), std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("DENTINE:" + std::to_string(want.at(2))), std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("PULP:" + std::to_string(want.at(3))), std::string::npos) << s.out;
+  if (run_shell("command -v gmsh").status == 0) {
+    const auto g = run_shell("gmsh -check " + quote(path("t.msh")) + " 2>&1");
+    EXPECT_EQ(g.status, 0) << g.out;
+    EXPECT_EQ(g.out.find("Error"), std::string::npos) << g.out;
+  }
+}
+
+TEST_F(MeshCli, CalculixSolvesThePhantomUnderAnOcclusalLoad) {
+  MOLAR_NEED_CCX();
+  const auto r = run("mesh --load 100 -o " + path("tooth.inp"));
+  ASSERT_EQ(r.code, 0) << r.text();
+  const CalculixRun run = run_calculix(path("tooth.inp"));
+  ASSERT_TRUE(run.ok()) << run.error << "\n" << run.log.substr(0, 2000);  // no inverted element
+  // The root end's reactions balance the 100 N on the crown's top cut. CalculiX prints 7 digits; the
+  // measured equilibrium error of its SPOOLES solve on this mesh is about 3e-6 relative.
+  const auto& f = run.total_force.at("FIXED");
+  EXPECT_NEAR(f[2], 100.0, 1e-5 * 100.0);
+  EXPECT_NEAR(f[0], 0.0, 1e-5 * 100.0);
+  EXPECT_NEAR(f[1], 0.0, 1e-5 * 100.0);
+  // Mean von Mises stress per tissue: the stiff enamel carries the load, the pulp almost none.
+  std::map<std::string, double> mean;
+  for (const std::string set : {"ENAMEL", "DENTINE", "PULP"}) {
+    const auto& samples = run.stresses.at(set);
+    ASSERT_FALSE(samples.empty()) << set;
+    double sum = 0;
+    for (const auto& x : samples) {
+      ASSERT_TRUE(std::isfinite(x.von_mises())) << set;
+      sum += x.von_mises();
+    }
+    mean[set] = sum / static_cast<double>(samples.size());
+  }
+  EXPECT_GT(mean["ENAMEL"], mean["DENTINE"]);
+  EXPECT_GT(mean["DENTINE"], mean["PULP"]);
+  // Nominal stress 100 N over the crown's ~80 mm² section is ~1 MPa.
+  EXPECT_GT(mean["ENAMEL"], 0.1);
+  EXPECT_LT(mean["ENAMEL"], 100.0);
+}
+
+TEST_F(MeshCli, HelpDocumentsEveryStageAndOutputsNeverOverwriteInputs) {
+  const auto h = run("mesh --help");
+  ASSERT_EQ(h.code, 0);
+  for (const char* word : {"points", "delaunay", "conformity", "labels", "carving", "repair", ".inp", "--load"})
+    EXPECT_NE(h.out.find(word), std::string::npos) << word;
+  const auto slices = path("s.json");
+  ASSERT_EQ(run("slices phantom --slices 3 -o " + slices).code, 0);
+  const auto before = slurp(slices);
+  const auto r = run("mesh " + slices + " -o " + path("m.vtu") + " --stats " + slices);
+  EXPECT_EQ(r.code, 2) << r.text();
+  EXPECT_EQ(slurp(slices), before);
+  EXPECT_EQ(run("mesh " + slices + " -o " + path("m.stl")).code, 2);
+  EXPECT_FALSE(std::filesystem::exists(path("m.vtu")));
+}
+
+TEST_F(MeshCli, ASliceFileIsMeshedWithSliceLabels) {
+  const auto slices = path("s.json");
+  ASSERT_EQ(run("slices phantom --slices 4 --start 0 -o " + slices).code, 0);
+  const auto r = run("mesh " + slices + " -o " + path("m.vtu") + " --stats " + path("m.json"));
+  ASSERT_EQ(r.code, 0) << r.text();
+  const auto stats = nlohmann::json::parse(slurp(path("m.json")));
+  EXPECT_EQ(stats["slices"], 4);
+  EXPECT_EQ(stats["labels"]["by_solid"], 0);  // a slice file has no solids
+  EXPECT_EQ(stats["check"]["outcome"], "valid-delaunay");
+}
+
+}  // namespace
+}  // namespace molar::test_support
