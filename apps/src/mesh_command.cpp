@@ -18,12 +18,14 @@
 #include "molar/tooth/slices.hpp"
 #include "molar/tooth/tooth_mesher.hpp"
 #include "molar/triangulation/checker.hpp"
+#include "surface_slicing.hpp"
 
 namespace molar::apps {
 namespace {
 
 struct MeshArgs {
-  std::string input;
+  std::vector<std::string> inputs;
+  SurfaceSlicingArgs slicing;
   std::string materials = "enamel,dentine,pulp";
   std::string predicates = "adaptive";
   std::string strategy = "symbolic";
@@ -58,8 +60,10 @@ std::vector<triangulation::Index> nodes_at_height(const tooth::MaterialMesh& mes
 constexpr const char* mesh_description =
     R"(Mesh a tooth into labelled tetrahedra (enamel 1, dentine 2, pulp 3).
 
-INPUT is a slice file (.json, `molar slices`), or nothing: the built-in lower molar phantom cut into
-12 slices 1 mm apart (the published method's set-up). Stages (tooth/README.md, "The tooth mesh"):
+INPUT is a slice file (.json, `molar slices`); or closed surfaces (.stl .off .ply) with one --material
+each, cut first with the options of `molar slices from-stl` (--spacing, --axis or --axes/--tooth,
+--cej, --convention nested|tissue|auto, --strict, ...); or nothing: the built-in lower molar phantom
+cut into 12 slices 1 mm apart (the published method's set-up). Stages (tooth/README.md, "The tooth mesh"):
   1 points     the contours' B-spline points (--point-spacing) and, with --interior auto, a grid on
                each cut inside the tooth, as fine as the cuts are apart, kept half a spacing off the
                contours;
@@ -91,8 +95,10 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<MeshArgs>();
   auto* sub = app.add_subcommand("mesh", "Labelled multi-material tetrahedral mesh of a tooth");
   sub->description(mesh_description);
-  sub->add_option("input", a->input, "slice file (.json); none: the built-in phantom")
+  sub->add_option("input", a->inputs,
+                  "slice file (.json), or closed surfaces (.stl .off .ply); none: the built-in phantom")
       ->check(CLI::ExistingFile);
+  add_surface_slicing_options(sub, a->slicing);
   sub->add_option("--materials", a->materials,
                   "enamel,dentine,pulp (three tissues) or enamel (the tooth as one solid, the paper's "
                   "enamel-only mesh)")
@@ -140,7 +146,10 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
   sub->add_option("--stats", a->stats, "write the report as JSON");
   sub->callback([a, &exit_code] {
     std::vector<std::filesystem::path> inputs, outputs;
-    if (!a->input.empty()) inputs.emplace_back(a->input);
+    const bool slice_file =
+        a->inputs.size() == 1 && std::filesystem::path(a->inputs[0]).extension() == ".json";
+    for (const auto& i : slice_file ? a->inputs : slicing_inputs(a->inputs, a->slicing))
+      inputs.emplace_back(i);
     if (!a->materials_file.empty()) inputs.emplace_back(a->materials_file);
     for (const auto& o : a->outputs) {
       const std::filesystem::path path(o);
@@ -155,8 +164,8 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
 
     tooth::SliceSet set;
     tooth::SolidOracle solid;
-    std::string file = a->input;
-    if (a->input.empty()) {
+    std::string file = a->inputs.empty() ? std::string("phantom") : a->inputs.front();
+    if (a->inputs.empty()) {
       file = "phantom";
       const auto heights = tooth::phantom_heights(a->phantom_slices, a->phantom_spacing);
       if (stderr_is_terminal()) std::cerr << "cutting the phantom at " << heights.size() << " heights...\n";
@@ -166,8 +175,12 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
         const double d = phantom->dentine(x, y, h);
         return std::array<double, 3>{std::min(phantom->enamel(x, y, h), d), d, phantom->pulp(x, y, h)};
       };
+    } else if (slice_file) {
+      set = tooth::read_slices(a->inputs[0]);
     } else {
-      set = tooth::read_slices(a->input);
+      auto sliced = slice_surface_files(a->inputs, a->slicing, "mesh");
+      std::cout << sliced.report.to_text();
+      set = std::move(sliced.slices);
     }
     tooth::FemOptions fem;
     if (!a->materials_file.empty()) fem.materials = tooth::read_material_table(a->materials_file);

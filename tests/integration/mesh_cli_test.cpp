@@ -9,6 +9,7 @@
 #include "calculix.hpp"
 #include "cli.hpp"
 #include "shell.hpp"
+#include "tissue_tooth.hpp"
 
 namespace molar::test_support {
 namespace {
@@ -39,7 +40,8 @@ std::map<int, long> meshio_counts(const std::string& file, const std::string& fi
   std::map<int, long> counts;
   std::istringstream in(r.out);
   std::string item;
-  while (in >> item) counts[std::stoi(item.substr(0, item.find(':')))] = std::stol(item.substr(item.find(':') + 1));
+  while (in >> item)
+    counts[std::stoi(item.substr(0, item.find(':')))] = std::stol(item.substr(item.find(':') + 1));
   return counts;
 }
 
@@ -108,7 +110,8 @@ TEST_F(MeshCli, CalculixSolvesThePhantomUnderAnOcclusalLoad) {
 TEST_F(MeshCli, HelpDocumentsEveryStageAndOutputsNeverOverwriteInputs) {
   const auto h = run("mesh --help");
   ASSERT_EQ(h.code, 0);
-  for (const char* word : {"points", "delaunay", "conformity", "labels", "carving", "repair", ".inp", "--load"})
+  for (const char* word :
+       {"points", "delaunay", "conformity", "labels", "carving", "repair", ".inp", "--load"})
     EXPECT_NE(h.out.find(word), std::string::npos) << word;
   const auto slices = path("s.json");
   ASSERT_EQ(run("slices phantom --slices 3 -o " + slices).code, 0);
@@ -129,6 +132,35 @@ TEST_F(MeshCli, ASliceFileIsMeshedWithSliceLabels) {
   EXPECT_EQ(stats["slices"], 4);
   EXPECT_EQ(stats["labels"]["by_solid"], 0);  // a slice file has no solids
   EXPECT_EQ(stats["check"]["outcome"], "valid-delaunay");
+}
+
+TEST_F(MeshCli, TissueSurfacesAreSlicedConvertedAndMeshedInThreeMaterials) {
+  // Surfaces segmented one tissue at a time (an enamel cap, dentine with the pulp's tunnel, a pulp
+  // whose canal leaves the root), overlapping and leaving gaps of 0.1 mm: cut, reconciled, meshed.
+  const auto tooth = tissue_tooth();
+  const char* names[] = {"enamel.off", "dentine.off", "pulp.off"};
+  std::string args;
+  for (std::size_t i = 0; i < 3; ++i) {
+    write_off(std::filesystem::path(path(names[i])), tooth[i]);
+    args += path(names[i]) + " ";
+  }
+  const auto r = run("mesh " + args + "--material enamel --material dentine --material pulp --spacing 1.0 " +
+                     "--stats " + path("m.json") + " -o " + path("m.vtu"));
+  ASSERT_EQ(r.code, 0) << r.text();
+  EXPECT_NE(r.out.find("convention: tissue"), std::string::npos) << r.out;
+  const auto stats = nlohmann::json::parse(slurp(path("m.json")));
+  for (const char* m : {"enamel", "dentine", "pulp"}) {
+    EXPECT_GT(stats["materials"][m]["tetrahedra"].get<long>(), 100) << m;
+    EXPECT_EQ(stats["materials"][m]["components"], 1) << m;
+  }
+  EXPECT_EQ(stats["check"]["outcome"], "valid-delaunay");
+  EXPECT_EQ(stats["repair"]["nonmanifold_left"], 0);
+  // --strict refuses the same surfaces, naming a slice and a contour, and writes nothing.
+  const auto strict = run(
+      "mesh " + args + "--material enamel --material dentine --material pulp --strict -o " + path("s.vtu"));
+  EXPECT_EQ(strict.code, 2) << strict.text();
+  EXPECT_NE(strict.err.find("contour"), std::string::npos) << strict.err;
+  EXPECT_FALSE(std::filesystem::exists(path("s.vtu")));
 }
 
 }  // namespace
