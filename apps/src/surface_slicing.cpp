@@ -63,7 +63,8 @@ void add_surface_slicing_options(CLI::App* sub, SurfaceSlicingArgs& a) {
                 "no detection or conversion: refuse surfaces whose cuts are not already nested and valid");
 }
 
-std::vector<std::string> slicing_inputs(const std::vector<std::string>& surfaces, const SurfaceSlicingArgs& a) {
+std::vector<std::string> slicing_inputs(const std::vector<std::string>& surfaces,
+                                        const SurfaceSlicingArgs& a) {
   std::vector<std::string> inputs = surfaces;
   if (!a.axes_file.empty()) inputs.push_back(a.axes_file);
   return inputs;
@@ -72,9 +73,10 @@ std::vector<std::string> slicing_inputs(const std::vector<std::string>& surfaces
 tooth::SlicingResult slice_surface_files(const std::vector<std::string>& files, const SurfaceSlicingArgs& a,
                                          const std::string& command) {
   if (!a.materials.empty() && a.materials.size() != files.size())
-    throw UsageError(command + ": give one --material per surface (" + std::to_string(files.size()) + " surfaces, " +
-                     std::to_string(a.materials.size()) + " materials)");
-  if (a.materials.empty() && files.size() > 1) throw UsageError(command + ": several surfaces need one --material each");
+    throw UsageError(command + ": give one --material per surface (" + std::to_string(files.size()) +
+                     " surfaces, " + std::to_string(a.materials.size()) + " materials)");
+  if (a.materials.empty() && files.size() > 1)
+    throw UsageError(command + ": several surfaces need one --material each");
   if (a.strict && a.convention == "tissue")
     throw UsageError(command + ": --strict takes the surfaces as nested; it excludes --convention tissue");
   std::vector<tooth::Surface> surfaces;
@@ -82,14 +84,15 @@ tooth::SlicingResult slice_surface_files(const std::vector<std::string>& files, 
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (stderr_is_terminal()) std::cerr << "reading " << files[i] << "...\n";
     surfaces.push_back(tooth::Surface::load(files[i]));
-    boundaries.push_back(a.materials.empty() ? tooth::Boundary::enamel : *tooth::parse_boundary(a.materials[i]));
+    boundaries.push_back(a.materials.empty() ? tooth::Boundary::enamel
+                                             : *tooth::parse_boundary(a.materials[i]));
   }
   tooth::SliceFrame frame;
   if (!a.axes_file.empty()) {
     frame = tooth::frame_from_teeth_axes(a.axes_file, a.tooth);
   } else {
-    const std::array<double, 3> dir =
-        a.axis.empty() ? std::array<double, 3>{0, 0, 1} : std::array<double, 3>{a.axis[0], a.axis[1], a.axis[2]};
+    const std::array<double, 3> dir = a.axis.empty() ? std::array<double, 3>{0, 0, 1}
+                                                     : std::array<double, 3>{a.axis[0], a.axis[1], a.axis[2]};
     try {
       frame = tooth::frame_from_axis(dir, surfaces.front().centre());
     } catch (const std::invalid_argument& e) {

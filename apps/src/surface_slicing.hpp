@@ -34,11 +34,12 @@ void add_surface_slicing_options(CLI::App* sub, SurfaceSlicingArgs& a);
 
 /// The files the slicing reads besides the surfaces (the teeth-axes file), for the
 /// outputs-never-overwrite-inputs check.
-std::vector<std::string> slicing_inputs(const std::vector<std::string>& surfaces, const SurfaceSlicingArgs& a);
+std::vector<std::string> slicing_inputs(const std::vector<std::string>& surfaces,
+                                        const SurfaceSlicingArgs& a);
 
 /// Checks the options against the surfaces (UsageError naming `command`), loads the surfaces and
 /// cuts them (io::InputError for bad surfaces or cuts).
-tooth::SlicingResult slice_surface_files(const std::vector<std::string>& surfaces, const SurfaceSlicingArgs& a,
-                                         const std::string& command);
+tooth::SlicingResult slice_surface_files(const std::vector<std::string>& surfaces,
+                                         const SurfaceSlicingArgs& a, const std::string& command);
 
 }  // namespace molar::apps
