@@ -363,6 +363,99 @@ TEST(ToothSurfaceSlicer, UnreadableFilesAreErrors) {
   fs::remove(g);
 }
 
+// Files found by libFuzzer (tests/fuzz/read_surface_*_fuzz.cpp) that reached undefined behaviour
+// inside CGAL's readers; each must now be an InputError naming the file, with the reason. Under
+// the asan preset the old code stopped here with a UBSan report.
+void expect_load_error(const std::string& name, const std::string& bytes, const std::string& needle) {
+  const fs::path f = temp_path(name);
+  {
+    std::ofstream os(f, std::ios::binary);
+    os.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  expect_input_error([&] { Surface::load(f); }, f.string());
+  expect_input_error([&] { Surface::load(f); }, needle);
+  fs::remove(f);
+}
+
+// CGAL's OFF scanner cast a facet's vertex count, here -1 (the vertex count 6 is short of the
+// vertex lines, so "-1 0 0" is read as a face), from double to std::size_t.
+TEST(ToothSurfaceSlicer, FuzzedOffFilesAreInputErrors) {
+  const std::string crash = std::string("OFF\x08") + "6 8 0\n1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n0 08 0\n1 0 0\n" +
+                            "-1 0 0\n0 1 0\n0 -1 0\n0 0\x83" +
+                            "1\n 2  4\n3 2 0 5\n3 1 2 5\n3 3 1 5\n3 0 3 5\n";
+  expect_load_error("crash-985c12b.off", crash, "not supported");
+  const std::string tri = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n";
+  expect_load_error("negative_face_size.off", tri + "-1 0 1 2\n", "face 0: bad vertex count '-1'");
+  expect_load_error("huge_face_size.off", tri + "1e30 0 1 2\n", "face 0: bad vertex count '1e30'");
+  expect_load_error("short_face.off", tri + "4 0 1 2\n", "face 0: bad vertex count '4' (3 values follow)");
+  expect_load_error("negative_index.off", tri + "3 0 1 -2\n", "face 0: bad vertex index '-2'");
+  expect_load_error("huge_index.off", tri + "3 0 1 1e30\n", "face 0: bad vertex index '1e30'");
+  expect_load_error("index_out_of_range.off", tri + "3 0 1 3\n", "face 0: bad vertex index '3'");
+  expect_load_error("negative_count.off", "OFF\n-3 1 0\n", "bad OFF vertex count '-3'");
+  expect_load_error("huge_count.off", "OFF\n3 100000000000 0\n0 0 0\n", "exceed what the file");
+  expect_load_error("binary.off", "OFF BINARY\n", "binary OFF is not supported");
+  expect_load_error("nan.off", "OFF\n3 1 0\nnan 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "vertex 0: bad coordinate");
+  // One near-degenerate pentagon (a vertex at y = 6.5e17): CGAL's default split of a polygon face,
+  // a constrained Delaunay triangulation in the face's projected plane, bound a reference to a null
+  // face inside Constrained_triangulation_2::insert_constraint. It is now filled as a hole, and the
+  // single face is an open surface.
+  const std::string pentagon =
+      "OFF\n6 1 4\n1 0 00 00E00 0 1\n0 000646879928141054680 7 0F2 0\n0 \r\r\r\r\r\r5 5\n5 0  -0\n"
+      "5 \r\r\r\r\r\r\r\r5 0\n5 0  -0\n5 0 1  5 2 4\n3 1 2 4\n3 1 3 43 \xdf\xce\n";
+  expect_load_error("crash-65499c0.off", pentagon, "not closed");
+  std::string big = "OFF\n300 1 0\n";
+  for (int i = 0; i < 300; ++i) big += std::to_string(i) + " " + std::to_string(i % 2) + " 0\n";
+  big += "300";
+  for (int i = 0; i < 300; ++i) big += " " + std::to_string(i);
+  expect_load_error("big_face.off", big + "\n", "more than 256 vertices");
+}
+
+// CGAL's PLY reader called m_elements.back() on an empty vector for a "property" line before any
+// "element" line (here the element line is spelt "elemenT").
+TEST(ToothSurfaceSlicer, FuzzedPlyFilesAreInputErrors) {
+  const std::string crash =
+      "ply\nformat ascii 1.0\nelemenT veer6xt \nproperty float x\nproperty float y\nproperty float {\n"
+      "element face 4\nproperty list uchar int vertex_indices\nend_header\n1 0 0\n-1 0 0\n0 1 0\n"
+      "0 -1 0\n0 0 1\n0 0 -1\n3 0 2 4\n3 2 1 4\n3 1 3 4\n3 3 0 4\n3 2 0 5\n3 1 2 5\n3 3 1 5\n3 0 3 5\n";
+  expect_load_error("crash-b6cbb4e.ply", crash, "unknown PLY header keyword 'elemenT'");
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n";
+  expect_load_error("property_first.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n",
+                    "property before any element");
+  // A negative list length made CGAL resize a face to 2^64 - 1 indices.
+  expect_load_error(
+      "negative_list.ply",
+      head + "element face 1\nproperty list char int vertex_indices\nend_header\n" + body + "-1 0 1 2\n",
+      "list length");
+  // CGAL's PLY_element::assign(double&) takes a coordinate to be float or double and dereferences
+  // a failed dynamic_cast otherwise (found with y an int32); a halfedge's source and target are
+  // read as uint the same way.
+  const std::string int_y =
+      "ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty int32 y\nproperty float z\n"
+      "element face 7\nproperty list uchar int vertex_indices\nend_header\n1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n"
+      "0 0 1\n0 0 -1\n3 0 2 4\n3 2 1 4\n3 1 3 4\n3 3 0 4\n3 2 0 5\n3 1 2 5\n3 3 1 5\n3 0 3 5\n";
+  expect_load_error("crash-01d7942.ply", int_y, "vertex property y must be a float or double, found int32");
+  // The header is checked line by line up to a line "end_header", as CGAL reads it, not up to the
+  // first "end_header" anywhere (found with it inside the first line).
+  std::string hidden = int_y;
+  hidden.replace(hidden.find("int32 y"), 7, "uchar y").insert(4, "comment PLY_end_header\n");
+  expect_load_error("crash-a47e1fa.ply", hidden, "vertex property y must be a float or double, found uchar");
+  expect_load_error("list_x.ply",
+                    "ply\nformat ascii 1.0\nelement vertices 1\nproperty list uchar float x\n" +
+                        head.substr(21) + "end_header\n1 0\n" + body,
+                    "vertex property x must be a float or double, found a list of float");
+  expect_load_error(
+      "halfedge.ply",
+      head + "element halfedge 1\nproperty float source\nproperty uint target\nend_header\n" + body + "0 1\n",
+      "halfedge property source must be a uint, found float");
+  // An element without properties was looped over its whole declared count.
+  expect_load_error("empty_element.ply",
+                    head + "element junk 4000000000000000\nelement face 1\n" +
+                        "property list uchar int vertex_indices\nend_header\n" + body + "3 0 1 2\n",
+                    "exceeds the file size");
+}
+
 TEST(ToothSurfaceSlicer, TeethAxesFrame) {
   const fs::path f = temp_path("axes.json");
   {

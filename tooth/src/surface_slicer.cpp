@@ -17,11 +17,14 @@
 #include <CGAL/boost/graph/helpers.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string_view>
 
 #include "molar/io/io.hpp"
 
@@ -94,9 +97,20 @@ Mesh mesh_from_soup(std::vector<Point3>& points, std::vector<std::vector<std::si
   if (!mesh.is_valid(false) || mesh.is_empty())
     throw InputError(name, 0, "faces do not form a valid surface");
   // Quad (and other polygon) faces are split into triangles: OFF and PLY files of closed surfaces
-  // often hold quads, and the slicer needs triangles. CGAL triangulates each face in its own plane
-  // (a quad along its better diagonal); a face it cannot split is refused.
-  if (!CGAL::is_triangle_mesh(mesh) && !PMP::triangulate_faces(mesh))
+  // often hold quads, and the slicer needs triangles. CGAL splits a quad along its better diagonal
+  // and fills a larger face as a hole (triangulate_hole_polyline, exact 3D predicates on the face's
+  // own points); a face it cannot split is refused. CGAL's default for larger faces, a constrained
+  // Delaunay triangulation projected along the face normal, reached undefined behaviour on
+  // near-degenerate faces (Constrained_triangulation_2.h, insert_constraint, with predicates made
+  // inconsistent by the rounded projection), so it is not used. Hole filling is cubic in the face
+  // size in the worst case, hence the bound.
+  constexpr std::size_t max_face_vertices = 256;
+  for (auto f : mesh.faces())
+    if (CGAL::halfedges_around_face(mesh.halfedge(f), mesh).size() > max_face_vertices)
+      throw InputError(name, 0,
+                       "a polygon face has more than " + std::to_string(max_face_vertices) + " vertices");
+  if (!CGAL::is_triangle_mesh(mesh) &&
+      !PMP::triangulate_faces(mesh, CGAL::parameters::use_delaunay_triangulation(false)))
     throw InputError(name, 0, "a polygon face could not be split into triangles");
   if (!CGAL::is_triangle_mesh(mesh)) throw InputError(name, 0, "not a triangle surface");
   std::size_t border = 0;
@@ -108,6 +122,186 @@ Mesh mesh_from_soup(std::vector<Point3>& points, std::vector<std::vector<std::si
     if (!CGAL::is_border(v, mesh) && CGAL::halfedges_around_target(v, mesh).size() < 3)
       throw InputError(name, 0, "degenerate vertex with fewer than three faces");
   return mesh;
+}
+
+/// The whole file, for the readers below (a surface file is read at most once or twice).
+std::string file_bytes(const std::string& name) {
+  std::ifstream in(name, std::ios::binary);
+  if (!in) throw InputError(name, 0, "cannot open surface file");
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+/// One line of an OFF file split into blank-separated tokens, with a '#' comment removed.
+std::vector<std::string_view> off_tokens(std::string_view line) {
+  line = line.substr(0, line.find('#'));
+  std::vector<std::string_view> tokens;
+  std::size_t i = 0;
+  auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
+  while (i < line.size()) {
+    while (i < line.size() && blank(line[i])) ++i;
+    const std::size_t b = i;
+    while (i < line.size() && !blank(line[i])) ++i;
+    if (i > b) tokens.push_back(line.substr(b, i - b));
+  }
+  return tokens;
+}
+
+bool off_integer(std::string_view t, std::int64_t& v) {
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+  return r.ec == std::errc() && r.ptr == t.data() + t.size();
+}
+
+bool off_real(std::string_view t, double& v) {
+  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+  return r.ec == std::errc() && r.ptr == t.data() + t.size() && std::isfinite(v);
+}
+
+/// `.off` as a polygon soup, read here rather than by CGAL's File_scanner_OFF: CGAL converts a
+/// facet's vertex count and indices from double to std::size_t unchecked (a negative or huge value is
+/// undefined behaviour, File_scanner_OFF.h, scan_facet) and sizes its arrays from the header counts
+/// before reading. ASCII only: an optional [ST][C][N]OFF keyword (counts may follow it on the same
+/// line), "vertices faces edges", one vertex a line (x y z, further columns such as colours ignored),
+/// one face a line ("n i1 ... in", then an optional colour). '#' starts a comment. Every count is
+/// checked against what the file holds before anything is sized from it.
+void read_off_soup(const std::string& name, std::vector<Point3>& points,
+                   std::vector<std::vector<std::size_t>>& polygons) {
+  const std::string bytes = file_bytes(name);
+  const std::string_view text(bytes);
+  std::size_t pos = 0, line_no = 0;
+  // The next line that holds a token, or false at the end of the file.
+  std::vector<std::string_view> tok;
+  auto next = [&]() {
+    while (pos < text.size()) {
+      std::size_t eol = text.find('\n', pos);
+      if (eol == std::string_view::npos) eol = text.size();
+      tok = off_tokens(text.substr(pos, eol - pos));
+      pos = eol + 1;
+      ++line_no;
+      if (!tok.empty()) return true;
+    }
+    return false;
+  };
+  auto fail = [&](const std::string& what) { throw InputError(name, line_no, what); };
+  auto quoted = [](std::string_view t) {
+    std::string out = "'";
+    for (char c : t.substr(0, 40)) out += (static_cast<unsigned char>(c) < 32 || c == 127) ? '?' : c;
+    return out + (t.size() > 40 ? "...'" : "'");
+  };
+  if (!next()) fail("empty OFF file");
+  std::size_t k = 0;
+  std::int64_t probe = 0;
+  if (!off_integer(tok[0], probe)) {
+    std::string_view kw = tok[0];
+    if (kw.substr(0, 2) == "ST") kw.remove_prefix(2);
+    if (!kw.empty() && kw.front() == 'C') kw.remove_prefix(1);
+    if (!kw.empty() && kw.front() == 'N') kw.remove_prefix(1);
+    if (kw != "OFF") {
+      if (tok[0].find("OFF") != std::string_view::npos)
+        fail("OFF variant " + quoted(tok[0]) + " is not supported (3D vertices only)");
+      fail("not an OFF file: expected OFF, found " + quoted(tok[0]));
+    }
+    k = 1;
+    if (k < tok.size() && tok[k] == "BINARY")
+      fail("binary OFF is not supported (write the file as ASCII OFF)");
+  }
+  // The three counts, on the keyword line or the lines after it.
+  std::int64_t counts[3] = {0, 0, 0};
+  const char* const count_names[3] = {"vertex", "face", "edge"};
+  for (int c = 0; c < 3; ++c) {
+    if (k == tok.size()) {
+      if (!next()) fail("unexpected end of file in the OFF header");
+      k = 0;
+    }
+    if (!off_integer(tok[k], counts[c]) || counts[c] < 0)
+      fail(std::string("bad OFF ") + count_names[c] + " count " + quoted(tok[k]));
+    ++k;
+  }
+  if (k != tok.size()) fail("unexpected " + quoted(tok[k]) + " after the OFF counts");
+  // A vertex line holds at least "0 0 0\n" (6 bytes), a face line at least "1 0\n" (4 bytes).
+  const auto nv = static_cast<std::uint64_t>(counts[0]);
+  const auto nf = static_cast<std::uint64_t>(counts[1]);
+  if (nv > text.size() / 6 || nf > text.size() / 4)
+    fail("OFF counts (" + std::to_string(nv) + " vertices, " + std::to_string(nf) +
+         " faces) exceed what the file of " + std::to_string(text.size()) + " bytes can hold");
+  points.reserve(static_cast<std::size_t>(nv));
+  for (std::uint64_t i = 0; i < nv; ++i) {
+    if (!next()) fail("unexpected end of file: vertex " + std::to_string(i) + " of " + std::to_string(nv));
+    double x[3];
+    if (tok.size() < 3) fail("vertex " + std::to_string(i) + " has fewer than 3 coordinates");
+    for (int a = 0; a < 3; ++a)
+      if (!off_real(tok[static_cast<std::size_t>(a)], x[a]))
+        fail("vertex " + std::to_string(i) + ": bad coordinate " + quoted(tok[static_cast<std::size_t>(a)]));
+    points.emplace_back(x[0], x[1], x[2]);
+  }
+  polygons.reserve(static_cast<std::size_t>(nf));
+  for (std::uint64_t f = 0; f < nf; ++f) {
+    if (!next()) fail("unexpected end of file: face " + std::to_string(f) + " of " + std::to_string(nf));
+    std::int64_t n = 0;
+    if (!off_integer(tok[0], n) || n < 3 || static_cast<std::uint64_t>(n) > tok.size() - 1)
+      fail("face " + std::to_string(f) + ": bad vertex count " + quoted(tok[0]) + " (" +
+           std::to_string(tok.size() - 1) + " values follow)");
+    std::vector<std::size_t> poly(static_cast<std::size_t>(n));
+    for (std::size_t j = 0; j < poly.size(); ++j) {
+      std::int64_t v = 0;
+      if (!off_integer(tok[j + 1], v) || v < 0 || static_cast<std::uint64_t>(v) >= nv)
+        fail("face " + std::to_string(f) + ": bad vertex index " + quoted(tok[j + 1]) + " (" +
+             std::to_string(nv) + " vertices)");
+      poly[j] = static_cast<std::size_t>(v);
+    }
+    polygons.push_back(std::move(poly));
+  }
+}
+
+/// A PLY file is checked by molar's own PLY reader (io/src/read_points.cpp: header grammar, element
+/// counts, list lengths and data all within the file) and then against what CGAL's PLY reader
+/// (CGAL 5.5, PLY/PLY_reader.h and PLY.h) assumes without checking, before it sees the file:
+/// - a "property" line comes after an "element" line (PLY_reader::init calls m_elements.back());
+/// - a vertex's x, y and z are scalar float or double (PLY_element::assign(double&) dereferences
+///   the result of a failed dynamic_cast otherwise), and a halfedge's source and target are scalar
+///   uint (assign is called without has_property when there is no u, v);
+/// - an element's count is bounded (an element without properties is looped over its whole count).
+/// A face's list length is read unchecked and the list resized to it; molar's reader has checked
+/// that every list fits in the file.
+void check_ply(const std::string& name) {
+  const std::string bytes = file_bytes(name);
+  (void)io::read_points_from_buffer(name, bytes, "ply");
+  std::istringstream header(bytes);  // read as CGAL does: line by line up to a line "end_header"
+  std::string line, element;
+  std::vector<std::string> seen;  // property names of the current element
+  std::size_t line_no = 0;
+  auto fail = [&](const std::string& what) { throw InputError(name, line_no, what); };
+  while (std::getline(header, line)) {
+    ++line_no;
+    std::istringstream ls(line);
+    std::string kw;
+    if (!(ls >> kw)) continue;
+    if (kw == "end_header") break;
+    if (kw == "element") {
+      std::uint64_t count = 0;
+      ls >> element >> count;
+      seen.clear();
+      if (count > bytes.size())
+        fail("element '" + element + "' count " + std::to_string(count) + " exceeds the file size");
+    } else if (kw == "property") {
+      std::string type, prop;
+      ls >> type;
+      const bool list = type == "list";
+      if (list) ls >> type >> type;  // count type, then item type
+      ls >> prop;
+      // CGAL looks a property up by name and takes the first one.
+      if (std::find(seen.begin(), seen.end(), prop) != seen.end()) continue;
+      seen.push_back(prop);
+      const bool vertex = element == "vertex" || element == "vertices";
+      if (vertex && (prop == "x" || prop == "y" || prop == "z") &&
+          (list || (type != "float" && type != "float32" && type != "double" && type != "float64")))
+        fail("vertex property " + prop + " must be a float or double, found " + (list ? "a list of " : "") +
+             type);
+      if (element == "halfedge" && (prop == "source" || prop == "target") &&
+          (list || (type != "uint" && type != "uint32")))
+        fail("halfedge property " + prop + " must be a uint, found " + (list ? "a list of " : "") + type);
+    }
+  }
 }
 
 }  // namespace
@@ -123,10 +317,16 @@ Surface Surface::load(const std::filesystem::path& file) {
   std::vector<Point3> points;
   std::vector<std::vector<std::size_t>> polygons;
   bool ok = false;
-  try {
-    ok = CGAL::IO::read_polygon_soup(name, points, polygons, CGAL::parameters::verbose(false));
-  } catch (const std::exception& e) {
-    throw InputError(name, 0, std::string("cannot read surface: ") + e.what());
+  if (ext == ".off") {
+    read_off_soup(name, points, polygons);
+    ok = true;
+  } else {
+    if (ext == ".ply") check_ply(name);
+    try {
+      ok = CGAL::IO::read_polygon_soup(name, points, polygons, CGAL::parameters::verbose(false));
+    } catch (const std::exception& e) {
+      throw InputError(name, 0, std::string("cannot read surface: ") + e.what());
+    }
   }
   if (!ok)
     throw InputError(name, 0, "cannot read surface (malformed or truncated " + ext.substr(1) + " file)");
