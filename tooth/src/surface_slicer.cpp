@@ -26,6 +26,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "molar/io/charconv.hpp"
 #include "molar/io/io.hpp"
 
 namespace molar::tooth {
@@ -153,7 +154,7 @@ bool off_integer(std::string_view t, std::int64_t& v) {
 
 bool off_real(std::string_view t, double& v) {
   if (!t.empty() && t.front() == '+') t.remove_prefix(1);
-  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+  const auto r = io::double_from_chars(t.data(), t.data() + t.size(), v);
   return r.ec == std::errc() && r.ptr == t.data() + t.size() && std::isfinite(v);
 }
 
