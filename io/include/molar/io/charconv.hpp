@@ -23,8 +23,7 @@ inline std::from_chars_result double_from_chars(const char* first, const char* l
 #if defined(_LIBCPP_VERSION) && _LIBCPP_VERSION < 170000
   const std::string_view s(first, static_cast<std::size_t>(last - first));
   if (s.empty() || s.front() == ' ' || s.front() == '\t' || s.front() == '\r' || s.front() == '\v' ||
-      s.front() == '\f' || s.front() == '+' ||
-      (s.size() > 1 && (s[1] == 'x' || s[1] == 'X')) ||
+      s.front() == '\f' || s.front() == '+' || (s.size() > 1 && (s[1] == 'x' || s[1] == 'X')) ||
       (s.size() > 2 && s.front() == '-' && (s[2] == 'x' || s[2] == 'X')))
     return {first, std::errc::invalid_argument};
   static const locale_t c_locale = newlocale(LC_ALL_MASK, "C", locale_t(0));
