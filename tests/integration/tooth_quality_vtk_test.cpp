@@ -105,14 +105,6 @@ std::vector<std::array<Vec3, 4>> varied_tets() {
   return tets;
 }
 
-#define MOLAR_NEED_TOOL(present, message)                                        \
-  do {                                                                           \
-    if (!(present)) {                                                            \
-      if (std::getenv("MOLAR_REQUIRE_TOOLS")) FAIL() << message;                 \
-      GTEST_SKIP() << message << " (set MOLAR_REQUIRE_TOOLS=1 to make it fail)"; \
-    }                                                                            \
-  } while (0)
-
 TEST(QualityVtk, VerdictNamesakesAgreeCellByCell) {
   MOLAR_NEED_TOOL(run_shell("/usr/bin/python3 -c 'import vtk'").status == 0,
                   "python3-vtk9 is not installed for /usr/bin/python3");

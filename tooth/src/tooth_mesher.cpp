@@ -120,6 +120,7 @@ class Mesher {
   void label();
   void absorb_islands();
   void relabel_nonmanifold();
+  std::unordered_map<std::uint64_t, int> surface_edges(Material m) const;
   std::size_t find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32_t>& cuts);
   std::size_t nonmanifold_edges(std::vector<Vec3>* pts, std::vector<std::int32_t>* cuts);
   bool far_enough(const Vec3& p, const Tet& tet) const;
@@ -679,28 +680,30 @@ std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32
   return ruptures;
 }
 
+std::unordered_map<std::uint64_t, int> Mesher::surface_edges(Material m) const {
+  // The surface of material m: faces between a tetrahedron of it and one of another label (or the
+  // hull); each edge with the number of those faces that hold it. A closed manifold surface has
+  // every edge in exactly two.
+  std::unordered_map<std::uint64_t, int> count;
+  for (std::size_t t = 0; t < mesh_.tets.size(); ++t) {
+    if (labels_[t] != m) continue;
+    for (int f = 0; f < 4; ++f) {
+      const Index nb = mesh_.neighbours[4 * t + f];
+      if (nb != no_index && labels_[nb / 4] == m) continue;
+      const Tet& q = mesh_.tets[t];
+      for (int i = 0; i < 3; ++i) ++count[edge_key(q[face_verts[f][i]], q[face_verts[f][(i + 1) % 3]])];
+    }
+  }
+  return count;
+}
+
 std::size_t Mesher::nonmanifold_edges(std::vector<Vec3>* pts, std::vector<std::int32_t>* cuts) {
-  // The surface of each material: faces between a tetrahedron of it and one of another label (or
-  // the hull). A closed manifold surface has every edge in exactly two of its faces.
+  // Edges of a material's surface not in exactly two of its faces (surface_edges).
   std::size_t bad = 0;
   for (Material m : tissues) {
     if (opt_.enamel_only && m != Material::enamel) continue;
-    std::unordered_map<std::uint64_t, std::pair<int, std::size_t>> count;  // edge → (faces, a tet)
-    for (std::size_t t = 0; t < mesh_.tets.size(); ++t) {
-      if (labels_[t] != m) continue;
-      for (int f = 0; f < 4; ++f) {
-        const Index nb = mesh_.neighbours[4 * t + f];
-        if (nb != no_index && labels_[nb / 4] == m) continue;
-        const Tet& q = mesh_.tets[t];
-        for (int i = 0; i < 3; ++i) {
-          auto& c = count[edge_key(q[face_verts[f][i]], q[face_verts[f][(i + 1) % 3]])];
-          ++c.first;
-          c.second = t;
-        }
-      }
-    }
-    for (const auto& [key, c] : count) {
-      if (c.first == 2) continue;
+    for (const auto& [key, c] : surface_edges(m)) {
+      if (c == 2) continue;
       ++bad;
       if (!pts) continue;
       const Index a = static_cast<Index>(key >> 32), b = static_cast<Index>(key & 0xFFFFFFFFu);
@@ -729,17 +732,7 @@ void Mesher::relabel_nonmanifold() {
     std::vector<std::pair<std::uint64_t, Material>> bad;
     for (Material m : tissues) {
       if (opt_.enamel_only && m != Material::enamel) continue;
-      std::unordered_map<std::uint64_t, int> count;
-      for (std::size_t t = 0; t < mesh_.tets.size(); ++t) {
-        if (labels_[t] != m) continue;
-        for (int f = 0; f < 4; ++f) {
-          const Index nb = mesh_.neighbours[4 * t + f];
-          if (nb != no_index && labels_[nb / 4] == m) continue;
-          const Tet& q = mesh_.tets[t];
-          for (int i = 0; i < 3; ++i) ++count[edge_key(q[face_verts[f][i]], q[face_verts[f][(i + 1) % 3]])];
-        }
-      }
-      for (const auto& [key, c] : count)
+      for (const auto& [key, c] : surface_edges(m))
         if (c != 2) bad.emplace_back(key, m);
     }
     if (bad.empty()) return;
