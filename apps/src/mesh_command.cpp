@@ -16,6 +16,7 @@
 #include "molar/tooth/phantom.hpp"
 #include "molar/tooth/quality.hpp"
 #include "molar/tooth/slices.hpp"
+#include "molar/tooth/solids.hpp"
 #include "molar/tooth/tooth_mesher.hpp"
 #include "molar/triangulation/checker.hpp"
 #include "surface_slicing.hpp"
@@ -33,6 +34,8 @@ struct MeshArgs {
   double tolerance = 0.05;
   std::string interior = "auto";
   std::string repair = "on";
+  std::string flips = "on";
+  double flip_target = 20.0;
   std::string labels = "auto";
   int phantom_slices = 12;
   double phantom_spacing = 1.0;
@@ -72,8 +75,10 @@ cut into 12 slices 1 mm apart (the published method's set-up). Stages (tooth/REA
                one that spans a cut) and every contour segment a mesh edge (encroached segments
                split at their midpoints), each point inserted through the core;
   4 labels     a tetrahedron with a face in a cut takes that face's region in the slice; the others
-               the shape-based interpolation of the slices' signed distances at their centroid, or,
-               for the phantom, its true solids (--labels slices forces the slice rule);
+               the shape-based interpolation of the slices' signed distances at their centroid, or
+               the true solids where the input has them (the phantom's implicit tissues; the
+               surfaces, by CGAL's Side_of_triangle_mesh and AABB distances), corrected to agree
+               with the slices on every cut (--labels slices forces the slice rule);
   5 carving    the outside removed; detached pieces and islands of a material below 0.1 % of the
                tooth's volume removed or absorbed by their surroundings;
   6 repair     tetrahedra whose label disagrees with the field at an edge midpoint or face centroid by
@@ -122,6 +127,15 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
   sub->add_option("--repair", a->repair, "interface repair: on or off")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  sub->add_option("--flips", a->flips,
+                  "sliver flips inside each material after the repair: on or off (off keeps the "
+                  "Delaunay mesh)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  sub->add_option("--flip-target", a->flip_target,
+                  "flips work on tetrahedra with a dihedral angle within this many degrees of 0 or 180")
+      ->check(CLI::Range(0.1, 60.0))
+      ->capture_default_str();
   sub->add_option("--labels", a->labels,
                   "between cuts: auto (the true solids where the input has them, else the slices) or "
                   "slices")
@@ -169,18 +183,16 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
       file = "phantom";
       const auto heights = tooth::phantom_heights(a->phantom_slices, a->phantom_spacing);
       if (stderr_is_terminal()) std::cerr << "cutting the phantom at " << heights.size() << " heights...\n";
-      auto phantom = std::make_shared<tooth::MolarPhantom>();
+      auto phantom = std::make_shared<const tooth::MolarPhantom>();
       set = tooth::phantom_slices(*phantom, heights);
-      solid = [phantom](double x, double y, double h) {
-        const double d = phantom->dentine(x, y, h);
-        return std::array<double, 3>{std::min(phantom->enamel(x, y, h), d), d, phantom->pulp(x, y, h)};
-      };
+      solid = tooth::phantom_solids(phantom);
     } else if (slice_file) {
       set = tooth::read_slices(a->inputs[0]);
     } else {
       auto sliced = slice_surface_files(a->inputs, a->slicing, "mesh");
-      std::cout << sliced.report.to_text();
-      set = std::move(sliced.slices);
+      std::cout << sliced.result.report.to_text();
+      set = std::move(sliced.result.slices);
+      solid = tooth::surface_solids(sliced.surfaces, sliced.boundaries, sliced.result.report.used, set.frame);
     }
     tooth::FemOptions fem;
     if (!a->materials_file.empty()) fem.materials = tooth::read_material_table(a->materials_file);
@@ -193,6 +205,8 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
     o.points.fit.tolerance = a->tolerance;
     o.interior_spacing = a->interior == "auto" ? -1.0 : 0.0;
     o.repair = a->repair == "on";
+    o.improve = a->flips == "on";
+    o.flip_target_degrees = a->flip_target;
     o.slice_labels = a->labels == "slices";
     if (stderr_is_terminal())
       o.progress = [](const std::string& stage) { std::cerr << "mesh: " << stage << "...\n"; };
@@ -226,7 +240,8 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
       j["options"] = {{"materials", a->materials}, {"predicates", a->predicates},
                       {"strategy", a->strategy},   {"point_spacing", a->point_spacing},
                       {"tolerance", a->tolerance}, {"interior", a->interior},
-                      {"repair", a->repair},       {"labels", a->labels}};
+                      {"repair", a->repair},       {"labels", a->labels},
+                      {"flips", a->flips},         {"flip_target", a->flip_target}};
       io::write_atomically(a->stats, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
     }
     std::cout << "mesh of " << file << " (" << report.slices << " slices, " << a->predicates << "/"

@@ -34,7 +34,7 @@ void add_slices_from_stl(CLI::App& cmd, int& exit_code) {
   sub->add_option("-o,--output", a->output, "slice file to write (.json)")->required();
   sub->callback([a, &exit_code] {
     require_output_not_input(slicing_inputs(a->surfaces, a->slicing), a->output);
-    const auto result = slice_surface_files(a->surfaces, a->slicing, "from-stl");
+    const auto result = slice_surface_files(a->surfaces, a->slicing, "from-stl").result;
     tooth::write_slices(a->output, result.slices);
     std::cout << result.report.to_text();
     summarise_slices(result.slices, a->output);

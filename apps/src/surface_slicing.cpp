@@ -70,8 +70,8 @@ std::vector<std::string> slicing_inputs(const std::vector<std::string>& surfaces
   return inputs;
 }
 
-tooth::SlicingResult slice_surface_files(const std::vector<std::string>& files, const SurfaceSlicingArgs& a,
-                                         const std::string& command) {
+SlicedSurfaces slice_surface_files(const std::vector<std::string>& files, const SurfaceSlicingArgs& a,
+                                   const std::string& command) {
   if (!a.materials.empty() && a.materials.size() != files.size())
     throw UsageError(command + ": give one --material per surface (" + std::to_string(files.size()) +
                      " surfaces, " + std::to_string(a.materials.size()) + " materials)");
@@ -110,7 +110,11 @@ tooth::SlicingResult slice_surface_files(const std::vector<std::string>& files, 
   o.convention = *tooth::parse_convention(a.convention);
   o.gap_tolerance = a.gap_tolerance;
   o.strict = a.strict;
-  return tooth::slice_surfaces_with_report(surfaces, boundaries, frame, o);
+  SlicedSurfaces out;
+  out.result = tooth::slice_surfaces_with_report(surfaces, boundaries, frame, o);
+  out.surfaces = std::make_shared<std::vector<tooth::Surface>>(std::move(surfaces));
+  out.boundaries = std::move(boundaries);
+  return out;
 }
 
 }  // namespace molar::apps

@@ -3,6 +3,7 @@
 /// The options that cut closed surfaces into slices, shared by `molar slices from-stl` and
 /// `molar mesh SURFACE...`: one place declares them, checks them and runs the slicer.
 #include <CLI/CLI.hpp>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,9 +38,16 @@ void add_surface_slicing_options(CLI::App* sub, SurfaceSlicingArgs& a);
 std::vector<std::string> slicing_inputs(const std::vector<std::string>& surfaces,
                                         const SurfaceSlicingArgs& a);
 
+/// The slices cut from surface files, and the surfaces themselves (the true solids of `molar mesh`).
+struct SlicedSurfaces {
+  tooth::SlicingResult result;
+  std::shared_ptr<std::vector<tooth::Surface>> surfaces;
+  std::vector<tooth::Boundary> boundaries;
+};
+
 /// Checks the options against the surfaces (UsageError naming `command`), loads the surfaces and
 /// cuts them (io::InputError for bad surfaces or cuts).
-tooth::SlicingResult slice_surface_files(const std::vector<std::string>& surfaces,
-                                         const SurfaceSlicingArgs& a, const std::string& command);
+SlicedSurfaces slice_surface_files(const std::vector<std::string>& surfaces, const SurfaceSlicingArgs& a,
+                                   const std::string& command);
 
 }  // namespace molar::apps

@@ -131,7 +131,13 @@ TEST_F(MeshCli, ASliceFileIsMeshedWithSliceLabels) {
   const auto stats = nlohmann::json::parse(slurp(path("m.json")));
   EXPECT_EQ(stats["slices"], 4);
   EXPECT_EQ(stats["labels"]["by_solid"], 0);  // a slice file has no solids
-  EXPECT_EQ(stats["check"]["outcome"], "valid-delaunay");
+  // Sliver flips make the mesh valid but no longer Delaunay; without them it is the Delaunay one.
+  EXPECT_GT(stats["flips"]["flips_32"].get<long>() + stats["flips"]["flips_44"].get<long>(), 0);
+  EXPECT_EQ(stats["check"]["outcome"], "valid-not-delaunay");
+  ASSERT_EQ(run("mesh " + slices + " --flips off --stats " + path("d.json")).code, 0);
+  const auto delaunay = nlohmann::json::parse(slurp(path("d.json")));
+  EXPECT_EQ(delaunay["check"]["outcome"], "valid-delaunay");
+  EXPECT_EQ(delaunay["flips"]["flips_32"], 0);
 }
 
 TEST_F(MeshCli, TissueSurfacesAreSlicedConvertedAndMeshedInThreeMaterials) {
@@ -153,8 +159,10 @@ TEST_F(MeshCli, TissueSurfacesAreSlicedConvertedAndMeshedInThreeMaterials) {
     EXPECT_GT(stats["materials"][m]["tetrahedra"].get<long>(), 100) << m;
     EXPECT_EQ(stats["materials"][m]["components"], 1) << m;
   }
-  EXPECT_EQ(stats["check"]["outcome"], "valid-delaunay");
+  EXPECT_EQ(stats["check"]["outcome"], "valid-not-delaunay");  // valid; sliver flips leave Delaunay
   EXPECT_EQ(stats["repair"]["nonmanifold_left"], 0);
+  // The true surfaces label the tetrahedra between the cuts (Side_of_triangle_mesh).
+  EXPECT_GT(stats["labels"]["by_solid"].get<long>(), 1000);
   // --strict refuses the same surfaces, naming a slice and a contour, and writes nothing.
   const auto strict = run(
       "mesh " + args + "--material enamel --material dentine --material pulp --strict -o " + path("s.vtu"));

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <set>
 
 #include "molar/io/error.hpp"
@@ -31,17 +32,12 @@ struct Meshed {
   ToothMeshOptions options;
 };
 
-SolidOracle phantom_solids(const MolarPhantom& phantom) {
-  return [&phantom](double x, double y, double h) {
-    const double d = phantom.dentine(x, y, h);
-    return std::array<double, 3>{std::min(phantom.enamel(x, y, h), d), d, phantom.pulp(x, y, h)};
-  };
-}
-
-const MolarPhantom& phantom() {
-  static const MolarPhantom p;
+const std::shared_ptr<const MolarPhantom>& phantom_ptr() {
+  static const auto p = std::make_shared<const MolarPhantom>();
   return p;
 }
+
+const MolarPhantom& phantom() { return *phantom_ptr(); }
 
 /// The phantom at the paper's 12 cuts, labelled by the solids (default) or by the slices.
 const Meshed& phantom_mesh(bool slice_labels) {
@@ -51,7 +47,7 @@ const Meshed& phantom_mesh(bool slice_labels) {
   Meshed m;
   m.set = phantom_slices(phantom(), phantom_heights());
   m.options.slice_labels = slice_labels;
-  m.mesh = mesh_slices(m.set, m.options, m.report, phantom_solids(phantom()), "phantom");
+  m.mesh = mesh_slices(m.set, m.options, m.report, phantom_solids(phantom_ptr()), "phantom");
   return cache.emplace(slice_labels, std::move(m)).first->second;
 }
 
@@ -184,7 +180,7 @@ TEST_P(PhantomMesh, MaterialVolumesMatchTheSolidsBetweenTheFirstAndLastCut) {
   for (double z = z0 + step / 2; z < z1; z += step)
     for (double y = -7 + step / 2; y < 7; y += step)
       for (double x = -7 + step / 2; x < 7; x += step) {
-        const auto phi = phantom_solids(phantom())(x, y, z);
+        const auto phi = phantom_solids(phantom_ptr())(x, y, z);
         const int mat = phi[2] < 0 ? 3 : phi[1] < 0 ? 2 : phi[0] < 0 ? 1 : 0;
         solid[static_cast<std::size_t>(mat)] += step * step * step;
       }

@@ -5,6 +5,9 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "molar/tooth/surface_slicer.hpp"
 
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_2_algorithms.h>
@@ -13,6 +16,7 @@
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Polygon_mesh_slicer.h>
+#include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
 
@@ -56,10 +60,22 @@ double dot(const std::array<double, 3>& a, const std::array<double, 3>& b) {
 
 }  // namespace
 
+/// The faces' AABB tree and the inside test that shares it (Surface::signed_distance).
+struct DistanceQuery {
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+  Tree tree;
+  CGAL::Side_of_triangle_mesh<Mesh, Kernel, CGAL::Default, Tree> side;
+  explicit DistanceQuery(const Mesh& mesh) : tree(faces(mesh).first, faces(mesh).second, mesh), side(tree) {
+    tree.accelerate_distance_queries();
+  }
+};
+
 struct Surface::Impl {
   std::string name;
   Mesh mesh;
   std::unique_ptr<Slicer> slicer;  // builds its AABB tree once
+  mutable std::unique_ptr<DistanceQuery> distance;
 };
 
 Surface::Surface(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -350,6 +366,14 @@ Surface Surface::from_triangles(const std::vector<std::array<double, 3>>& pts,
   impl->mesh = mesh_from_soup(points, polygons, name);
   impl->slicer = std::make_unique<Slicer>(impl->mesh);
   return Surface(std::move(impl));
+}
+
+double Surface::signed_distance(const std::array<double, 3>& p) const {
+  if (!impl_->distance) impl_->distance = std::make_unique<DistanceQuery>(impl_->mesh);
+  const Point3 q(p[0], p[1], p[2]);
+  const double d = std::sqrt(impl_->distance->tree.squared_distance(q));
+  const auto side = impl_->distance->side(q);
+  return side == CGAL::ON_BOUNDED_SIDE ? -d : side == CGAL::ON_BOUNDARY ? 0.0 : d;
 }
 
 std::array<double, 3> Surface::centre() const {

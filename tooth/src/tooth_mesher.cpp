@@ -13,6 +13,7 @@
 
 #include "molar/degeneracy/registry.hpp"
 #include "molar/io/error.hpp"
+#include "molar/tooth/quality_flips.hpp"
 #include "molar/tooth/slice_fields.hpp"
 #include "molar/triangulation/clock.hpp"
 
@@ -120,6 +121,7 @@ class Mesher {
   void label();
   void absorb_islands();
   void relabel_nonmanifold();
+  void improve_quality();
   std::unordered_map<std::uint64_t, int> surface_edges(Material m) const;
   std::size_t find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32_t>& cuts);
   std::size_t nonmanifold_edges(std::vector<Vec3>* pts, std::vector<std::int32_t>* cuts);
@@ -158,6 +160,18 @@ class Mesher {
     return k;
   }
   std::unordered_set<TetKey, TetKeyHash> passed_;
+  // Memos across rounds. A vertex keeps its name once inserted, and a tetrahedron's label and its
+  // samples are functions of its vertices alone, so each is computed once however many rounds see
+  // it (the fields' distance queries are most of the time of repair).
+  struct LabelMemo {
+    Material material;
+    bool by_solid;
+    bool disagrees;
+  };
+  std::unordered_map<TetKey, LabelMemo, TetKeyHash> label_memo_;
+  std::unordered_map<TetKey, std::array<double, 3>, TetKeyHash>
+      sample_memo_;  // edge {a,b,b,b}, face {a,b,c,c}
+  std::array<double, 3> memo_sample(const TetKey& key, const Vec3& p, std::int32_t cut);
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid_;  // vertex hash for isolated()
   std::size_t hashed_ = 0;  // tetrahedra that passed the rupture test
 };
@@ -414,6 +428,12 @@ std::array<double, 3> Mesher::sample(const Vec3& p, std::int32_t cut) const {
   return fields_->fields(p[0], p[1], p[2]);
 }
 
+std::array<double, 3> Mesher::memo_sample(const TetKey& key, const Vec3& p, std::int32_t cut) {
+  const auto it = sample_memo_.find(key);
+  if (it != sample_memo_.end()) return it->second;
+  return sample_memo_.emplace(key, sample(p, cut)).first->second;
+}
+
 std::array<double, 3> Mesher::solid_fields(const Vec3& p) const {
   // The solids between the cuts, corrected by the linear interpolation of their discrepancy from the
   // slices at the two cuts: the field is continuous, equals the slices' on every cut (where the
@@ -428,7 +448,10 @@ std::array<double, 3> Mesher::solid_fields(const Vec3& p) const {
   for (int r = 0; r < region_count; ++r) {
     if (std::isinf(c0[r])) c0[r] = thickness;
     if (std::isinf(c1[r])) c1[r] = thickness;
-    phi[r] = at[r] + (1 - t) * (c0[r] - s0[r]) + t * (c1[r] - s1[r]);
+    // A tissue the solids lack (+infinity: no surface of it) follows the slices alone.
+    phi[r] = std::isfinite(at[r]) && std::isfinite(s0[r]) && std::isfinite(s1[r])
+                 ? at[r] + (1 - t) * (c0[r] - s0[r]) + t * (c1[r] - s1[r])
+                 : (1 - t) * c0[r] + t * c1[r];
   }
   for (int r = 1; r < region_count; ++r) phi[r] = std::max(phi[r], phi[r - 1]);
   return phi;
@@ -456,25 +479,28 @@ void Mesher::label() {
   rep_.labelled_by_solid = 0;
   for (std::size_t ti = 0; ti < mesh_.tets.size(); ++ti) {
     const Tet& t = mesh_.tets[ti];
-    const bool face_in_cut = has_face_in_cut(t);
-    Material m;
-    if (face_in_cut) {
-      m = slice_rule_label(ti);
-    } else {
-      Vec3 c{0, 0, 0};
-      for (Index v : t)
-        for (int i = 0; i < 3; ++i) c[i] += pos(v)[i] / 4;
-      const Material by_slices = material_of_fields(fields_->fields(c[0], c[1], c[2]));
-      if (solid_ && !opt_.slice_labels) {
-        m = material_of_fields(solid_fields(c));
-        ++rep_.labelled_by_solid;
-        rep_.slice_vs_solid_disagreements += m != by_slices;
+    const auto [it, fresh] = label_memo_.try_emplace(tet_key(t), LabelMemo{Material::outside, false, false});
+    LabelMemo& memo = it->second;
+    if (fresh) {
+      if (has_face_in_cut(t)) {
+        memo.material = slice_rule_label(ti);
       } else {
-        m = by_slices;
+        Vec3 c{0, 0, 0};
+        for (Index v : t)
+          for (int i = 0; i < 3; ++i) c[i] += pos(v)[i] / 4;
+        const Material by_slices = material_of_fields(fields_->fields(c[0], c[1], c[2]));
+        memo.material = by_slices;
+        if (solid_ && !opt_.slice_labels) {
+          memo.material = material_of_fields(solid_fields(c));
+          memo.by_solid = true;
+          memo.disagrees = memo.material != by_slices;
+        }
       }
+      if (opt_.enamel_only && memo.material != Material::outside) memo.material = Material::enamel;
     }
-    if (opt_.enamel_only && m != Material::outside) m = Material::enamel;
-    labels_[ti] = m;
+    rep_.labelled_by_solid += memo.by_solid;
+    rep_.slice_vs_solid_disagreements += memo.disagrees;
+    labels_[ti] = memo.material;
   }
 }
 
@@ -635,7 +661,17 @@ std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32
     double worst = opt_.repair_tolerance;
     int worst_sample = -1, worst_region = -1;
     for (int k = 0; k < 10; ++k) {
-      const auto phi = sample(samples[k].p, samples[k].cut);
+      TetKey sample_key;
+      if (k < 6) {
+        const Index a = std::min(t[edge_ends[k][0]], t[edge_ends[k][1]]);
+        const Index b = std::max(t[edge_ends[k][0]], t[edge_ends[k][1]]);
+        sample_key = {a, b, b, b};
+      } else {
+        std::array<Index, 3> f{t[face_verts[k - 6][0]], t[face_verts[k - 6][1]], t[face_verts[k - 6][2]]};
+        std::sort(f.begin(), f.end());
+        sample_key = {f[0], f[1], f[2], f[2]};
+      }
+      const auto phi = memo_sample(sample_key, samples[k].p, samples[k].cut);
       for (int r = 0; r < regions; ++r)
         if ((phi[r] < 0) != want[r] && std::abs(phi[r]) > worst) {
           worst = std::abs(phi[r]);
@@ -659,18 +695,31 @@ std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32
     const auto phi_at = [&](double u) {
       return sample(at(u), u == 0 ? anchor.cut : u == 1 ? q.cut : cut)[worst_region];
     };
+    // The zero crossing by regula falsi with the Illinois modification (bracketed like bisection,
+    // superlinear where the field is smooth, which a distance field is away from its medial axis):
+    // about 6 evaluations instead of bisection's 40 for the same 1e-9 of the segment.
     double u = 0.5;
-    const bool neg0 = phi_at(0) < 0;
-    if (neg0 != (phi_at(1) < 0)) {
+    double f0 = phi_at(0), f1 = phi_at(1);
+    if ((f0 < 0) != (f1 < 0)) {
       double lo = 0, hi = 1;
-      for (int it = 0; it < 40; ++it) {
-        u = (lo + hi) / 2;
-        if ((phi_at(u) < 0) == neg0)
+      int side = 0;
+      for (int it = 0; it < 60 && hi - lo > 1e-9; ++it) {
+        u = f0 != f1 ? std::clamp(lo + (hi - lo) * f0 / (f0 - f1), lo, hi) : (lo + hi) / 2;
+        if (u <= lo || u >= hi) u = (lo + hi) / 2;
+        const double fu = phi_at(u);
+        if (fu == 0) break;
+        if ((fu < 0) == (f0 < 0)) {
           lo = u;
-        else
+          f0 = fu;
+          if (side == -1) f1 /= 2;
+          side = -1;
+        } else {
           hi = u;
+          f1 = fu;
+          if (side == 1) f0 /= 2;
+          side = 1;
+        }
       }
-      u = (lo + hi) / 2;
     }
     const Vec3 p = at(u);
     if (!far_enough(p, t) || !isolated(p, pts) || !taken.insert(cell_key(p)).second) continue;
@@ -808,6 +857,68 @@ void Mesher::relabel_nonmanifold() {
       }
     }
   }
+}
+
+void Mesher::improve_quality() {
+  // Flips inside each material (quality_flips.hpp) after the labels are final: a new tetrahedron
+  // must lie within one slab, so faces and edges in the cuts (the slices' data) stay, and the
+  // interfaces stay because only tetrahedra of one label are ever replaced.
+  const std::size_t slabs = heights_.size() - 1;
+  std::vector<std::array<std::uint32_t, 2>> slab_range(all_.size());
+  for (std::size_t v = 0; v < all_.size(); ++v) {
+    if (cuts_[v] >= 0) {
+      const auto c = static_cast<std::uint32_t>(cuts_[v]);
+      slab_range[v] = {c == 0 ? 0u : c - 1,
+                       std::min<std::uint32_t>(c, static_cast<std::uint32_t>(slabs - 1))};
+    } else {
+      const auto k = static_cast<std::uint32_t>(fields_->slab_of(all_[v][2]));
+      slab_range[v] = {k, k};
+    }
+  }
+  const auto admissible = [&](const Tet& t) {
+    std::uint32_t lo = 0, hi = std::numeric_limits<std::uint32_t>::max();
+    for (Index v : t) {
+      lo = std::max(lo, slab_range[v][0]);
+      hi = std::min(hi, slab_range[v][1]);
+    }
+    return lo <= hi;
+  };
+  std::vector<int> labels(labels_.size());
+  for (std::size_t t = 0; t < labels_.size(); ++t) labels[t] = static_cast<int>(labels_[t]);
+  FlipOptions fo;
+  fo.target_degrees = opt_.flip_target_degrees;
+  rep_.flips = improve_by_flips(
+      all_, mesh_.tets, labels, admissible,
+      [](int label) { return label != static_cast<int>(Material::outside); }, fo);
+  labels_.resize(labels.size());
+  for (std::size_t t = 0; t < labels.size(); ++t) labels_[t] = static_cast<Material>(labels[t]);
+  // Face adjacency again, in the core's encoding (4·tetrahedron + face, face f opposite vertex f).
+  struct Key {
+    Index a, b, c;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const noexcept {
+      return (static_cast<std::size_t>(k.a) * 0x9E3779B97F4A7C15ull) ^ (static_cast<std::size_t>(k.b) << 21) ^
+             k.c;
+    }
+  };
+  std::unordered_map<Key, Index, KeyHash> open;
+  open.reserve(mesh_.tets.size() * 2);
+  mesh_.neighbours.assign(4 * mesh_.tets.size(), no_index);
+  for (std::size_t t = 0; t < mesh_.tets.size(); ++t)
+    for (int f = 0; f < 4; ++f) {
+      std::array<Index, 3> k{mesh_.tets[t][face_verts[f][0]], mesh_.tets[t][face_verts[f][1]],
+                             mesh_.tets[t][face_verts[f][2]]};
+      std::sort(k.begin(), k.end());
+      const Key key{k[0], k[1], k[2]};
+      const Index slot = static_cast<Index>(4 * t + static_cast<std::size_t>(f));
+      const auto [it, fresh] = open.try_emplace(key, slot);
+      if (fresh) continue;
+      mesh_.neighbours[slot] = it->second;
+      mesh_.neighbours[it->second] = slot;
+      open.erase(it);
+    }
 }
 
 MaterialMesh Mesher::finish() {
@@ -966,6 +1077,10 @@ MaterialMesh Mesher::run() {
   // next round would then count as ruptures.
   absorb_islands();
   if (opt_.repair) relabel_nonmanifold();
+  if (opt_.improve) {
+    progress("sliver flips");
+    improve_quality();
+  }
   {
     std::vector<Vec3> none;
     std::vector<std::int32_t> no_cuts;
@@ -1002,6 +1117,18 @@ nlohmann::json to_json(const ToothMeshReport& r) {
                  {"relabelled_nonmanifold", r.relabelled_nonmanifold}};
   j["labels"] = {{"by_solid", r.labelled_by_solid},
                  {"slice_vs_solid_disagreements", r.slice_vs_solid_disagreements}};
+  const auto degrees = [](double sine) {
+    return std::asin(std::clamp(sine, 0.0, 1.0)) * 180.0 / 3.141592653589793;
+  };
+  j["flips"] = {{"flips_23", r.flips.flips_23},
+                {"flips_32", r.flips.flips_32},
+                {"flips_44", r.flips.flips_44},
+                {"rounds", r.flips.rounds},
+                {"below_target_before", r.flips.below_target_before},
+                {"below_target_after", r.flips.below_target_after},
+                {"min_angle_before_degrees", degrees(r.flips.min_sine_before)},
+                {"min_angle_after_degrees", degrees(r.flips.min_sine_after)},
+                {"seconds", r.flips.seconds}};
   nlohmann::json mats = nlohmann::json::object();
   for (Material m : tissues) {
     const auto i = static_cast<std::size_t>(m);
@@ -1053,6 +1180,15 @@ std::string summary_text(const ToothMeshReport& r) {
   if (r.labelled_by_solid)
     os << "labels: " << r.labelled_by_solid << " tetrahedra between cuts labelled by the solids, "
        << r.slice_vs_solid_disagreements << " of them differ from the slice rule\n";
+  if (const std::size_t n = r.flips.flips_23 + r.flips.flips_32 + r.flips.flips_44; n || r.flips.rounds) {
+    const auto degrees = [](double sine) {
+      return std::asin(std::clamp(sine, 0.0, 1.0)) * 180.0 / 3.141592653589793;
+    };
+    os << "sliver flips: " << n << " (2-3 " << r.flips.flips_23 << ", 3-2 " << r.flips.flips_32 << ", 4-4 "
+       << r.flips.flips_44 << "); tetrahedra with a dihedral angle within the target of 0 or 180 degrees "
+       << r.flips.below_target_before << " -> " << r.flips.below_target_after << "; worst angle "
+       << degrees(r.flips.min_sine_before) << " -> " << degrees(r.flips.min_sine_after) << " degrees\n";
+  }
   os << "time (s): total " << r.seconds_total << ", delaunay " << r.seconds_delaunay << ", conformity "
      << r.seconds_conformity << ", labels " << r.seconds_labels << ", repair " << r.seconds_repair << "\n";
   return os.str();

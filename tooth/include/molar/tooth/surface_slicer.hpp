@@ -44,6 +44,10 @@ class Surface {
   /// is an InputError. Consecutive duplicate vertices are merged; loops with fewer than 3 vertices or
   /// an area below `min_area` (a plane grazing a cusp tip) are dropped.
   std::vector<std::vector<Point2>> cut(const SliceFrame& frame, double height, double min_area = 0.01) const;
+  /// Signed distance (world coordinates) to the surface: negative inside the solid it bounds. The
+  /// sign is CGAL's Side_of_triangle_mesh (ray parity, exact predicates), the magnitude the distance
+  /// to the closest point of an AABB tree of the faces; both trees are built on the first call.
+  double signed_distance(const std::array<double, 3>& p) const;
 
  private:
   struct Impl;

@@ -26,15 +26,11 @@
 
 #include "molar/tooth/material_mesh.hpp"
 #include "molar/tooth/points.hpp"
+#include "molar/tooth/quality_flips.hpp"
 #include "molar/tooth/slices.hpp"
+#include "molar/tooth/solids.hpp"
 
 namespace molar::tooth {
-
-/// The true solids of an input that has them (the phantom, closed surfaces) as three fields at a point
-/// of the slice frame (x, y in the cut plane, h the height), negative inside and roughly signed
-/// distances near the surfaces: the tooth, the dentine (with the pulp), the pulp — the same nesting
-/// as SliceFields. They label the tetrahedra between the cuts and judge ruptures.
-using SolidOracle = std::function<std::array<double, 3>(double x, double y, double h)>;
 
 struct ToothMeshOptions {
   /// Which tissues the mesh keeps: all three, or the enamel-only mesh of the paper (every tissue
@@ -50,6 +46,11 @@ struct ToothMeshOptions {
   /// every cut, is always added.
   double interior_spacing = -1.0;
   bool repair = true;
+  /// Sliver removal by 2-3, 3-2 and 4-4 flips inside each material after the repair
+  /// (quality_flips.hpp): the mesh then is no longer Delaunay, but keeps every point, the cuts'
+  /// faces, the interfaces and the outer surface.
+  bool improve = true;
+  double flip_target_degrees = 20.0;  ///< tetrahedra with a dihedral angle below this (or above 180 − it)
   /// Labels from the slices only, even when a SolidOracle is given.
   bool slice_labels = false;
   std::size_t max_conformity_rounds = 40;
@@ -93,6 +94,7 @@ struct ToothMeshReport {
   std::size_t repair_rounds = 0;
   std::size_t slice_vs_solid_disagreements = 0;  ///< tetrahedra whose slice label differs from the solid's
   std::size_t labelled_by_solid = 0;
+  FlipReport flips;                                      ///< sliver flips (zero when options.improve is off)
   std::array<std::size_t, 4> tets_per_material{};        ///< indexed by Material
   std::array<std::size_t, 4> components_per_material{};  ///< face-connected components
   std::array<double, 4> volume_per_material{};
