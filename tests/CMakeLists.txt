@@ -5,6 +5,11 @@ include(GoogleTest)
 set(MOLAR_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 get_filename_component(MOLAR_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
 
+# Test files whose cases share an expensive fixture (the phantom's tooth mesh, built once per
+# process and cached) run as one ctest test: one case per process meshed the phantom 16 times, 35–48 s
+# each under ASan. GoogleTest's output still names every failing case.
+set(MOLAR_ONE_PROCESS_TESTS unit_tooth_mesher)
+
 function(molar_add_test_dir kind)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/*_test.cpp)
   foreach(src ${sources})
@@ -18,7 +23,12 @@ function(molar_add_test_dir kind)
       MOLAR_TEST_DATA_DIR="${MOLAR_TEST_DATA_DIR}"
       MOLAR_SHARED_DATA_DIR="${MOLAR_SHARED_DATA_DIR}"
       MOLAR_BINARY="$<TARGET_FILE:molar>")
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${kind})
+    if(target IN_LIST MOLAR_ONE_PROCESS_TESTS)
+      add_test(NAME ${target} COMMAND ${target})
+      set_tests_properties(${target} PROPERTIES LABELS ${kind})
+    else()
+      gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${kind})
+    endif()
   endforeach()
 endfunction()
 

@@ -19,6 +19,7 @@
 #include "molar/tooth/solids.hpp"
 #include "molar/tooth/tooth_mesher.hpp"
 #include "molar/triangulation/checker.hpp"
+#include "molar/triangulation/clock.hpp"
 #include "surface_slicing.hpp"
 
 namespace molar::apps {
@@ -85,6 +86,11 @@ cut into 12 slices 1 mm apart (the published method's set-up). Stages (tooth/REA
                more than 0.05 mm, and material surfaces with non-manifold edges, repaired by inserting
                the zero crossing (or midpoint) of the longest offending edge, at most 8 rounds, no
                edge shorter than 0.2 x the point spacing; what is left is reported.
+  7 flips      sliver removal: 2-3, 3-2 and 4-4 flips inside each material, each new tetrahedron
+               exactly positive and within one slab, for tetrahedra with an angle within
+               --flip-target degrees of 0 or 180; points, cut faces, interfaces and the outer
+               surface stay, the mesh is no longer Delaunay (--flips off keeps it Delaunay);
+  8 quality    dihedral angles, radius ratio, aspect and edge ratios, scaled Jacobian per material.
 Outputs (-o, several allowed, format by extension; tooth/README.md, "FEM exports"): .vtu (cell
 data "material", point data "steiner" and "interface"), .msh (Gmsh 4.1, one physical group per
 material with its name), .inp (Abaqus/CalculiX: C3D4 or --element C3D10, one *ELSET per material,
@@ -215,8 +221,12 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
 
     triangulation::CheckOptions co;
     co.require_convex_hull = false;
+    triangulation::Stopwatch check_clock;
     const auto check = triangulation::check_mesh(mesh.mesh.points, mesh.mesh.tets, co);
+    const double check_seconds = check_clock.seconds();
+    triangulation::Stopwatch quality_clock;
     const tooth::QualityReport quality = tooth::quality(mesh);
+    const double quality_seconds = quality_clock.seconds();
     const bool valid =
         check.outcome != triangulation::Outcome::invalid && check.outcome != triangulation::Outcome::failed;
     if (a->load) {
@@ -237,6 +247,8 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
       j["source"] = file;
       j["check"] = triangulation::to_json(check);
       j["quality"] = tooth::to_json(quality);
+      j["seconds"]["check"] = check_seconds;
+      j["seconds"]["quality"] = quality_seconds;
       j["options"] = {{"materials", a->materials}, {"predicates", a->predicates},
                       {"strategy", a->strategy},   {"point_spacing", a->point_spacing},
                       {"tolerance", a->tolerance}, {"interior", a->interior},

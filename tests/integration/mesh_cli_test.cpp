@@ -82,12 +82,13 @@ TEST_F(MeshCli, CalculixSolvesThePhantomUnderAnOcclusalLoad) {
   ASSERT_EQ(r.code, 0) << r.text();
   const CalculixRun run = run_calculix(path("tooth.inp"));
   ASSERT_TRUE(run.ok()) << run.error << "\n" << run.log.substr(0, 2000);  // no inverted element
-  // The root end's reactions balance the 100 N on the crown's top cut. CalculiX prints 7 digits; the
-  // measured equilibrium error of its SPOOLES solve on this mesh is about 3e-6 relative.
+  // The root end's reactions balance the 100 N on the crown's top cut within 1e-6 relative (the
+  // issue's bound; CalculiX prints 7 digits: measured 1.000000E+02 at point spacings 0.2–0.35, with
+  // and without sliver flips).
   const auto& f = run.total_force.at("FIXED");
-  EXPECT_NEAR(f[2], 100.0, 1e-5 * 100.0);
-  EXPECT_NEAR(f[0], 0.0, 1e-5 * 100.0);
-  EXPECT_NEAR(f[1], 0.0, 1e-5 * 100.0);
+  EXPECT_NEAR(f[2], 100.0, 1e-6 * 100.0);
+  EXPECT_NEAR(f[0], 0.0, 1e-6 * 100.0);
+  EXPECT_NEAR(f[1], 0.0, 1e-6 * 100.0);
   // Mean von Mises stress per tissue: the stiff enamel carries the load, the pulp almost none.
   std::map<std::string, double> mean;
   for (const std::string set : {"ENAMEL", "DENTINE", "PULP"}) {
@@ -110,8 +111,8 @@ TEST_F(MeshCli, CalculixSolvesThePhantomUnderAnOcclusalLoad) {
 TEST_F(MeshCli, HelpDocumentsEveryStageAndOutputsNeverOverwriteInputs) {
   const auto h = run("mesh --help");
   ASSERT_EQ(h.code, 0);
-  for (const char* word :
-       {"points", "delaunay", "conformity", "labels", "carving", "repair", ".inp", "--load"})
+  for (const char* word : {"points", "delaunay", "conformity", "labels", "carving", "repair", "flips",
+                           "quality", ".inp", "--load"})
     EXPECT_NE(h.out.find(word), std::string::npos) << word;
   const auto slices = path("s.json");
   ASSERT_EQ(run("slices phantom --slices 3 -o " + slices).code, 0);

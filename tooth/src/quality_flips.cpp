@@ -8,7 +8,7 @@
 #include <deque>
 #include <limits>
 #include <numbers>
-#include <unordered_map>
+#include <tuple>
 
 #include "molar/triangulation/clock.hpp"
 
@@ -54,13 +54,6 @@ FaceKey face_key(Index x, Index y, Index z) {
   if (x > y) std::swap(x, y);
   return {x, y, z};
 }
-struct FaceHash {
-  std::size_t operator()(const FaceKey& k) const noexcept {
-    std::uint64_t h = 0xcbf29ce484222325ull;
-    for (Index v : {k.a, k.b, k.c}) h = (h ^ v) * 0x100000001b3ull;
-    return static_cast<std::size_t>(h ^ (h >> 29));
-  }
-};
 
 class Flipper {
  public:
@@ -70,11 +63,23 @@ class Flipper {
       : p_(points), tets_(tets), labels_(labels), admissible_(admissible), mobile_(mobile), opt_(options) {
     alive_.assign(tets_.size(), true);
     quality_.resize(tets_.size());
-    faces_.reserve(tets_.size() * 2 + 16);
-    for (std::size_t t = 0; t < tets_.size(); ++t) {
-      quality_[t] = sine(tets_[t]);
-      attach(static_cast<Index>(t));
-    }
+    for (std::size_t t = 0; t < tets_.size(); ++t) quality_[t] = sine(tets_[t]);
+    // Face adjacency by sorting the faces once (then every update is local to a flip).
+    std::vector<std::pair<FaceKey, Index>> faces;
+    faces.reserve(4 * tets_.size());
+    for (std::size_t t = 0; t < tets_.size(); ++t)
+      for (int f = 0; f < 4; ++f) faces.emplace_back(face_of(tets_[t], f), static_cast<Index>(4 * t + f));
+    std::sort(faces.begin(), faces.end(), [](const auto& x, const auto& y) {
+      return std::tie(x.first.a, x.first.b, x.first.c, x.second) <
+             std::tie(y.first.a, y.first.b, y.first.c, y.second);
+    });
+    nbr_.assign(4 * tets_.size(), none);
+    for (std::size_t k = 0; k + 1 < faces.size(); ++k)
+      if (faces[k].first == faces[k + 1].first) {
+        nbr_[faces[k].second] = faces[k + 1].second / 4;
+        nbr_[faces[k + 1].second] = faces[k].second / 4;
+        ++k;
+      }
   }
 
   FlipReport run() {
@@ -100,6 +105,7 @@ class Flipper {
     r.flips_23 = flips_23_;
     r.flips_32 = flips_32_;
     r.flips_44 = flips_44_;
+    r.edge_removals = flips_edge_;
     r.min_sine_after = min_quality();
     r.below_target_after = count_below(target);
     compact();
@@ -116,34 +122,69 @@ class Flipper {
   FlipOptions opt_;
   std::vector<bool> alive_;
   std::vector<double> quality_;
-  std::unordered_map<FaceKey, std::array<Index, 2>, FaceHash> faces_;
-  std::size_t flips_23_ = 0, flips_32_ = 0, flips_44_ = 0;
+  std::vector<Index> nbr_;  // 4 per tetrahedron: the tetrahedron across face f (opposite vertex f), or none
+  std::size_t flips_23_ = 0, flips_32_ = 0, flips_44_ = 0, flips_edge_ = 0;
 
   double sine(const Tet& t) const { return min_dihedral_sine(p_[t[0]], p_[t[1]], p_[t[2]], p_[t[3]]); }
 
   static FaceKey face_of(const Tet& t, int f) {
     return face_key(t[(f + 1) % 4], t[(f + 2) % 4], t[(f + 3) % 4]);
   }
-  void attach(Index t) {
-    for (int f = 0; f < 4; ++f) {
-      auto& slot = faces_.try_emplace(face_of(tets_[t], f), std::array<Index, 2>{none, none}).first->second;
-      (slot[0] == none ? slot[0] : slot[1]) = t;
-    }
-  }
-  void detach(Index t) {
-    for (int f = 0; f < 4; ++f) {
-      const auto it = faces_.find(face_of(tets_[t], f));
-      auto& slot = it->second;
-      if (slot[0] == t) slot[0] = slot[1];
-      slot[1] = none;
-      if (slot[0] == none) faces_.erase(it);
-    }
-    alive_[t] = false;
+  /// The face of t made of x, y, z: the index of t's fourth vertex.
+  static int face_index(const Tet& t, Index x, Index y, Index z) {
+    for (int f = 0; f < 4; ++f)
+      if (t[f] != x && t[f] != y && t[f] != z) return f;
+    return -1;
   }
   Index across(Index t, Index x, Index y, Index z) const {
-    const auto it = faces_.find(face_key(x, y, z));
-    if (it == faces_.end()) return none;
-    return it->second[0] == t ? it->second[1] : it->second[0];
+    const int f = face_index(tets_[t], x, y, z);
+    return f < 0 ? none : nbr_[4 * static_cast<std::size_t>(t) + static_cast<std::size_t>(f)];
+  }
+
+  /// Replaces `old` by `made` (label `label`) and stitches the adjacency: each new face is either
+  /// an outer face of the old tetrahedra (its outside neighbour is kept) or shared by two new ones.
+  void replace(const std::vector<Index>& old, const std::vector<Tet>& made, int label) {
+    struct Outer {
+      FaceKey key;
+      Index outside;
+    };
+    std::vector<Outer> outer;
+    for (Index o : old)
+      for (int f = 0; f < 4; ++f) {
+        const Index n = nbr_[4 * static_cast<std::size_t>(o) + static_cast<std::size_t>(f)];
+        if (n == none || std::find(old.begin(), old.end(), n) == old.end())
+          outer.push_back({face_of(tets_[o], f), n});
+      }
+    for (Index o : old) alive_[o] = false;
+    const auto first = static_cast<Index>(tets_.size());
+    for (const Tet& m : made) {
+      tets_.push_back(m);
+      labels_.push_back(label);
+      alive_.push_back(true);
+      quality_.push_back(sine(m));
+      nbr_.insert(nbr_.end(), 4, none);
+    }
+    for (Index id = first; id < tets_.size(); ++id)
+      for (int f = 0; f < 4; ++f) {
+        const FaceKey key = face_of(tets_[id], f);
+        const auto out =
+            std::find_if(outer.begin(), outer.end(), [&](const Outer& x) { return x.key == key; });
+        Index other = none;
+        if (out != outer.end()) {
+          other = out->outside;
+          if (other != none) {
+            const int g = face_index(tets_[other], key.a, key.b, key.c);
+            nbr_[4 * static_cast<std::size_t>(other) + static_cast<std::size_t>(g)] = id;
+          }
+        } else {
+          for (Index q = first; q < tets_.size() && other == none; ++q)
+            if (q != id) {
+              const int g = face_index(tets_[q], key.a, key.b, key.c);
+              if (g >= 0 && face_of(tets_[q], g) == key) other = q;
+            }
+        }
+        nbr_[4 * static_cast<std::size_t>(id) + static_cast<std::size_t>(f)] = other;
+      }
   }
 
   bool positive(const Tet& t) const {
@@ -183,18 +224,24 @@ class Flipper {
     const Tet& tt = tets_[t];
     // 2-3 across each face.
     for (int f = 0; f < 4; ++f) {
-      const Index a = tt[f];
       const Index x = tt[(f + 1) % 4], y = tt[(f + 2) % 4], z = tt[(f + 3) % 4];
       const Index u = across(t, x, y, z);
       if (u == none || labels_[u] != label) continue;
       Index b = none;
       for (Index v : tets_[u])
         if (v != x && v != y && v != z) b = v;
-      // New {a, b, edge of xyz}: the order of t with the third face vertex replaced by b.
+      // New {t[f], b, edge of xyz}: the order of t with the third face vertex replaced by b.
       consider({t, u}, {replaced(tt, z, b), replaced(tt, x, b), replaced(tt, y, b)}, 23);
     }
-    // 3-2 and 4-4 around each edge.
+    // Edge removal around each edge whose ring is closed, of one label and of at most max_ring
+    // tetrahedra: 3-2 (ring of 3), 4-4 (ring of 4) and their generalisation (Shewchuk, "Two discrete
+    // optimization algorithms for the topological improvement of tetrahedral meshes", 2002): the
+    // ring polygon r0 … r(m−1) is triangulated, each triangle giving one tetrahedron with i and one
+    // with j, and the triangulation that maximises the least quality is found by dynamic programming
+    // over the polygon's sub-chains, O(m³).
     static constexpr int edge_ends[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+    constexpr std::size_t max_ring = 7;
+    const std::size_t ring_limit = std::clamp<std::size_t>(opt_.max_ring, 3, max_ring);
     for (const auto& e : edge_ends) {
       const Index i = tt[e[0]], j = tt[e[1]];
       std::vector<Index> ring_tets{t};
@@ -205,7 +252,7 @@ class Flipper {
       ring.push_back(l);
       Index cur = t, far = k;
       bool closed = false;
-      while (ring.size() <= 4) {
+      while (ring.size() <= ring_limit) {
         ring.push_back(far);
         const Index n = across(cur, i, j, far);
         if (n == none || labels_[n] != label) break;
@@ -221,43 +268,75 @@ class Flipper {
         cur = n;
         far = m;
       }
-      // ring = r0 (= l), r1 (= k), r2, ...; ring_tets[s] = {i, j, r_s, r_s+1} with ring_tets[0] = t.
-      if (!closed) continue;
-      const auto tet_with = [&](Index r, Index s) {
-        for (Index o : ring_tets) {
-          const Tet& ot = tets_[o];
-          if (std::find(ot.begin(), ot.end(), r) != ot.end() &&
-              std::find(ot.begin(), ot.end(), s) != ot.end())
-            return o;
-        }
-        return none;
+      // ring = r0 (= l), r1 (= k), r2, ...; ring_tets[s] = {i, j, r_s, r_s+1}, ring_tets[0] = t.
+      if (!closed || ring.size() != ring_tets.size() || ring.size() < 3) continue;
+      const std::size_t m = ring.size();
+      // The ring's orientation: whether (i, j, r0, r1) is an even permutation of t's positive order.
+      const auto parity = [](Tet order, const Tet& target) {
+        int swaps = 0;
+        for (std::size_t x = 0; x < 4; ++x)
+          for (std::size_t y = x; y < 4; ++y)
+            if (order[y] == target[x]) {
+              if (y != x) {
+                std::swap(order[x], order[y]);
+                ++swaps;
+              }
+              break;
+            }
+        return swaps % 2 == 0;
       };
-      if (ring.size() == 3 && ring_tets.size() == 3) {
-        const Index r0 = ring[0], r1 = ring[1], r2 = ring[2];
-        const Tet& t01 = tets_[tet_with(r0, r1)];
-        consider(ring_tets, {replaced(t01, j, r2), replaced(t01, i, r2)}, 32);
-      } else if (ring.size() == 4 && ring_tets.size() == 4) {
-        for (int d = 0; d < 2; ++d) {
-          const Index r0 = ring[d], r1 = ring[d + 1], r2 = ring[d + 2], r3 = ring[(d + 3) % 4];
-          const Tet& t01 = tets_[tet_with(r0, r1)];
-          const Tet& t23 = tets_[tet_with(r2, r3)];
-          consider(ring_tets,
-                   {replaced(t01, j, r2), replaced(t01, i, r2), replaced(t23, j, r0), replaced(t23, i, r0)},
-                   44);
+      const bool forward = parity(tt, Tet{i, j, ring[0], ring[1]});
+      // For a < b < c along the ring: (i, ra, rb, rc) and (j, ra, rc, rb) are positive when forward.
+      const auto pair_for = [&](std::size_t a, std::size_t b, std::size_t c) {
+        const Index ra = ring[a], rb = ring[b], rc = ring[c];
+        return forward ? std::array<Tet, 2>{Tet{i, ra, rb, rc}, Tet{j, ra, rc, rb}}
+                       : std::array<Tet, 2>{Tet{i, ra, rc, rb}, Tet{j, ra, rb, rc}};
+      };
+      double q_old = 1.0;
+      for (Index o : ring_tets) q_old = std::min(q_old, quality_[o]);
+      // best_q[a][b]: the best least quality over triangulations of the chain r_a … r_b (b − a ≥ 2).
+      std::array<std::array<double, max_ring>, max_ring> best_q{};
+      std::array<std::array<std::size_t, max_ring>, max_ring> split{};
+      for (std::size_t len = 2; len < m; ++len)
+        for (std::size_t a = 0; a + len < m; ++a) {
+          const std::size_t b = a + len;
+          best_q[a][b] = -1.0;
+          for (std::size_t c = a + 1; c < b; ++c) {
+            const auto pair = pair_for(a, c, b);
+            double q = std::min(sine(pair[0]), sine(pair[1]));
+            if (c - a >= 2) q = std::min(q, best_q[a][c]);
+            if (b - c >= 2) q = std::min(q, best_q[c][b]);
+            if (q <= best_q[a][b]) continue;
+            // Only valid triangles compete (an inverted pair would win on the unsigned quality).
+            if (!admissible_(pair[0]) || !admissible_(pair[1]) || !positive(pair[0]) || !positive(pair[1]))
+              continue;
+            if (q > best_q[a][b]) {
+              best_q[a][b] = q;
+              split[a][b] = c;
+            }
+          }
         }
+      if (best_q[0][m - 1] <= q_old + opt_.min_gain || best_q[0][m - 1] - q_old <= best.gain) continue;
+      std::vector<Tet> made;
+      std::vector<std::array<std::size_t, 2>> stack{{0, m - 1}};
+      while (!stack.empty()) {
+        const auto [a, b] = stack.back();
+        stack.pop_back();
+        const std::size_t c = split[a][b];
+        const auto pair = pair_for(a, c, b);
+        made.push_back(pair[0]);
+        made.push_back(pair[1]);
+        if (c - a >= 2) stack.push_back({a, c});
+        if (b - c >= 2) stack.push_back({c, b});
       }
+      consider(ring_tets, std::move(made), m == 3 ? 32 : m == 4 ? 44 : 100 + static_cast<int>(m));
     }
     if (best.kind == 0) return 0;
-    for (Index o : best.old) detach(o);
-    for (const Tet& m : best.made) {
-      const auto id = static_cast<Index>(tets_.size());
-      tets_.push_back(m);
-      labels_.push_back(label);
-      alive_.push_back(true);
-      quality_.push_back(sine(m));
-      attach(id);
-    }
-    (best.kind == 23 ? flips_23_ : best.kind == 32 ? flips_32_ : flips_44_) += 1;
+    replace(best.old, best.made, label);
+    (best.kind == 23   ? flips_23_
+     : best.kind == 32 ? flips_32_
+     : best.kind == 44 ? flips_44_
+                       : flips_edge_) += 1;
     return 1;
   }
 

@@ -1123,6 +1123,7 @@ nlohmann::json to_json(const ToothMeshReport& r) {
   j["flips"] = {{"flips_23", r.flips.flips_23},
                 {"flips_32", r.flips.flips_32},
                 {"flips_44", r.flips.flips_44},
+                {"edge_removals", r.flips.edge_removals},
                 {"rounds", r.flips.rounds},
                 {"below_target_before", r.flips.below_target_before},
                 {"below_target_after", r.flips.below_target_after},
@@ -1138,11 +1139,9 @@ nlohmann::json to_json(const ToothMeshReport& r) {
                                            {"trapezoid_volume", r.trapezoid_volume[i]}};
   }
   j["materials"] = mats;
-  j["seconds"] = {{"delaunay", r.seconds_delaunay},
-                  {"conformity", r.seconds_conformity},
-                  {"labels", r.seconds_labels},
-                  {"repair", r.seconds_repair},
-                  {"total", r.seconds_total}};
+  j["seconds"] = {{"delaunay", r.seconds_delaunay}, {"conformity", r.seconds_conformity},
+                  {"labels", r.seconds_labels},     {"repair", r.seconds_repair},
+                  {"flips", r.flips.seconds},       {"total", r.seconds_total}};
   return j;
 }
 
@@ -1180,17 +1179,20 @@ std::string summary_text(const ToothMeshReport& r) {
   if (r.labelled_by_solid)
     os << "labels: " << r.labelled_by_solid << " tetrahedra between cuts labelled by the solids, "
        << r.slice_vs_solid_disagreements << " of them differ from the slice rule\n";
-  if (const std::size_t n = r.flips.flips_23 + r.flips.flips_32 + r.flips.flips_44; n || r.flips.rounds) {
+  if (const std::size_t n = r.flips.flips_23 + r.flips.flips_32 + r.flips.flips_44 + r.flips.edge_removals;
+      n || r.flips.rounds) {
     const auto degrees = [](double sine) {
       return std::asin(std::clamp(sine, 0.0, 1.0)) * 180.0 / 3.141592653589793;
     };
     os << "sliver flips: " << n << " (2-3 " << r.flips.flips_23 << ", 3-2 " << r.flips.flips_32 << ", 4-4 "
-       << r.flips.flips_44 << "); tetrahedra with a dihedral angle within the target of 0 or 180 degrees "
+       << r.flips.flips_44 << ", rings of 5-7 " << r.flips.edge_removals
+       << "); tetrahedra with a dihedral angle within the target of 0 or 180 degrees "
        << r.flips.below_target_before << " -> " << r.flips.below_target_after << "; worst angle "
        << degrees(r.flips.min_sine_before) << " -> " << degrees(r.flips.min_sine_after) << " degrees\n";
   }
   os << "time (s): total " << r.seconds_total << ", delaunay " << r.seconds_delaunay << ", conformity "
-     << r.seconds_conformity << ", labels " << r.seconds_labels << ", repair " << r.seconds_repair << "\n";
+     << r.seconds_conformity << ", labels " << r.seconds_labels << ", repair " << r.seconds_repair
+     << ", flips " << r.flips.seconds << "\n";
   return os.str();
 }
 

@@ -1,9 +1,9 @@
 #pragma once
 /// \file quality_flips.hpp
-/// Sliver removal by topological flips (2-3, 3-2 and 4-4), the first tool of TetGen's `-O` and of
-/// Klingner and Shewchuk's Stellar ("Aggressive tetrahedral mesh improvement", IMR 2007): a Delaunay
-/// mesh of given points keeps flat tetrahedra (four nearly cospherical points, as stacked contours
-/// and grids give in abundance), and replacing the tetrahedra around a face or an edge by another
+/// Sliver removal by topological flips (2-3, and edge removal: 3-2, 4-4 and rings of 5 to 7), the first tool
+/// of TetGen's `-O` and of Klingner and Shewchuk's Stellar ("Aggressive tetrahedral mesh improvement", IMR
+/// 2007): a Delaunay mesh of given points keeps flat tetrahedra (four nearly cospherical points, as stacked
+/// contours and grids give in abundance), and replacing the tetrahedra around a face or an edge by another
 /// tessellation of the same polyhedron often removes them without moving or adding a point.
 ///
 /// A flip is made only when
@@ -34,10 +34,12 @@ struct FlipOptions {
   double target_degrees = 20.0;
   double min_gain = 1e-6;  ///< a flip must raise the local least sine by this much
   std::size_t max_rounds = 8;
+  std::size_t max_ring = 7;  ///< edge removal for rings of 3 to this many tetrahedra (at most 7)
 };
 
 struct FlipReport {
   std::size_t flips_23 = 0, flips_32 = 0, flips_44 = 0;
+  std::size_t edge_removals = 0;  ///< edges with rings of 5 to 7 tetrahedra removed
   std::size_t rounds = 0;
   std::size_t below_target_before = 0, below_target_after = 0;
   double min_sine_before = 0.0, min_sine_after = 0.0;
