@@ -69,6 +69,7 @@ struct MapOptions {
   std::string backend;
   int size = 256;
   std::string output;
+  std::string record;
 };
 
 int run_failure_map(const MapOptions& o) {
@@ -86,6 +87,11 @@ int run_failure_map(const MapOptions& o) {
   const std::string ext = out.extension().string();
   if (ext != ".pgm" && ext != ".png") throw UsageError("-o must end in .pgm or .png: " + o.output);
   const std::string csv = std::filesystem::path(out).replace_extension(".csv").string();
+  {
+    std::vector<std::filesystem::path> outs = {out, csv};
+    if (!o.record.empty()) outs.emplace_back(o.record);
+    io::require_distinct_files({}, outs);
+  }
 
   const auto m = xp::compute_failure_map(p, o.backend, o.size);
   if (ext == ".pgm")
@@ -101,6 +107,10 @@ int run_failure_map(const MapOptions& o) {
   std::printf("  disagreements with exact: %lld of %lld cells (%.2f%%)\n",
               static_cast<long long>(m.disagreements), cells, 100.0 * m.disagreements / cells);
   std::printf("  wrote %s and %s\n", o.output.c_str(), csv.c_str());
+  if (!o.record.empty()) {
+    io::write_atomically(o.record, [&](std::ostream& os) { os << xp::failure_map_record(m).dump() << '\n'; });
+    std::printf("  wrote the record %s\n", o.record.c_str());
+  }
   // An exact backend that disagrees with `exact` is a failed check; `floating` is expected to.
   bool exact_backend = false;
   pr::dispatch_backend(o.backend, [&]<class B>() { exact_backend = B::is_exact; });
@@ -151,12 +161,16 @@ void add_predicates_command(CLI::App& app, int& exit_code) {
       "p = (0.5 + i*u, 0.5 + j*u, 0.5), q = (12,12,12), r = (24,24,24), s = (3,5,7), whose plane "
       "x - 2y + z = 0 crosses the grid along i = 2j. Writes the image (.pgm binary P5, or .png; "
       "negative black, zero grey, positive white; j = 0 at the bottom), a CSV i,j,sign,exact_sign "
-      "beside it (same name, .csv), and prints the cells that disagree with the exact backend. "
+      "beside it (same name, .csv), with --record a one-line JSON record for scripts/papers "
+      "(experiments/records.md), and prints the cells that disagree with the exact backend. "
       "Exit code 1 if an exact backend disagrees.");
   map->add_option("--predicate", map_opts->predicate, "orient2d or orient3d")->capture_default_str();
   map->add_option("--backend", map_opts->backend, pr::backend_names_joined())->required();
   map->add_option("--size", map_opts->size, "Grid side length (cells), 1..8192")->capture_default_str();
   map->add_option("-o,--output", map_opts->output, "Image file, .pgm or .png")->required();
+  map->add_option("--record", map_opts->record,
+                  "Also write the map as a one-line JSON record with provenance (a JSON Lines file "
+                  "scripts/papers reads)");
   map->callback([map_opts, &exit_code] { exit_code = run_failure_map(*map_opts); });
 }
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "molar/experiments/run.hpp"
 #include "molar/predicates/backends.hpp"
 
 namespace molar::experiments {
@@ -144,6 +145,37 @@ void write_failure_map_csv(const FailureMap& m, const std::string& path) {
         out << i << ',' << j << ',' << int(m.sign[k]) << ',' << int(m.exact_sign[k]) << '\n';
       }
   });
+}
+
+nlohmann::json failure_map_record(const FailureMap& m) {
+  const auto rows = [&](const std::vector<std::int8_t>& sign) {
+    std::vector<std::string> out(static_cast<std::size_t>(m.size),
+                                 std::string(static_cast<std::size_t>(m.size), '0'));
+    for (int j = 0; j < m.size; ++j)
+      for (int i = 0; i < m.size; ++i) {
+        const auto s = sign[static_cast<std::size_t>(j) * m.size + i];
+        out[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] = s < 0 ? '-' : (s > 0 ? '+' : '0');
+      }
+    return out;
+  };
+  nlohmann::json j;
+  j["kind"] = "failure-map";
+  j["schema"] = 1;
+  j["predicate"] = m.predicate == Predicate::orient2d ? "orient2d" : "orient3d";
+  j["backend"] = m.backend;
+  j["size"] = m.size;
+  j["u"] = "2^-53";
+  j["positive"] = m.positive;
+  j["negative"] = m.negative;
+  j["zero"] = m.zero;
+  j["disagreements"] = m.disagreements;
+  j["signs"] = rows(m.sign);
+  j["exact_signs"] = rows(m.exact_sign);
+  // The provenance's JSON form is the run record's (its one serialiser, run.cpp).
+  RunRecord run;
+  run.provenance = current_provenance();
+  j["provenance"] = nlohmann::json(run)["provenance"];
+  return j;
 }
 
 }  // namespace molar::experiments

@@ -12,6 +12,7 @@
 /// crosses the grid along i = 2j, a line of exactly degenerate cells, and the pivot s forces
 /// rounding in every difference p − s.
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,5 +45,12 @@ void write_failure_map_pgm(const FailureMap& map, const std::string& path);
 void write_failure_map_png(const FailureMap& map, const std::string& path);
 /// CSV with header "i,j,sign,exact_sign".
 void write_failure_map_csv(const FailureMap& map, const std::string& path);
+
+/// The map as a record for papers/ (one JSON object, written as one line of a JSON Lines file):
+/// `kind` "failure-map", `schema` 1, `predicate`, `backend`, `size`, `u` ("2^-53"), the sign
+/// counts, `disagreements`, `signs` and `exact_signs` (one string per row j = 0, 1, …, one
+/// character per cell i: '-', '0' or '+') and `provenance` (as in a run record). Documented in
+/// experiments/records.md.
+nlohmann::json failure_map_record(const FailureMap& map);
 
 }  // namespace molar::experiments
