@@ -391,6 +391,29 @@ def figure_dihedral(meshes, out_dir, pdf, written):
     save(fig, out_dir, "dihedral_angles", pdf, written)
 
 
+def draw(mesh_path, enamel_only_path, slices_path, out, pdf=True):
+    """Every figure of the mesh at `mesh_path` (and the enamel-only mesh, the slice file, when given)
+    into `out`; returns the files written (papers.py calls this, as main does)."""
+    os.makedirs(out, exist_ok=True)
+    slices_doc, frame = read_slices(slices_path) if slices_path else (None, None)
+    mesh = Mesh(mesh_path, frame)
+    enamel_only = Mesh(enamel_only_path, frame) if enamel_only_path else None
+    written = []
+    figure_cut(mesh, slices_doc, out, pdf, written)
+    for m in [enamel_only, mesh]:
+        if m is not None and m.solid:
+            figure_surface(m, [1], "enamel_only", "enamel-only mesh: the tooth as one solid, its boundary",
+                           out, pdf, written, names=m.names)
+            break
+    if not mesh.solid:
+        for c in mesh.materials:
+            figure_surface(mesh, [c], f"material_{NAMES[c]}", f"{NAMES[c]} sub-mesh: boundary of its tetrahedra",
+                           out, pdf, written)
+    figure_vertical_cut(mesh, out, pdf, written)
+    figure_dihedral([mesh] + ([enamel_only] if enamel_only is not None else []), out, pdf, written)
+    return written
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("mesh", help="molar mesh .vtu (three materials, or any)")
@@ -402,25 +425,7 @@ def main():
     for path in [args.mesh, args.enamel_only, args.slices]:
         if path and not os.path.isfile(path):
             parser.error(f"{path}: no such file")
-    os.makedirs(args.out, exist_ok=True)
-    slices_doc, frame = read_slices(args.slices) if args.slices else (None, None)
-    mesh = Mesh(args.mesh, frame)
-    enamel_only = Mesh(args.enamel_only, frame) if args.enamel_only else None
-    pdf = not args.no_pdf
-    written = []
-    figure_cut(mesh, slices_doc, args.out, pdf, written)
-    for m in [enamel_only, mesh]:
-        if m is not None and m.solid:
-            figure_surface(m, [1], "enamel_only", "enamel-only mesh: the tooth as one solid, its boundary",
-                           args.out, pdf, written, names=m.names)
-            break
-    if not mesh.solid:
-        for c in mesh.materials:
-            figure_surface(mesh, [c], f"material_{NAMES[c]}", f"{NAMES[c]} sub-mesh: boundary of its tetrahedra",
-                           args.out, pdf, written)
-    figure_vertical_cut(mesh, args.out, pdf, written)
-    figure_dihedral([mesh] + ([enamel_only] if enamel_only is not None else []), args.out, pdf, written)
-    for w in written:
+    for w in draw(args.mesh, args.enamel_only, args.slices, args.out, not args.no_pdf):
         if w.endswith(".png"):
             print(f"wrote {w}")
 

@@ -13,51 +13,16 @@ comes from those files except the paper's two counts below.
 import argparse
 import json
 import os
-import re
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from tables import Table, num, pct, tex, write_atomically  # noqa: E402
 
 # The seed paper's Table 2: tetrahedra of its lower molar meshed as enamel only and as enamel, dentine
 # and pulp. The only numbers in this script that do not come from a record.
 PAPER_TETS = {"enamel": 3251, "enamel,dentine,pulp": 7094}
 PAPER_CITE = "the seed paper's Table 2"
 MATERIALS = ["enamel", "dentine", "pulp"]
-
-
-class Table:
-    def __init__(self, caption, header, rows, align=None, notes=()):
-        self.caption, self.header, self.rows, self.notes = caption, header, rows, list(notes)
-        self.align = align or ("l" + "r" * (len(header) - 1))
-
-    def markdown(self):
-        sep = ["---:" if a == "r" else "---" for a in self.align]
-        lines = [f"**{self.caption}**", "", "| " + " | ".join(self.header) + " |", "|" + "|".join(sep) + "|"]
-        lines += ["| " + " | ".join(r) + " |" for r in self.rows]
-        for n in self.notes:
-            lines += ["", n]
-        return "\n".join(lines) + "\n"
-
-    def latex(self):
-        # Wide tables are scaled to the text width (graphicx's \resizebox).
-        out = ["\\begin{table}[htbp]", "\\centering", f"\\caption{{{tex(self.caption)}}}", "\\small",
-               "\\resizebox{\\textwidth}{!}{%" if len(self.header) > 6 else "{%",
-               f"\\begin{{tabular}}{{{self.align}}}", "\\toprule",
-               " & ".join(tex(h) for h in self.header) + " \\\\", "\\midrule"]
-        out += [" & ".join(tex(c) for c in r) + " \\\\" for r in self.rows]
-        out += ["\\bottomrule", "\\end{tabular}}"]
-        if self.notes:
-            out += ["", "\\par\\smallskip\\footnotesize"] + [tex(n) + "\\par" for n in self.notes]
-        out += ["\\end{table}"]
-        return "\n".join(out) + "\n"
-
-
-def tex(s):
-    s = str(s)
-    for a, b in (("\\", "\\textbackslash{}"), ("&", "\\&"), ("%", "\\%"), ("_", "\\_"), ("#", "\\#"),
-                 ("**", ""), ("`", ""), ("°", "$^\\circ$"), ("<", "$<$"), (">", "$>$"), ("×", "$\\times$"),
-                 ("≈", "$\\approx$"), ("–", "--"), ("—", "---"), ("Δ", "$\\Delta$"), ("³", "$^3$"),
-                 ("−", "$-$")):
-        s = s.replace(a, b)
-    return re.sub(r"(?<=\d) (?=\d{3}\b)", r"\\,", s)  # 12 345 -> 12\,345
 
 
 def load(path):
@@ -68,28 +33,17 @@ def load(path):
         sys.exit(f"tooth_table.py: {path}: {e}")
 
 
-def num(x, digits=0):
-    if x is None:
-        return "–"
-    if isinstance(x, str):
-        return x
-    if digits == 0:
-        return f"{int(round(x)):,}".replace(",", " ")
-    return f"{x:.{digits}f}"
-
-
-def pct(a, b):
-    return "–" if not b else f"{100.0 * (a - b) / b:+.1f} %"
-
-
 class Record:
     """One molar mesh --stats file."""
 
-    def __init__(self, path):
+    KEYS = ("materials", "quality", "options", "points", "repair")
+
+    def __init__(self, path, d=None):
+        """`d`: the record already read (papers.py reads JSON Lines); else it is read from `path`."""
         self.path = path
         self.name = os.path.basename(path)
-        d = load(path)
-        for key in ("materials", "quality", "options", "points", "repair"):
+        d = load(path) if d is None else d
+        for key in self.KEYS:
             if key not in d:
                 sys.exit(f"tooth_table.py: {path}: no \"{key}\" (not a molar mesh --stats file)")
         self.d = d
@@ -227,6 +181,28 @@ def table_mesh3(records, m3, m3_name):
                  align="lrr", notes=notes), []
 
 
+def is_mesh3(d):
+    """A molar-mesh3-phantom --json document."""
+    return isinstance(d, dict) and {"mesher", "volumes", "quality"} <= d.keys()
+
+
+def tooth_tables(records, mesh3=None, mesh3_name=None):
+    """Table 2 and its companions for `records` (Record), with `mesh3` (a molar-mesh3-phantom --json
+    document) beside the phantom when given: (tables, the closest-to-the-paper lines)."""
+    # Phantom first, then the real teeth; three materials before enamel only; coarse to fine.
+    records = sorted(records, key=lambda r: (r.source != "phantom", r.source, r.kind == "enamel", -r.spacing))
+    tables = [table_counts(records)]
+    summary = closest(records)
+    tables += [table_quality(records), table_points(records)]
+    if mesh3 is not None:
+        t, _ = table_mesh3(records, mesh3, mesh3_name)
+        if t is not None:
+            tables.append(t)
+        else:
+            print("tooth_table.py: no three-material phantom record to set beside Mesh_3", file=sys.stderr)
+    return tables, summary
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("stats", nargs="+", help="molar mesh --stats JSON files")
@@ -235,17 +211,8 @@ def main():
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
     records = [Record(p) for p in args.stats]
-    # Phantom first, then the real teeth; three materials before enamel only; coarse to fine.
-    records.sort(key=lambda r: (r.source != "phantom", r.source, r.kind == "enamel", -r.spacing))
-    tables = [table_counts(records)]
-    summary = closest(records)
-    tables += [table_quality(records), table_points(records)]
-    if args.mesh3:
-        t, _ = table_mesh3(records, load(args.mesh3), os.path.basename(args.mesh3))
-        if t is not None:
-            tables.append(t)
-        else:
-            print("tooth_table.py: no three-material phantom record to set beside Mesh_3", file=sys.stderr)
+    tables, summary = tooth_tables(records, load(args.mesh3) if args.mesh3 else None,
+                                   os.path.basename(args.mesh3) if args.mesh3 else None)
     inputs = ", ".join(os.path.basename(p) for p in args.stats + ([args.mesh3] if args.mesh3 else []))
     md = [f"# Table 2: the tooth mesh\n", f"Generated by papers/tooth_table.py from {inputs}.\n"]
     md.append(tables[0].markdown())
@@ -257,10 +224,7 @@ def main():
     tx += [t.latex() for t in tables[1:]]
     for name, parts in (("table2.md", md), ("table2.tex", tx)):
         path = os.path.join(args.out, name)
-        tmp = path + ".tmp"
-        with open(tmp, "w") as f:
-            f.write("\n".join(parts))
-        os.replace(tmp, path)
+        write_atomically(path, "\n".join(parts))
         print(f"wrote {path}")
 
 

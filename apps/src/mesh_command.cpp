@@ -10,6 +10,7 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "molar/degeneracy/registry.hpp"
+#include "molar/experiments/run.hpp"
 #include "molar/io/atomic.hpp"
 #include "molar/io/mesh.hpp"
 #include "molar/tooth/fem_export.hpp"
@@ -227,6 +228,7 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
                       {"strategy", a->strategy},   {"point_spacing", a->point_spacing},
                       {"tolerance", a->tolerance}, {"interior", a->interior},
                       {"repair", a->repair},       {"labels", a->labels}};
+      j["provenance"] = experiments::current_provenance_json();  // papers/ names it in its captions
       io::write_atomically(a->stats, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
     }
     std::cout << "mesh of " << file << " (" << report.slices << " slices, " << a->predicates << "/"

@@ -128,7 +128,8 @@ nlohmann::json to_json(const BenchRow& r) {
           {"cgal", side(r.cgal)},
           {"time_ratio", r.cgal.median() > 0 ? r.molar.median() / r.cgal.median() : 0.0},
           {"cpu_ratio", r.cgal.cpu_median() > 0 ? r.molar.cpu_median() / r.cgal.cpu_median() : 0.0},
-          {"memory_ratio", r.cgal.peak_bytes ? double(r.molar.peak_bytes) / double(r.cgal.peak_bytes) : 0.0}};
+          {"memory_ratio", r.cgal.peak_bytes ? double(r.molar.peak_bytes) / double(r.cgal.peak_bytes) : 0.0},
+          {"provenance", current_provenance_json()}};  // papers/ names it in its captions
 }
 
 std::string format_table(const std::vector<BenchRow>& rows) {

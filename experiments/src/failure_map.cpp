@@ -171,10 +171,7 @@ nlohmann::json failure_map_record(const FailureMap& m) {
   j["disagreements"] = m.disagreements;
   j["signs"] = rows(m.sign);
   j["exact_signs"] = rows(m.exact_sign);
-  // The provenance's JSON form is the run record's (its one serialiser, run.cpp).
-  RunRecord run;
-  run.provenance = current_provenance();
-  j["provenance"] = nlohmann::json(run)["provenance"];
+  j["provenance"] = current_provenance_json();
   return j;
 }
 

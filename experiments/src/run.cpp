@@ -257,6 +257,8 @@ Provenance current_provenance() {
   return p;
 }
 
+nlohmann::json current_provenance_json() { return nlohmann::json(current_provenance()); }
+
 void to_json(nlohmann::json& j, const RunRecord& r) {
   j = nlohmann::json(r.counts);  // the core's counts at the top level
   j["schema"] = RunRecord::schema_version;

@@ -68,6 +68,9 @@ struct Provenance {
   std::string date;  ///< UTC, ISO 8601
 };
 Provenance current_provenance();
+/// current_provenance() in a run record's JSON form, for the other records papers/ reads (failure
+/// maps, bench rows, molar mesh --stats).
+nlohmann::json current_provenance_json();
 
 struct RunRecord {
   static constexpr int schema_version = 1;
