@@ -6,7 +6,7 @@ the built-in phantom molar and for the real tooth 19 of Open-Full-Jaw.
 Everything is regenerated from the molar executable: `molar slices phantom|from-stl` writes the slice
 files, `molar slices points` the labelled clouds; this script only draws them.
 
-    /usr/bin/python3 papers/figures_slices.py --molar build/<dir>/apps/molar [--out papers/figures]
+    /usr/bin/python3 papers/figures_slices.py --molar build/<dir>/apps/molar [--out build/papers/figures]
         [--data ../shared/data/open-full-jaw]
 
 Needs Debian's python3-matplotlib and python3-numpy. Writes slices_<name>.png and cloud_<name>.png.
@@ -138,7 +138,8 @@ def main():
     here = os.path.dirname(os.path.abspath(__file__))
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--molar", required=True, help="path of the molar executable")
-    parser.add_argument("--out", default=os.path.join(here, "figures"), help="output directory for the PNGs")
+    parser.add_argument("--out", default=os.path.join(here, "..", "build", "papers", "figures"),
+                        help="output directory for the PNGs (default build/papers/figures)")
     parser.add_argument("--data", default=os.path.normpath(os.path.join(here, "..", "..", "shared", "data", "open-full-jaw")),
                         help="directory holding tooth_19.stl and teeth_axes_mandible.json")
     parser.add_argument("--spacing", default="1.0", help="cut spacing for tooth 19 (mm)")

@@ -34,6 +34,7 @@ import sys
 from collections import Counter, OrderedDict, defaultdict
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree from the imports below
 sys.path.insert(0, HERE)
 from tables import Table, num, tex, write_atomically  # noqa: E402
 
@@ -325,7 +326,7 @@ def cure_figure(runs, out, pdf, plt):
     strategies = sorted({r.cell["strategy"] for r in molar}, key=lambda s: order_key(s, STRATEGIES))
     cols = min(3, len(families))
     rows = math.ceil(len(families) / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows + 0.6), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(max(7.0, 4.2 * cols), 3.2 * rows + 0.8), squeeze=False)
     width = 0.8 / max(1, len(strategies))
     for ax, family in zip(axes.flat, families):
         for si, s in enumerate(strategies):
@@ -349,7 +350,7 @@ def cure_figure(runs, out, pdf, plt):
     for ax in list(axes.flat)[len(families):]:
         ax.axis("off")
     axes.flat[0].legend(fontsize=7, title="strategy", title_fontsize=7)
-    fig.suptitle("Valid Delaunay runs per backend and strategy (95 % Wilson intervals)")
+    fig.suptitle("Valid Delaunay runs per backend and strategy\n(95 % Wilson intervals)", fontsize=10)
     fig.tight_layout()
     return save(fig, out, "cure_valid_share", pdf, plt,
                 caption("Share of runs whose mesh the exact checker found valid and Delaunay, per family, "
@@ -541,7 +542,7 @@ def failure_map_figures(maps, out, pdf, plt, np):
     for predicate in sorted({d["predicate"] for d, _ in maps}):
         ms = sorted([m for m in maps if m[0]["predicate"] == predicate],
                     key=lambda m: (order_key(m[0]["backend"], BACKENDS), m[0]["size"]))
-        fig, axes = plt.subplots(1, len(ms), figsize=(3.3 * len(ms), 3.6), squeeze=False)
+        fig, axes = plt.subplots(1, len(ms), figsize=(max(7.0, 3.3 * len(ms)), 3.9), squeeze=False)
         for ax, (d, _) in zip(axes.flat, ms):
             s, e = map_array(d["signs"], np), map_array(d["exact_signs"], np)
             # Signs in grey levels (negative black, zero grey, positive white); a wrong sign in the red
@@ -555,7 +556,7 @@ def failure_map_figures(maps, out, pdf, plt, np):
             ax.set_xlabel("i")
             ax.set_ylabel("j")
         fig.suptitle(f"{predicate} on adjacent doubles (u = {ms[0][0].get('u', '2^-53')}): black -, grey 0, "
-                     "white +; wrong signs in red (dark -, mid 0, light +)", fontsize=9)
+                     "white +\nwrong signs in red (dark -, mid 0, light +)", fontsize=9)
         fig.tight_layout()
         written.append(save(fig, out, f"failure_map_{predicate}", pdf, plt,
                             caption(f"Failure maps of {predicate} per backend: the sign at p = (0.5 + i u, 0.5 + "
