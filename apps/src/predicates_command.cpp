@@ -162,7 +162,7 @@ void add_predicates_command(CLI::App& app, int& exit_code) {
       "x - 2y + z = 0 crosses the grid along i = 2j. Writes the image (.pgm binary P5, or .png; "
       "negative black, zero grey, positive white; j = 0 at the bottom), a CSV i,j,sign,exact_sign "
       "beside it (same name, .csv), with --record a one-line JSON record for scripts/papers "
-      "(experiments/records.md), and prints the cells that disagree with the exact backend. "
+      "(papers/README.md), and prints the cells that disagree with the exact backend. "
       "Exit code 1 if an exact backend disagrees.");
   map->add_option("--predicate", map_opts->predicate, "orient2d or orient3d")->capture_default_str();
   map->add_option("--backend", map_opts->backend, pr::backend_names_joined())->required();

@@ -50,7 +50,7 @@ void write_failure_map_csv(const FailureMap& map, const std::string& path);
 /// `kind` "failure-map", `schema` 1, `predicate`, `backend`, `size`, `u` ("2^-53"), the sign
 /// counts, `disagreements`, `signs` and `exact_signs` (one string per row j = 0, 1, …, one
 /// character per cell i: '-', '0' or '+') and `provenance` (as in a run record). Documented in
-/// experiments/records.md.
+/// papers/README.md ("Failure maps as records").
 nlohmann::json failure_map_record(const FailureMap& map);
 
 }  // namespace molar::experiments
