@@ -30,6 +30,7 @@ struct CheckArgs {
   bool no_hull = false;
   std::string json_file;
   bool quiet = false;
+  unsigned threads = 0;
 };
 
 /// The index of the first Steiner vertex: Steiner points follow the input points (DESIGN.md), so
@@ -92,6 +93,7 @@ int run_check(const CheckArgs& args) {
   tri::CheckOptions options;
   options.require_convex_hull = !args.no_hull;
   options.input_points = input_points;
+  options.threads = args.threads;
   const auto start = std::chrono::steady_clock::now();
   const tri::CheckReport report = tri::check_mesh(mesh.points, mesh.tets, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -102,6 +104,7 @@ int run_check(const CheckArgs& args) {
     j["inputs"] = args.inputs;
     j["require_convex_hull"] = options.require_convex_hull;
     j["seconds"] = seconds;
+    j["threads"] = args.threads;
     io::write_atomically(args.json_file, [&j](std::ostream& out) { out << j.dump(2) << '\n'; });
   }
   if (!args.quiet) print_summary(std::cout, report, mesh.points.size(), seconds);
@@ -123,6 +126,10 @@ void add_check_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-hull", args->no_hull,
                 "do not require the boundary to be the convex hull (box-mode meshes)");
   cmd->add_option("--json", args->json_file, "write the report (outcome and every count) to FILE");
+  cmd->add_option("--threads", args->threads,
+                  "threads for the checker's passes; 0 = all cores (fewer for small meshes). The report "
+                  "is the same for every thread count")
+      ->capture_default_str();
   cmd->add_flag("--quiet,-q", args->quiet, "print nothing; the exit code tells the outcome");
   cmd->callback([args, &exit_code] { exit_code = run_check(*args); });
 }

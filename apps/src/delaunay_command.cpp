@@ -166,6 +166,10 @@ void add_delaunay_command(CLI::App& app, int& exit_code) {
   cmd->add_option("-o,--output", args->run.output, "mesh file: .tets, .vtu, .node (+.ele), .msh, .mesh");
   cmd->add_option("--stats", args->stats_file, "write statistics as JSON");
   cmd->add_flag("--no-check", args->no_check, "skip the exact checker");
+  cmd->add_option("--check-threads", args->run.check_threads,
+                  "threads of the exact checker; 0 = all cores (fewer for small meshes); the verdict and "
+                  "counts are the same for every count")
+      ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "print nothing on success");
   cmd->callback([args, &exit_code] { exit_code = run_delaunay(*args); });
   cmd->footer(

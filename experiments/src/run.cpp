@@ -48,6 +48,7 @@ nlohmann::json options_json(const RunOptions& o) {
           {"strategy_seed", so.seed},
           {"steiner_offset", so.steiner_offset},
           {"check", o.check},
+          {"check_threads", o.check_threads},
           {"output", o.output.string()},
           {"isolate", o.isolated()},
           {"timeout", o.timeout_seconds},
@@ -71,6 +72,7 @@ RunOptions options_from_json(const nlohmann::json& j) {
   so.seed = j.value("strategy_seed", so.seed);
   so.steiner_offset = j.value("steiner_offset", so.steiner_offset);
   o.check = j.value("check", o.check);
+  o.check_threads = j.value("check_threads", o.check_threads);
   o.output = j.value("output", std::string());
   o.isolate = j.value("isolate", false);
   o.timeout_seconds = j.value("timeout", 0.0);
@@ -136,6 +138,7 @@ RunRecord run_here(PointSet points, const std::string& source, const RunOptions&
     CheckOptions co;
     co.require_convex_hull = o.delaunay.hull == HullMode::infinite;
     co.input_points = n;
+    co.threads = o.check_threads;
     const CheckReport report = check_mesh(points, r.tets, co, r.neighbours);
     rec.seconds.check = clock.seconds();
     rec.outcome = report.outcome;

@@ -127,6 +127,25 @@ void write_tetgen(const fs::path& node, const fs::path& ele, const std::string& 
   std::ofstream(ele) << "3 4 0\n0 " << first << "\n1 0 2 3 4\n2 2 1 3 4\n";
 }
 
+/// The star prism of tests/unit/checker_test.cpp (FlatVertexWhoseFacesTurnTwiceIsNotConvex) as a
+/// point file and a canonical .tets, renumbered so that the first line is a tetrahedron in the long
+/// spike, where the winding sample then lies: the faces at the flat centres 4 (top) and 1 (bottom)
+/// turn twice around them, which only the checker's in-plane turning count sees.
+const std::string star_xyz =
+    "-1176 -1618 0\n0 0 -1\n0 1000 -1\n-1176 -1618 -1\n0 0 0\n0 1000 0\n951 309 0\n-951 309 0\n588 -809 "
+    "0\n951 309 -1\n-951 309 -1\n588 -809 -1\n";
+const std::string star_tets =
+    "0 1 2 3\n0 1 2 5\n0 1 3 6\n0 1 4 5\n0 1 4 6\n1 2 5 11\n1 3 6 9\n1 4 5 8\n1 4 6 7\n1 4 7 8\n1 5 8 11\n1 "
+    "6 "
+    "7 9\n1 7 8 10\n1 7 9 10\n1 8 10 11\n";
+
+TEST_F(CheckCliCase, FlatVertexTurningTwiceExitsOneOnEveryThreadCount) {
+  const auto pts = write("star.xyz", star_xyz), tets = write("star.tets", star_tets);
+  const Expected x{1, "invalid", {{"nonconvex_boundary_vertices", 2}}, 12, 15, 20, 20};
+  for (const char* threads : {"1", "2", "3"})
+    expect_check(std::string("--threads ") + threads + " " + pts.string() + " " + tets.string(), x);
+}
+
 TEST_F(CheckCliCase, PositivelyOrientedTetgenMeshExitsZero) {
   write_tetgen(dir_ / "m.node", dir_ / "m.ele");
   expect_check((dir_ / "m.node").string(), {0, "valid-delaunay", {}, 5, 3, 3, 6});

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <random>
 
+#include "check_counts.hpp"
 #include "delaunay_support.hpp"
 #include "mesh_flips.hpp"
 
@@ -50,7 +51,7 @@ MOLAR_PROP(CheckerFlips, CountsMatchBruteForce, 60, 100, ()) {
 
     const BruteDelaunay brute = brute_force_delaunay(c.points, tets);
     RC_ASSERT(brute.symmetric);
-    const triangulation::CheckReport r = triangulation::check_mesh(c.points, tets);
+    const triangulation::CheckReport r = check_mesh_one_and_two_threads(c.points, tets);
     RC_ASSERT(r.counts.interior_faces == brute.interior_faces);
     RC_ASSERT(r.counts.non_delaunay_faces == brute.non_delaunay_faces);
     // Flips of convex bipyramids keep the mesh a valid triangulation of the same hull.

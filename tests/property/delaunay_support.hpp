@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "cgal_oracle.hpp"
+#include "check_counts.hpp"
 #include "molar/degeneracy/registry.hpp"
 #include "molar/experiments/generators.hpp"
 #include "molar/experiments/isolation.hpp"
@@ -230,7 +231,7 @@ inline RunResult run(const PointSet& points, const std::string& backend, const s
     x.message = rec.failure;
     return x;
   }
-  x.report = triangulation::check_mesh(points, x.result.tets, {}, x.result.neighbours);
+  x.report = check_mesh_one_and_two_threads(points, x.result.tets, {}, x.result.neighbours);
   x.outcome = x.report.outcome;
   return x;
 }

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -439,3 +440,76 @@ TEST(Checker, BoundaryWindingTwiceAroundAVertexIsNotConvex) {
 }
 
 }  // namespace
+
+/// A star prism: a pentagram (w0..w4, each 144° on from the last, w1 twice as far out as the
+/// others) in the plane z = 0 and a copy w0'..w4' in z = -1, with centres v and v'. Its five wedge prisms (v,
+/// wi, wi+1) x [-1, 0] turn twice around the axis v v'. The boundary is the top fan around v, the bottom fan
+/// around v' and the vertical quads on the pentagram's edges: closed, connected, convex across every edge
+/// (the fans' coplanar neighbours lie on opposite sides of each spoke), every neighbour of a vertex on the
+/// inner side of that vertex's faces — and v, v' flat (all their faces in one plane) with their faces turning
+/// twice around them. The tetrahedra cover the inner pentagon twice and the star's five spikes once; the
+/// winding sample, the centroid of the first tetrahedron, lies in w1's long spike, so the winding test
+/// passes. Only an in-plane turning count at the flat vertices sees it.
+TEST(Checker, FlatVertexWhoseFacesTurnTwiceIsNotConvex) {
+  PointSet ps;
+  const double pi = std::acos(-1.0);
+  ps.push_back(0, 0, 0);   // v
+  ps.push_back(0, 0, -1);  // v'
+  for (double z : {0.0, -1.0})
+    for (int i = 0; i < 5; ++i) {
+      const double a = pi / 2 + i * 4 * pi / 5, radius = i == 1 ? 2000 : 1000;
+      ps.push_back(std::round(radius * std::cos(a)), std::round(radius * std::sin(a)), z);
+    }
+  const Index v = 0, vb = 1;
+  const auto w = [](int i) { return static_cast<Index>(2 + i % 5); };
+  const auto wb = [](int i) { return static_cast<Index>(7 + i % 5); };
+  // Prism (A, B, C) x (A', B', C') as ABCA', BCA'B', CA'B'C': each spoke quad (v, wi, wi', v') gets
+  // the diagonal (v', wi) from both prisms that share it. The spike tetrahedra come first.
+  std::vector<Tet> tets;
+  for (int i = 0; i < 5; ++i) tets.push_back({w(i + 1), vb, wb(i), wb(i + 1)});
+  for (int i = 0; i < 5; ++i) {
+    tets.push_back({v, w(i), w(i + 1), vb});
+    tets.push_back({w(i), w(i + 1), vb, wb(i)});
+  }
+  orient_positively(ps, tets);
+  for (unsigned threads : {1u, 2u, 3u}) {
+    CheckOptions o;
+    o.threads = threads;
+    const CheckReport r = check_mesh(ps, tets, o);
+    EXPECT_EQ(r.outcome, Outcome::invalid) << threads;
+    EXPECT_EQ(r.counts.nonconvex_boundary_vertices, 2u) << threads;  // v and v'
+    EXPECT_EQ(r.counts.boundary_faces, 20u) << threads;
+    molar::test_support::expect_no_violations(r.counts,
+                                              {"nonconvex_boundary_vertices", "non_delaunay_faces"});
+  }
+}
+
+// Every count and the outcome are the same for every thread count, on valid meshes and on meshes
+// broken in each way the tests above break them (threads split the tetrahedra, the face buckets
+// and the winding pass into ranges; more threads than tetrahedra leave some ranges empty).
+TEST_F(RandomMesh, ReportIsTheSameForEveryThreadCount) {
+  std::vector<std::vector<Tet>> meshes{o.tets};
+  meshes.push_back(o.tets);
+  std::swap(meshes.back()[5][0], meshes.back()[5][1]);  // inverted
+  meshes.push_back(o.tets);
+  meshes.back().insert(meshes.back().end(), o.tets.begin(), o.tets.end());  // double cover
+  meshes.push_back(o.tets);
+  meshes.back().erase(meshes.back().begin() + 40, meshes.back().begin() + 60);  // holes
+  meshes.push_back(o.tets);
+  meshes.back()[3][2] = 500;  // bad index
+  meshes.push_back({o.tets.begin(), o.tets.begin() + 3});
+  for (const auto& tets : meshes) {
+    CheckOptions one;
+    one.threads = 1;
+    const nlohmann::json expected = to_json(
+        check_mesh(ps, tets, one, tets.size() == o.tets.size() ? o.neighbours : std::vector<Index>{}));
+    for (unsigned threads : {2u, 3u, 5u, 16u}) {
+      CheckOptions many;
+      many.threads = threads;
+      EXPECT_EQ(to_json(check_mesh(ps, tets, many,
+                                   tets.size() == o.tets.size() ? o.neighbours : std::vector<Index>{})),
+                expected)
+          << threads << " threads, " << tets.size() << " tetrahedra";
+    }
+  }
+}

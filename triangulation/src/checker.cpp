@@ -6,20 +6,30 @@
 // Cost, for T tetrahedra on n vertices: one orientation per tetrahedron, one in-sphere per interior
 // face, and face matching by a counting sort on the smallest vertex of each face followed by a small
 // sort per bucket — no hash maps. Extra memory: 4 bytes per face slot, 1 per tetrahedron, about 13
-// per vertex (≈120 bytes per point for a Delaunay mesh). Measured on 1M uniform random points (6.7M
-// tetrahedra) on a loaded 2-core machine: 3.5–4.5 s of CPU.
+// per vertex (≈120 bytes per point for a Delaunay mesh).
+//
+// Threads (CheckOptions::threads): the tetrahedron pass, the scatter of face slots, the bucket pass
+// (matching, overlap and in-sphere tests) and the winding sample's pass split their input into one
+// contiguous range per thread; each thread keeps its own counts and boundary-face list, added and
+// concatenated in range order afterwards. Buckets are sorted on (face, slot), so the order in which
+// threads scatter slots into a bucket does not matter: every count, and the boundary faces' order,
+// is the same for every thread count. The boundary surface tests stay sequential (the hull has
+// O(n^(2/3)) faces).
 #include "molar/triangulation/checker.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <boost/multiprecision/gmp.hpp>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -61,11 +71,62 @@ Face face_of(const Tet& t, int f) {
 
 int sign_of(CGAL::Sign s) { return static_cast<int>(s); }
 
+/// Runs body(k, begin, end) for k = 0 .. parts-1 on the contiguous ranges [begin, end) that split
+/// [0, n) evenly, one thread per part (part 0 on the calling thread). An exception in any part is
+/// rethrown here after every thread has finished.
+template <class Body>
+void in_parallel(unsigned parts, std::size_t n, const Body& body) {
+  const auto bound = [&](unsigned k) { return n * k / parts; };
+  if (parts <= 1) {
+    body(0u, std::size_t{0}, n);
+    return;
+  }
+  std::vector<std::exception_ptr> errors(parts);
+  std::vector<std::thread> pool;
+  pool.reserve(parts - 1);
+  const auto guarded = [&](unsigned k) {
+    try {
+      body(k, bound(k), bound(k + 1));
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  };
+  for (unsigned k = 1; k < parts; ++k) pool.emplace_back(guarded, k);
+  guarded(0);
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+/// All cores, but no more threads than blocks of 2^15 tetrahedra: starting a thread costs about
+/// what checking a few thousand tetrahedra does, and the property tests check many tiny meshes.
+unsigned default_threads(std::size_t tets) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  return static_cast<unsigned>(std::clamp<std::size_t>(tets >> 15, 1, cores));
+}
+
+/// The counts that the parallel passes keep per thread, and their sum.
+void add_counts(CheckCounts& to, const CheckCounts& c) {
+  to.bad_tets += c.bad_tets;
+  to.flat += c.flat;
+  to.inverted += c.inverted;
+  to.overshared_faces += c.overshared_faces;
+  to.overlapping += c.overlapping;
+  to.asymmetric_neighbours += c.asymmetric_neighbours;
+  to.boundary_faces += c.boundary_faces;
+  to.interior_faces += c.interior_faces;
+  to.non_delaunay_faces += c.non_delaunay_faces;
+}
+
 class Checker {
  public:
   Checker(const PointSet& points, std::span<const Tet> tets, const CheckOptions& options,
           std::span<const Index> neighbours)
-      : points_(points), tets_(tets), options_(options), neighbours_(neighbours) {}
+      : points_(points),
+        tets_(tets),
+        options_(options),
+        neighbours_(neighbours),
+        threads_(options.threads ? options.threads : default_threads(tets.size())) {}
 
   CheckReport run() {
     if (tets_.size() > (slot_mask >> 2))
@@ -95,24 +156,31 @@ class Checker {
     const std::size_t n = points_.size();
     orient_.assign(tets_.size(), bad);
     used_.assign(n, 0);
-    for (std::size_t t = 0; t < tets_.size(); ++t) {
-      const Tet& v = tets_[t];
-      bool ok = true;
-      for (int i = 0; i < 4 && ok; ++i) {
-        if (v[i] >= n) ok = false;
-        for (int j = 0; j < i && ok; ++j)
-          if (v[i] == v[j]) ok = false;
+    std::vector<CheckCounts> local(threads_);
+    in_parallel(threads_, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+      CheckCounts& c = local[k];
+      for (std::size_t t = begin; t < end; ++t) {
+        const Tet& v = tets_[t];
+        bool ok = true;
+        for (int i = 0; i < 4 && ok; ++i) {
+          if (v[i] >= n) ok = false;
+          for (int j = 0; j < i && ok; ++j)
+            if (v[i] == v[j]) ok = false;
+        }
+        if (!ok) {
+          ++c.bad_tets;
+          continue;
+        }
+        // Threads may mark one vertex at once; they all store the same value.
+        for (int i = 0; i < 4; ++i)
+          std::atomic_ref<std::uint8_t>(used_[v[i]]).store(1, std::memory_order_relaxed);
+        const int o = sign_of(CGAL::orientation(point(v[0]), point(v[1]), point(v[2]), point(v[3])));
+        orient_[t] = static_cast<std::int8_t>(o);
+        if (o == 0) ++c.flat;
+        if (o < 0) ++c.inverted;
       }
-      if (!ok) {
-        ++c_.bad_tets;
-        continue;
-      }
-      for (int i = 0; i < 4; ++i) used_[v[i]] = 1;
-      const int o = sign_of(CGAL::orientation(point(v[0]), point(v[1]), point(v[2]), point(v[3])));
-      orient_[t] = static_cast<std::int8_t>(o);
-      if (o == 0) ++c_.flat;
-      if (o < 0) ++c_.inverted;
-    }
+    });
+    for (const CheckCounts& c : local) add_counts(c_, c);
     c_.vertices = static_cast<std::size_t>(std::count(used_.begin(), used_.end(), 1));
   }
 
@@ -149,6 +217,7 @@ class Checker {
   /// touches in cache (measured 1.4x less CPU than id order on 1M random points from CGAL).
   void match_faces() {
     const std::size_t n = points_.size();
+    const bool shared = threads_ > 1;
     // The face opposite vertex f has the tetrahedron's smallest id as its minimum, unless f holds
     // that smallest id; then its minimum is the second smallest.
     const auto bucket_of = [](const Tet& v, int f) {
@@ -161,20 +230,40 @@ class Checker {
       }
       return v[f] == lo ? second : lo;
     };
-    std::vector<Index> order;  // vertices by first appearance
-    order.reserve(c_.vertices);
+    // Several threads count into (and later fill) one bucket: atomically then, plainly alone.
+    const auto bump = [shared](Index& x) {
+      return shared ? std::atomic_ref<Index>(x).fetch_add(1, std::memory_order_relaxed) : x++;
+    };
     std::vector<Index> first(n, 0), fill(n, 0);  // fill: first counts, then the insertion point
-    {
-      std::vector<std::uint8_t> seen(n, 0);
-      for (std::size_t t = 0; t < tets_.size(); ++t) {
+    // Vertices by first appearance: each thread lists the vertices it meets first within its own
+    // range (a bit per vertex and thread); the lists, concatenated in range order without the
+    // vertices an earlier range already had, are the first-appearance order of the whole array.
+    std::vector<std::vector<Index>> met(threads_);
+    in_parallel(threads_, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+      std::vector<std::uint64_t> seen((n + 63) / 64, 0);
+      std::vector<Index>& list = met[k];
+      for (std::size_t t = begin; t < end; ++t) {
         if (orient_[t] == bad) continue;
         const Tet& v = tets_[t];
         for (int f = 0; f < 4; ++f) {
-          if (!seen[v[f]]) seen[v[f]] = 1, order.push_back(v[f]);
-          ++fill[bucket_of(v, f)];
+          std::uint64_t& word = seen[v[f] / 64];
+          const std::uint64_t bit = std::uint64_t{1} << (v[f] % 64);
+          if (!(word & bit)) word |= bit, list.push_back(v[f]);
+          bump(fill[bucket_of(v, f)]);
         }
       }
+    });
+    std::vector<Index> order;
+    order.reserve(c_.vertices);
+    if (threads_ == 1) {
+      order = std::move(met[0]);
+    } else {
+      std::vector<std::uint8_t> seen(n, 0);
+      for (const std::vector<Index>& list : met)
+        for (Index v : list)
+          if (!seen[v]) seen[v] = 1, order.push_back(v);
     }
+    met = {};
     Index total = 0;
     for (Index v : order) {
       first[v] = total;
@@ -185,73 +274,110 @@ class Checker {
     // lies (orientation(a, b, c, apex) = orientation(tet) * parity), so the bucket pass need not
     // look up the tetrahedron's orientation again.
     std::vector<Index> slots(total);
-    for (std::size_t t = 0; t < tets_.size(); ++t) {
-      if (orient_[t] == bad) continue;
-      for (int f = 0; f < 4; ++f) {
-        const Face face = face_of(tets_[t], f);
-        const int side = orient_[t] * face.parity;
-        const Index code = side > 0 ? side_positive : (side < 0 ? side_negative : 0);
-        slots[fill[face.a]++] = static_cast<Index>(4 * t + f) | code;
+    in_parallel(threads_, tets_.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+      for (std::size_t t = begin; t < end; ++t) {
+        if (orient_[t] == bad) continue;
+        for (int f = 0; f < 4; ++f) {
+          const Face face = face_of(tets_[t], f);
+          const int side = orient_[t] * face.parity;
+          const Index code = side > 0 ? side_positive : (side < 0 ? side_negative : 0);
+          slots[bump(fill[face.a])] = static_cast<Index>(4 * t + f) | code;
+        }
       }
-    }
+    });
 
-    struct Entry {
-      std::uint64_t key;  // (b << 32) | c of the face's ascending ids (a, b, c); a is the bucket's
-      Index slot;
-      std::int8_t side;    // orientation(a, b, c, apex): the apex's side of the face
-      std::int8_t orient;  // the slot's tetrahedron's orientation
+    // The buckets in `order`, split into one run of whole buckets per thread with about as many
+    // slots each; each thread judges its buckets into its own counts and boundary list.
+    std::vector<std::size_t> cut(threads_ + 1, order.size());
+    cut[0] = 0;
+    for (unsigned k = 1; k < threads_; ++k) {
+      const std::uint64_t target = std::uint64_t{total} * k / threads_;
+      cut[k] = static_cast<std::size_t>(
+          std::lower_bound(order.begin(), order.end(), target,
+                           [&first](Index v, std::uint64_t x) { return first[v] < x; }) -
+          order.begin());
+    }
+    std::vector<CheckCounts> local(threads_);
+    std::vector<std::vector<Index>> boundary(threads_);
+    in_parallel(threads_, threads_, [&](unsigned k, std::size_t, std::size_t) {
+      CheckCounts& c = local[k];
+      std::vector<Entry> bucket;
+      for (std::size_t i = cut[k]; i < cut[k + 1]; ++i) {
+        const Index lo = order[i];
+        bucket.clear();
+        for (Index s = first[lo]; s < fill[lo]; ++s) {
+          const Index slot = slots[s] & slot_mask;
+          const int side = (slots[s] & side_positive) ? 1 : ((slots[s] & side_negative) ? -1 : 0);
+          const Face face = face_of(tets_[slot / 4], static_cast<int>(slot % 4));
+          bucket.push_back({(static_cast<std::uint64_t>(face.b) << 32) | face.c, slot,
+                            static_cast<std::int8_t>(side), static_cast<std::int8_t>(side * face.parity)});
+        }
+        sort_bucket(bucket);
+        for (std::size_t a = 0; a < bucket.size();) {
+          std::size_t b = a + 1;
+          while (b < bucket.size() && bucket[b].key == bucket[a].key) ++b;
+          if (b - a == 1)
+            boundary_face(c, boundary[k], bucket[a].slot);
+          else if (b - a == 2)
+            interior_face(c, bucket[a], bucket[a + 1]);
+          else
+            ++c.overshared_faces;
+          a = b;
+        }
+      }
+    });
+    for (const CheckCounts& c : local) add_counts(c_, c);
+    for (const std::vector<Index>& b : boundary) boundary_.insert(boundary_.end(), b.begin(), b.end());
+  }
+
+  struct Entry {
+    std::uint64_t key;  // (b << 32) | c of the face's ascending ids (a, b, c); a is the bucket's
+    Index slot;
+    std::int8_t side;    // orientation(a, b, c, apex): the apex's side of the face
+    std::int8_t orient;  // the slot's tetrahedron's orientation
+  };
+
+  /// Sorts a bucket on (key, slot): an insertion sort, as buckets hold about 27 slots (4·6.7
+  /// tetrahedra per vertex of a Delaunay mesh); std::sort beyond a few dozen.
+  static void sort_bucket(std::vector<Entry>& bucket) {
+    const auto less = [](const Entry& x, const Entry& y) {
+      return x.key != y.key ? x.key < y.key : x.slot < y.slot;
     };
-    std::vector<Entry> bucket;
-    for (Index lo : order) {
-      bucket.clear();
-      for (Index k = first[lo]; k < fill[lo]; ++k) {
-        const Index s = slots[k] & slot_mask;
-        const int side = (slots[k] & side_positive) ? 1 : ((slots[k] & side_negative) ? -1 : 0);
-        const Face face = face_of(tets_[s / 4], static_cast<int>(s % 4));
-        bucket.push_back({(static_cast<std::uint64_t>(face.b) << 32) | face.c, s,
-                          static_cast<std::int8_t>(side), static_cast<std::int8_t>(side * face.parity)});
-      }
-      std::sort(bucket.begin(), bucket.end(), [](const Entry& x, const Entry& y) {
-        return x.key != y.key ? x.key < y.key : x.slot < y.slot;
-      });
-      for (std::size_t i = 0; i < bucket.size();) {
-        std::size_t j = i + 1;
-        while (j < bucket.size() && bucket[j].key == bucket[i].key) ++j;
-        if (j - i == 1)
-          boundary_face(bucket[i].slot);
-        else if (j - i == 2)
-          interior_face(bucket[i], bucket[i + 1]);
-        else
-          ++c_.overshared_faces;
-        i = j;
-      }
+    if (bucket.size() > 48) {
+      std::sort(bucket.begin(), bucket.end(), less);
+      return;
+    }
+    for (std::size_t i = 1; i < bucket.size(); ++i) {
+      const Entry e = bucket[i];
+      std::size_t j = i;
+      for (; j > 0 && less(e, bucket[j - 1]); --j) bucket[j] = bucket[j - 1];
+      bucket[j] = e;
     }
   }
 
-  void boundary_face(Index slot) {
-    ++c_.boundary_faces;
-    if (!neighbours_.empty() && neighbours_[slot] != no_index) ++c_.asymmetric_neighbours;
-    boundary_.push_back(slot);
+  void boundary_face(CheckCounts& c, std::vector<Index>& boundary, Index slot) const {
+    ++c.boundary_faces;
+    if (!neighbours_.empty() && neighbours_[slot] != no_index) ++c.asymmetric_neighbours;
+    boundary.push_back(slot);
   }
 
-  template <class Entry>
-  void interior_face(const Entry& e1, const Entry& e2) {
+  void interior_face(CheckCounts& c, const Entry& e1, const Entry& e2) const {
     const Index s1 = e1.slot, s2 = e2.slot;
-    ++c_.interior_faces;
+    ++c.interior_faces;
     if (!neighbours_.empty()) {
-      if (neighbours_[s1] != s2) ++c_.asymmetric_neighbours;
-      if (neighbours_[s2] != s1) ++c_.asymmetric_neighbours;
+      if (neighbours_[s1] != s2) ++c.asymmetric_neighbours;
+      if (neighbours_[s2] != s1) ++c.asymmetric_neighbours;
     }
     // The two apexes must lie on opposite sides of the common face (a, b, c).
     if (e1.side != 0 && e1.side == e2.side) {
-      ++c_.overlapping;
+      ++c.overlapping;
       return;
     }
     if (e1.orient <= 0 || e2.orient <= 0) return;  // flat or inverted, counted already
     const Tet& t = tets_[s1 / 4];
     const CGAL::Oriented_side s = CGAL::side_of_oriented_sphere(point(t[0]), point(t[1]), point(t[2]),
                                                                 point(t[3]), point(tets_[s2 / 4][s2 % 4]));
-    if (s == CGAL::ON_POSITIVE_SIDE) ++c_.non_delaunay_faces;
+    if (s == CGAL::ON_POSITIVE_SIDE) ++c.non_delaunay_faces;
   }
 
   /// The boundary faces form a closed surface (each boundary edge in exactly two of them) that is
@@ -315,7 +441,12 @@ class Checker {
   /// ulps apart let floating/none build such a surface; found by scripts/fuzz --seed 9000, kept in
   /// tests/regression/). At a convex vertex v every neighbour of v on the surface lies on the inner
   /// side of (or in) every face at v; a link that winds twice puts some neighbour strictly outside
-  /// a face. Cost Σ deg(v)² over boundary vertices, linear for bounded degrees.
+  /// a face — unless v is flat, all its faces in one plane: then every neighbour is in every face's
+  /// plane and the faces may still turn twice around v (a pentagram fan, tests/unit/checker_test.cpp
+  /// FlatVertexWhoseFacesTurnTwiceIsNotConvex). At a flat vertex the faces are counted instead:
+  /// the edge test makes consecutive coplanar faces turn the same way round v, so every direction
+  /// in the plane lies in as many faces as the faces turn around v, which must be once
+  /// (flat_turns). Cost Σ deg(v)² over boundary vertices, linear for bounded degrees.
   void check_boundary_vertices() {
     const std::size_t n = points_.size();
     const std::vector<Side>& side = sides_;
@@ -334,20 +465,68 @@ class Checker {
           if (w != v) around.push_back(w);
       std::sort(around.begin(), around.end());
       around.erase(std::unique(around.begin(), around.end()), around.end());
-      bool convex = true;
+      bool convex = true, flat = true;
       for (Index k = first[v]; k < first[v + 1] && convex; ++k) {
         const Side& f = side[faces[k]];
         if (f.inner == 0) continue;  // flat tetrahedron, counted already
         const P3 pa = point(f.a), pb = point(f.b), pc = point(f.c);
-        for (Index w : around)
-          if (w != f.a && w != f.b && w != f.c &&
-              sign_of(CGAL::orientation(pa, pb, pc, point(w))) == -f.inner) {
+        for (Index w : around) {
+          if (w == f.a || w == f.b || w == f.c) continue;
+          const int s = sign_of(CGAL::orientation(pa, pb, pc, point(w)));
+          if (s != 0) flat = false;
+          if (s == -f.inner) {
             convex = false;
             break;
           }
+        }
       }
+      if (convex && flat)
+        convex =
+            flat_turns(static_cast<Index>(v), {faces.data() + first[v], faces.data() + first[v + 1]}) == 1;
       if (!convex) ++c_.nonconvex_boundary_vertices;
     }
+  }
+
+  /// How many times the boundary faces `at` (all containing v, all in one plane) turn around the
+  /// flat vertex v: the number of faces whose wedge at v holds a fixed direction d of the plane,
+  /// exactly (CGAL's coplanar_orientation and angle). d is the ray from v through one neighbour w,
+  /// turned by an infinitesimal angle towards the side of the line (v, w) that holds r, the third
+  /// vertex of a face (v, w, r); so d lies on no face's edge, and a wedge with an edge on the ray
+  /// holds d exactly when its other edge is on r's side. 0 when every face at v is degenerate
+  /// (their tetrahedra are flat, counted already).
+  int flat_turns(Index v, std::span<const Index> at) const {
+    const Side* base = nullptr;
+    for (Index i : at)
+      if (sides_[i].inner != 0) {
+        base = &sides_[i];
+        break;
+      }
+    if (!base) return 1;  // nothing to judge: only flat tetrahedra here
+    const auto others = [v](const Side& f) {
+      return f.a == v ? std::pair{f.b, f.c} : (f.b == v ? std::pair{f.a, f.c} : std::pair{f.a, f.b});
+    };
+    const auto [w, r] = others(*base);
+    const P3 pv = point(v), pw = point(w), pr = point(r);
+    // On the ray from v through w (not the opposite ray).
+    const auto on_ray = [&](const P3& p) {
+      return CGAL::coplanar_orientation(pv, pw, pr, p) == CGAL::COLLINEAR &&
+             CGAL::angle(p, pv, pw) == CGAL::ACUTE;
+    };
+    int turns = 0;
+    for (Index i : at) {
+      const Side& f = sides_[i];
+      if (f.inner == 0) continue;
+      const auto [a, b] = others(f);
+      const P3 pa = point(a), pb = point(b);
+      if (on_ray(pa))
+        turns += CGAL::coplanar_orientation(pv, pw, pr, pb) == CGAL::POSITIVE;
+      else if (on_ray(pb))
+        turns += CGAL::coplanar_orientation(pv, pw, pr, pa) == CGAL::POSITIVE;
+      else  // w strictly inside the wedge: on b's side of (v, a) and on a's side of (v, b)
+        turns += CGAL::coplanar_orientation(pv, pa, pb, pw) == CGAL::POSITIVE &&
+                 CGAL::coplanar_orientation(pv, pb, pa, pw) == CGAL::POSITIVE;
+    }
+    return turns;
   }
 
   /// Whether the surface is locally convex across the boundary edge shared by the faces of e1 and
@@ -396,6 +575,7 @@ class Checker {
         {{1, 1, 1, 1}, {1, 2, 3, 4}, {4, 3, 2, 1}, {3, 1, 4, 2}}};
     constexpr int max_attempts = 32;
     int attempts = 0;
+    beyond_.resize(points_.size());
     for (std::size_t t = 0; t < tets_.size() && attempts < max_attempts; ++t) {
       if (orient_[t] != 1) continue;
       for (const auto& w : weights) {
@@ -409,14 +589,41 @@ class Checker {
           q.approx[k] = q.x[k].convert_to<double>();
         }
         if (contains(t, q) != 1) continue;
+        // The bounding-box rejection of contains() by a byte per vertex: bit k set when the vertex
+        // is beyond the sample's widened coordinate k on the high side, bit 3+k on the low side. A
+        // tetrahedron whose four vertices share a bit is rejected, as contains() would, but from 1
+        // byte per vertex instead of 24.
+        in_parallel(threads_, points_.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+          for (std::size_t i = begin; i < end; ++i) {
+            std::uint8_t code = 0;
+            for (int k = 0; k < 3; ++k) {
+              const double margin = std::abs(q.approx[k]) * 0x1p-50 + 0x1p-1060;
+              if (q.approx[k] + margin < points_[i][k]) code |= std::uint8_t(1u << k);
+              if (q.approx[k] - margin > points_[i][k]) code |= std::uint8_t(8u << k);
+            }
+            beyond_[i] = code;
+          }
+        });
+        std::vector<long> windings(threads_, 0);
+        std::vector<std::uint8_t> degenerates(threads_, 0);
+        in_parallel(threads_, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+          long sum = 0;
+          for (std::size_t u = begin; u < end; ++u) {
+            if (orient_[u] == bad) continue;
+            const Tet& v = tets_[u];
+            if (beyond_[v[0]] & beyond_[v[1]] & beyond_[v[2]] & beyond_[v[3]]) continue;
+            const int in = contains(u, q);
+            if (in == 2) {
+              degenerates[k] = 1;
+              break;
+            }
+            sum += in;
+          }
+          windings[k] = sum;
+        });
+        if (std::find(degenerates.begin(), degenerates.end(), 1) != degenerates.end()) continue;
         long winding = 0;
-        bool degenerate = false;
-        for (std::size_t u = 0; u < tets_.size() && !degenerate; ++u) {
-          const int in = contains(u, q);
-          if (in == 2) degenerate = true;
-          winding += in;
-        }
-        if (degenerate) continue;
+        for (long w : windings) winding += w;
         c_.winding_errors = static_cast<std::size_t>(winding > 1 ? winding - 1 : 1 - winding);
         return;
       }
@@ -489,7 +696,9 @@ class Checker {
   CheckCounts c_;
   std::vector<std::int8_t> orient_;
   std::vector<std::uint8_t> used_;
-  std::vector<Index> boundary_;  // face slots 4t+f of boundary faces
+  std::vector<Index> boundary_;       // face slots 4t+f of boundary faces
+  std::vector<std::uint8_t> beyond_;  // per vertex, for the winding sample: see check_winding
+  unsigned threads_;
 };
 
 }  // namespace

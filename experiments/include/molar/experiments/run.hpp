@@ -23,6 +23,7 @@ namespace molar::experiments {
 struct RunOptions {
   triangulation::DelaunayOptions delaunay;
   bool check = true;             ///< run the exact checker (the outcome is `unchecked` otherwise)
+  unsigned check_threads = 0;    ///< the checker's threads (CheckOptions::threads); 0 = all cores
   std::filesystem::path output;  ///< mesh file to write (format by extension); empty = none
   /// Process isolation (isolation.hpp): on when `isolate` or a limit is set.
   bool isolate = false;

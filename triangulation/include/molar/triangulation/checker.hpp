@@ -16,12 +16,15 @@
 ///   that is connected (`extra_boundary_components`) and locally convex at its edges
 ///   (`nonconvex_boundary_edges`, coplanar folds included) and at its vertices
 ///   (`nonconvex_boundary_vertices`: no neighbour of a boundary vertex strictly outside a boundary
-///   face at that vertex; edge convexity alone passes a vertex whose link winds twice), hence
-///   bounds the convex hull of the points;
+///   face at that vertex, edge convexity alone passes a vertex whose link winds twice; and at a
+///   flat vertex, all of whose faces lie in one plane, an exact in-plane count of how often its
+///   faces turn around it, which must be once), hence bounds the convex hull of the points;
 /// - the tetrahedra cover their region once (`winding_errors`: signed count of tetrahedra containing a
 ///   sample point; in both modes);
 /// - every interior face locally Delaunay: exact insphere of one tetrahedron against the opposite
 ///   apex ≤ 0 (`non_delaunay_faces`).
+/// Every pass but the boundary surface's runs on `CheckOptions::threads` threads; the report is the
+/// same for every thread count.
 /// Outcome: `invalid` if any structural or orientation count is non-zero, else `valid-not-delaunay`
 /// if a face is not locally Delaunay, else `valid-delaunay`.
 #include <cstddef>
@@ -40,6 +43,10 @@ struct CheckOptions {
   /// Vertices at or above this index are Steiner points: they need not be input points
   /// (`missing_points` counts input points only). Default: the point count.
   std::size_t input_points = static_cast<std::size_t>(-1);
+  /// Threads for the tetrahedron, face-matching and winding passes; 0 = all cores
+  /// (std::thread::hardware_concurrency), fewer for small meshes (one per 2^15 tetrahedra). The
+  /// report is the same for every thread count.
+  unsigned threads = 0;
 };
 
 struct CheckCounts {
