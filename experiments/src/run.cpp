@@ -22,7 +22,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(InputErrorInfo, file, line, reas
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(BoxComparison, true_tetrahedra, lost_tetrahedra,
                                                 extra_tetrahedra, lost_points, box_scale)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PhaseSeconds, read, order, insert, build, build_cpu, extract,
-                                                check, write, total, child)
+                                                check, check_cpu, write, total, child)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Provenance, commit, dirty, compiler, flags, statistics, cpu,
                                                 host, date)
 
@@ -141,6 +141,7 @@ RunRecord run_here(PointSet points, const std::string& source, const RunOptions&
     co.threads = o.check_threads;
     const CheckReport report = check_mesh(points, r.tets, co, r.neighbours);
     rec.seconds.check = clock.seconds();
+    rec.seconds.check_cpu = clock.cpu_seconds();
     rec.outcome = report.outcome;
     rec.check = report.counts;
   } else {

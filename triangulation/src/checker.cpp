@@ -5,8 +5,10 @@
 //
 // Cost, for T tetrahedra on n vertices: one orientation per tetrahedron, one in-sphere per interior
 // face, and face matching by a counting sort on the smallest vertex of each face followed by a small
-// sort per bucket — no hash maps. Extra memory: 4 bytes per face slot, 1 per tetrahedron, about 13
-// per vertex (≈120 bytes per point for a Delaunay mesh).
+// sort per bucket — no hash maps. Extra memory: 20 bytes per face slot (each bucket entry carries
+// what judging its face needs, so the bucket pass reads its entries in sequence), 1 per
+// tetrahedron, about 40 per vertex (a copy of the coordinates in rank order): ≈580 bytes per point
+// for a Delaunay mesh.
 //
 // Threads (CheckOptions::threads): the tetrahedron pass, the scatter of face slots, the bucket pass
 // (matching, overlap and in-sphere tests) and the winding sample's pass split their input into one
@@ -209,32 +211,23 @@ class Checker {
     }
   }
 
-  /// Groups the face slots 4t+f of all good tetrahedra by their vertex triple: a counting sort on the
-  /// smallest vertex id of each face, then a sort of each (small) bucket on the other two ids. Each
-  /// group is judged at once. Buckets are laid out and visited in the order in which the vertices
-  /// first appear in the tetrahedron array, not by id: builders emit tetrahedra in a spatially
-  /// coherent order while input ids are arbitrary, so this keeps the tetrahedra and points a bucket
-  /// touches in cache (measured 1.4x less CPU than id order on 1M random points from CGAL).
+  /// Groups the face slots 4t+f of all good tetrahedra by their vertex triple. Vertices are first
+  /// renamed by rank, the order in which they first appear in the tetrahedron array, and their
+  /// coordinates copied in that order: builders emit tetrahedra in a spatially coherent order while
+  /// input ids are arbitrary, so in rank space the scatter's writes and the points a bucket's
+  /// predicates read are near each other (on 1M uniform points, looking points up by id cost a cache
+  /// miss per predicate argument, half of the bucket pass). Then a counting sort on the smallest
+  /// rank a of each face into buckets of entries (b, c, slot, apex, neighbour), and a sort of each
+  /// (small) bucket in place; each group is judged at once from its entries alone. Each
+  /// tetrahedron's ranks are sorted once per pass (five compare-exchanges) and its four faces read
+  /// off the sorted order.
   void match_faces() {
     const std::size_t n = points_.size();
     const bool shared = threads_ > 1;
-    // The face opposite vertex f has the tetrahedron's smallest id as its minimum, unless f holds
-    // that smallest id; then its minimum is the second smallest.
-    const auto bucket_of = [](const Tet& v, int f) {
-      Index lo = no_index, second = no_index;
-      for (int i = 0; i < 4; ++i) {
-        if (v[i] < lo)
-          second = lo, lo = v[i];
-        else if (v[i] < second)
-          second = v[i];
-      }
-      return v[f] == lo ? second : lo;
-    };
     // Several threads count into (and later fill) one bucket: atomically then, plainly alone.
     const auto bump = [shared](Index& x) {
       return shared ? std::atomic_ref<Index>(x).fetch_add(1, std::memory_order_relaxed) : x++;
     };
-    std::vector<Index> first(n, 0), fill(n, 0);  // fill: first counts, then the insertion point
     // Vertices by first appearance: each thread lists the vertices it meets first within its own
     // range (a bit per vertex and thread); the lists, concatenated in range order without the
     // vertices an earlier range already had, are the first-appearance order of the whole array.
@@ -244,82 +237,105 @@ class Checker {
       std::vector<Index>& list = met[k];
       for (std::size_t t = begin; t < end; ++t) {
         if (orient_[t] == bad) continue;
-        const Tet& v = tets_[t];
-        for (int f = 0; f < 4; ++f) {
-          std::uint64_t& word = seen[v[f] / 64];
-          const std::uint64_t bit = std::uint64_t{1} << (v[f] % 64);
-          if (!(word & bit)) word |= bit, list.push_back(v[f]);
-          bump(fill[bucket_of(v, f)]);
+        for (Index v : tets_[t]) {
+          std::uint64_t& word = seen[v / 64];
+          const std::uint64_t bit = std::uint64_t{1} << (v % 64);
+          if (!(word & bit)) word |= bit, list.push_back(v);
         }
       }
     });
     std::vector<Index> order;
-    order.reserve(c_.vertices);
     if (threads_ == 1) {
       order = std::move(met[0]);
     } else {
+      order.reserve(c_.vertices);
       std::vector<std::uint8_t> seen(n, 0);
       for (const std::vector<Index>& list : met)
         for (Index v : list)
           if (!seen[v]) seen[v] = 1, order.push_back(v);
     }
     met = {};
-    Index total = 0;
-    for (Index v : order) {
-      first[v] = total;
-      total += fill[v];
-      fill[v] = first[v];
-    }
-    // Each slot entry carries, in its top two bits, the side of the face on which the slot's apex
-    // lies (orientation(a, b, c, apex) = orientation(tet) * parity), so the bucket pass need not
-    // look up the tetrahedron's orientation again.
-    std::vector<Index> slots(total);
+    const std::size_t m = order.size();
+    rank_.assign(n, no_index);
+    ranked_.resize(3 * m);
+    in_parallel(threads_, m, [&](unsigned, std::size_t begin, std::size_t end) {
+      for (std::size_t r = begin; r < end; ++r) {
+        rank_[order[r]] = static_cast<Index>(r);
+        for (int k = 0; k < 3; ++k) ranked_[3 * r + k] = points_[order[r]][k];
+      }
+    });
+    const auto ranks = [this](std::size_t t) {
+      const Tet& v = tets_[t];
+      return sorted({rank_[v[0]], rank_[v[1]], rank_[v[2]], rank_[v[3]]});
+    };
+    // Bucket sizes: the face without the smallest rank s0 is in bucket s1, the other three in s0.
+    std::vector<Index> start(m + 1, 0);
     in_parallel(threads_, tets_.size(), [&](unsigned, std::size_t begin, std::size_t end) {
       for (std::size_t t = begin; t < end; ++t) {
         if (orient_[t] == bad) continue;
-        for (int f = 0; f < 4; ++f) {
-          const Face face = face_of(tets_[t], f);
-          const int side = orient_[t] * face.parity;
+        const SortedTet st = ranks(t);
+        bump(start[st.v[1]]);
+        for (int i = 0; i < 3; ++i) bump(start[st.v[0]]);
+      }
+    });
+    Index total = 0;
+    for (std::size_t r = 0; r <= m; ++r) {
+      const Index size = start[r];
+      start[r] = total;
+      total += size;
+    }
+    std::vector<Index> fill(start.begin(), start.end() - 1);
+    // Each entry's slot carries, in its top two bits, the side of the face on which the slot's apex
+    // lies (orientation(a, b, c, apex) = orientation(tet) * parity), so the bucket pass need not
+    // look up the tetrahedron's orientation again.
+    std::vector<Entry> entries(total);
+    const bool has_neighbours = !neighbours_.empty();
+    in_parallel(threads_, tets_.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+      for (std::size_t t = begin; t < end; ++t) {
+        const int o = orient_[t];
+        if (o == bad) continue;
+        const SortedTet st = ranks(t);
+        for (int i = 0; i < 4; ++i) {
+          // The face opposite the sorted vertex i: the other three ascending, apex s_i moved to the
+          // end by 3 - i transpositions.
+          Index f[3];
+          for (int j = 0, k = 0; j < 4; ++j)
+            if (j != i) f[k++] = st.v[j];
+          const int side = o * st.parity * ((3 - i) % 2 ? -1 : 1);
           const Index code = side > 0 ? side_positive : (side < 0 ? side_negative : 0);
-          slots[bump(fill[face.a])] = static_cast<Index>(4 * t + f) | code;
+          const Index slot = static_cast<Index>(4 * t + st.pos[i]);
+          entries[bump(fill[f[0]])] = {f[1], f[2], slot | code, st.v[i],
+                                       has_neighbours ? neighbours_[slot] : no_index};
         }
       }
     });
+    fill = {};
 
-    // The buckets in `order`, split into one run of whole buckets per thread with about as many
-    // slots each; each thread judges its buckets into its own counts and boundary list.
-    std::vector<std::size_t> cut(threads_ + 1, order.size());
+    // The buckets split into one run of whole buckets per thread with about as many entries each;
+    // each thread judges its buckets into its own counts and boundary list.
+    std::vector<std::size_t> cut(threads_ + 1, m);
     cut[0] = 0;
     for (unsigned k = 1; k < threads_; ++k) {
       const std::uint64_t target = std::uint64_t{total} * k / threads_;
-      cut[k] = static_cast<std::size_t>(
-          std::lower_bound(order.begin(), order.end(), target,
-                           [&first](Index v, std::uint64_t x) { return first[v] < x; }) -
-          order.begin());
+      cut[k] = static_cast<std::size_t>(std::lower_bound(start.begin(), start.end() - 1, target,
+                                                         [](Index x, std::uint64_t y) { return x < y; }) -
+                                        start.begin());
     }
     std::vector<CheckCounts> local(threads_);
     std::vector<std::vector<Index>> boundary(threads_);
     in_parallel(threads_, threads_, [&](unsigned k, std::size_t, std::size_t) {
       CheckCounts& c = local[k];
-      std::vector<Entry> bucket;
-      for (std::size_t i = cut[k]; i < cut[k + 1]; ++i) {
-        const Index lo = order[i];
-        bucket.clear();
-        for (Index s = first[lo]; s < fill[lo]; ++s) {
-          const Index slot = slots[s] & slot_mask;
-          const int side = (slots[s] & side_positive) ? 1 : ((slots[s] & side_negative) ? -1 : 0);
-          const Face face = face_of(tets_[slot / 4], static_cast<int>(slot % 4));
-          bucket.push_back({(static_cast<std::uint64_t>(face.b) << 32) | face.c, slot,
-                            static_cast<std::int8_t>(side), static_cast<std::int8_t>(side * face.parity)});
-        }
-        sort_bucket(bucket);
-        for (std::size_t a = 0; a < bucket.size();) {
+      for (std::size_t r = cut[k]; r < cut[k + 1]; ++r) {
+        Entry* const e = entries.data() + start[r];
+        const std::size_t size = start[r + 1] - start[r];
+        sort_bucket(e, size);
+        for (std::size_t a = 0; a < size;) {
           std::size_t b = a + 1;
-          while (b < bucket.size() && bucket[b].key == bucket[a].key) ++b;
+          while (b < size && e[b].b == e[a].b && e[b].c == e[a].c) ++b;
           if (b - a == 1)
-            boundary_face(c, boundary[k], bucket[a].slot);
+            boundary_face(c, boundary[k], e[a]);
           else if (b - a == 2)
-            interior_face(c, bucket[a], bucket[a + 1]);
+            interior_face(c, static_cast<Index>(r), e[a], e[a + 1]);
           else
             ++c.overshared_faces;
           a = b;
@@ -328,55 +344,90 @@ class Checker {
     });
     for (const CheckCounts& c : local) add_counts(c_, c);
     for (const std::vector<Index>& b : boundary) boundary_.insert(boundary_.end(), b.begin(), b.end());
+    rank_ = {};
+    ranked_ = {};
   }
 
+  /// The point of rank r (match_faces).
+  P3 ranked(Index r) const { return P3(ranked_[3 * r], ranked_[3 * r + 1], ranked_[3 * r + 2]); }
+
+  /// A face (a, b, c) of ranks a < b < c, in bucket a: its other two ranks, its slot 4t+f, whose top two
+  /// bits hold the apex's side (side_positive, side_negative), the apex, and the builder's
+  /// neighbour entry of that slot if it gave one. Both are read in slot order by the scatter:
+  /// looked up per face in bucket order, the neighbour entry and the apex's tetrahedron each cost
+  /// a cache miss, together half of the bucket pass on 1M points.
   struct Entry {
-    std::uint64_t key;  // (b << 32) | c of the face's ascending ids (a, b, c); a is the bucket's
-    Index slot;
-    std::int8_t side;    // orientation(a, b, c, apex): the apex's side of the face
-    std::int8_t orient;  // the slot's tetrahedron's orientation
+    Index b, c, slot, apex, neighbour;
   };
 
-  /// Sorts a bucket on (key, slot): an insertion sort, as buckets hold about 27 slots (4·6.7
-  /// tetrahedra per vertex of a Delaunay mesh); std::sort beyond a few dozen.
-  static void sort_bucket(std::vector<Entry>& bucket) {
-    const auto less = [](const Entry& x, const Entry& y) {
-      return x.key != y.key ? x.key < y.key : x.slot < y.slot;
+  /// A tetrahedron's vertices ascending, the position in the tetrahedron of each, and the sign of
+  /// the permutation from the tetrahedron's order to the ascending one.
+  struct SortedTet {
+    Index v[4];
+    int pos[4];
+    int parity;
+  };
+  static SortedTet sorted(const Tet& t) {
+    SortedTet s{{t[0], t[1], t[2], t[3]}, {0, 1, 2, 3}, 1};
+    const auto exchange = [&s](int i, int j) {
+      if (s.v[i] > s.v[j]) std::swap(s.v[i], s.v[j]), std::swap(s.pos[i], s.pos[j]), s.parity = -s.parity;
     };
-    if (bucket.size() > 48) {
-      std::sort(bucket.begin(), bucket.end(), less);
+    exchange(0, 1);
+    exchange(2, 3);
+    exchange(0, 2);
+    exchange(1, 3);
+    exchange(1, 2);
+    return s;
+  }
+
+  /// Sorts a bucket on (b, c, slot) by insertion, as buckets hold about 27 entries (4·6.7
+  /// tetrahedra per vertex of a Delaunay mesh); std::sort beyond a few dozen.
+  static void sort_bucket(Entry* e, std::size_t size) {
+    const auto less = [](const Entry& x, const Entry& y) {
+      if (x.b != y.b) return x.b < y.b;
+      if (x.c != y.c) return x.c < y.c;
+      return (x.slot & slot_mask) < (y.slot & slot_mask);
+    };
+    if (size > 48) {
+      std::sort(e, e + size, less);
       return;
     }
-    for (std::size_t i = 1; i < bucket.size(); ++i) {
-      const Entry e = bucket[i];
+    for (std::size_t i = 1; i < size; ++i) {
+      const Entry x = e[i];
       std::size_t j = i;
-      for (; j > 0 && less(e, bucket[j - 1]); --j) bucket[j] = bucket[j - 1];
-      bucket[j] = e;
+      for (; j > 0 && less(x, e[j - 1]); --j) e[j] = e[j - 1];
+      e[j] = x;
     }
   }
 
-  void boundary_face(CheckCounts& c, std::vector<Index>& boundary, Index slot) const {
+  void boundary_face(CheckCounts& c, std::vector<Index>& boundary, const Entry& e) const {
     ++c.boundary_faces;
-    if (!neighbours_.empty() && neighbours_[slot] != no_index) ++c.asymmetric_neighbours;
-    boundary.push_back(slot);
+    if (!neighbours_.empty() && e.neighbour != no_index) ++c.asymmetric_neighbours;
+    boundary.push_back(e.slot & slot_mask);
   }
 
-  void interior_face(CheckCounts& c, const Entry& e1, const Entry& e2) const {
-    const Index s1 = e1.slot, s2 = e2.slot;
+  static int side_bits(Index slot) { return (slot & side_positive) ? 1 : ((slot & side_negative) ? -1 : 0); }
+
+  void interior_face(CheckCounts& c, Index a, const Entry& e1, const Entry& e2) const {
+    const Index s1 = e1.slot & slot_mask, s2 = e2.slot & slot_mask;
     ++c.interior_faces;
     if (!neighbours_.empty()) {
-      if (neighbours_[s1] != s2) ++c.asymmetric_neighbours;
-      if (neighbours_[s2] != s1) ++c.asymmetric_neighbours;
+      if (e1.neighbour != s2) ++c.asymmetric_neighbours;
+      if (e2.neighbour != s1) ++c.asymmetric_neighbours;
     }
     // The two apexes must lie on opposite sides of the common face (a, b, c).
-    if (e1.side != 0 && e1.side == e2.side) {
+    const int side1 = side_bits(e1.slot);
+    if (side1 != 0 && side1 == side_bits(e2.slot)) {
       ++c.overlapping;
       return;
     }
-    if (e1.orient <= 0 || e2.orient <= 0) return;  // flat or inverted, counted already
-    const Tet& t = tets_[s1 / 4];
-    const CGAL::Oriented_side s = CGAL::side_of_oriented_sphere(point(t[0]), point(t[1]), point(t[2]),
-                                                                point(t[3]), point(tets_[s2 / 4][s2 % 4]));
+    if (orient_[s1 / 4] <= 0 || orient_[s2 / 4] <= 0) return;  // flat or inverted, counted already
+    // (a, b, c, apex1) is positively oriented when side1 > 0, (b, a, c, apex1) otherwise: the in-sphere
+    // sign of a positively oriented tetrahedron does not depend on which positive order it is in.
+    const P3 pa = ranked(a), pb = ranked(e1.b), pc = ranked(e1.c);
+    const P3 apex1 = ranked(e1.apex), apex2 = ranked(e2.apex);
+    const CGAL::Oriented_side s = side1 > 0 ? CGAL::side_of_oriented_sphere(pa, pb, pc, apex1, apex2)
+                                            : CGAL::side_of_oriented_sphere(pb, pa, pc, apex1, apex2);
     if (s == CGAL::ON_POSITIVE_SIDE) ++c.non_delaunay_faces;
   }
 
@@ -698,6 +749,8 @@ class Checker {
   std::vector<std::uint8_t> used_;
   std::vector<Index> boundary_;       // face slots 4t+f of boundary faces
   std::vector<std::uint8_t> beyond_;  // per vertex, for the winding sample: see check_winding
+  std::vector<Index> rank_;           // match_faces: vertex id -> rank (first appearance)
+  std::vector<double> ranked_;        // match_faces: coordinates by rank
   unsigned threads_;
 };
 

@@ -50,11 +50,11 @@ struct BoxComparison {
   double box_scale = 0;
 };
 
-/// Seconds per phase; `build` = order + insert, `build_cpu` its CPU time; `child` the isolated
-/// child's wall time.
+/// Seconds per phase; `build` = order + insert, `build_cpu` its CPU time; `check_cpu` the checker's
+/// CPU time (all its threads); `child` the isolated child's wall time.
 struct PhaseSeconds {
-  double read = 0, order = 0, insert = 0, build = 0, build_cpu = 0, extract = 0, check = 0, write = 0,
-         total = 0, child = 0;
+  double read = 0, order = 0, insert = 0, build = 0, build_cpu = 0, extract = 0, check = 0, check_cpu = 0,
+         write = 0, total = 0, child = 0;
 };
 
 /// Where and with what a record was made.
