@@ -5,21 +5,33 @@
 //
 // Cost, for T tetrahedra on n vertices: one orientation per tetrahedron, one in-sphere per interior
 // face, and face matching by a counting sort on the smallest vertex of each face followed by a small
-// sort per bucket — no hash maps. Extra memory: 4 bytes per face slot, 1 per tetrahedron, about 13
-// per vertex (≈120 bytes per point for a Delaunay mesh). Measured on 1M uniform random points (6.7M
-// tetrahedra) on a loaded 2-core machine: 3.5–4.5 s of CPU.
+// sort per bucket — no hash maps. Extra memory: 20 bytes per face slot (each bucket entry carries
+// what judging its face needs, so the bucket pass reads its entries in sequence), 1 per
+// tetrahedron, about 40 per vertex (a copy of the coordinates in rank order): ≈580 bytes per point
+// for a Delaunay mesh.
+//
+// Threads (CheckOptions::threads): the tetrahedron pass, the scatter of face slots, the bucket pass
+// (matching, overlap and in-sphere tests) and the winding sample's pass split their input into one
+// contiguous range per thread; each thread keeps its own counts and boundary-face list, added and
+// concatenated in range order afterwards. Buckets are sorted on (face, slot), so the order in which
+// threads scatter slots into a bucket does not matter: every count, and the boundary faces' order,
+// is the same for every thread count. The boundary surface tests stay sequential (the hull has
+// O(n^(2/3)) faces).
 #include "molar/triangulation/checker.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <boost/multiprecision/gmp.hpp>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -61,11 +73,62 @@ Face face_of(const Tet& t, int f) {
 
 int sign_of(CGAL::Sign s) { return static_cast<int>(s); }
 
+/// Runs body(k, begin, end) for k = 0 .. parts-1 on the contiguous ranges [begin, end) that split
+/// [0, n) evenly, one thread per part (part 0 on the calling thread). An exception in any part is
+/// rethrown here after every thread has finished.
+template <class Body>
+void in_parallel(unsigned parts, std::size_t n, const Body& body) {
+  const auto bound = [&](unsigned k) { return n * k / parts; };
+  if (parts <= 1) {
+    body(0u, std::size_t{0}, n);
+    return;
+  }
+  std::vector<std::exception_ptr> errors(parts);
+  std::vector<std::thread> pool;
+  pool.reserve(parts - 1);
+  const auto guarded = [&](unsigned k) {
+    try {
+      body(k, bound(k), bound(k + 1));
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  };
+  for (unsigned k = 1; k < parts; ++k) pool.emplace_back(guarded, k);
+  guarded(0);
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+/// All cores, but no more threads than blocks of 2^15 tetrahedra: starting a thread costs about
+/// what checking a few thousand tetrahedra does, and the property tests check many tiny meshes.
+unsigned default_threads(std::size_t tets) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  return static_cast<unsigned>(std::clamp<std::size_t>(tets >> 15, 1, cores));
+}
+
+/// The counts that the parallel passes keep per thread, and their sum.
+void add_counts(CheckCounts& to, const CheckCounts& c) {
+  to.bad_tets += c.bad_tets;
+  to.flat += c.flat;
+  to.inverted += c.inverted;
+  to.overshared_faces += c.overshared_faces;
+  to.overlapping += c.overlapping;
+  to.asymmetric_neighbours += c.asymmetric_neighbours;
+  to.boundary_faces += c.boundary_faces;
+  to.interior_faces += c.interior_faces;
+  to.non_delaunay_faces += c.non_delaunay_faces;
+}
+
 class Checker {
  public:
   Checker(const PointSet& points, std::span<const Tet> tets, const CheckOptions& options,
           std::span<const Index> neighbours)
-      : points_(points), tets_(tets), options_(options), neighbours_(neighbours) {}
+      : points_(points),
+        tets_(tets),
+        options_(options),
+        neighbours_(neighbours),
+        threads_(options.threads ? options.threads : default_threads(tets.size())) {}
 
   CheckReport run() {
     if (tets_.size() > (slot_mask >> 2))
@@ -95,24 +158,31 @@ class Checker {
     const std::size_t n = points_.size();
     orient_.assign(tets_.size(), bad);
     used_.assign(n, 0);
-    for (std::size_t t = 0; t < tets_.size(); ++t) {
-      const Tet& v = tets_[t];
-      bool ok = true;
-      for (int i = 0; i < 4 && ok; ++i) {
-        if (v[i] >= n) ok = false;
-        for (int j = 0; j < i && ok; ++j)
-          if (v[i] == v[j]) ok = false;
+    std::vector<CheckCounts> local(threads_);
+    in_parallel(threads_, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+      CheckCounts& c = local[k];
+      for (std::size_t t = begin; t < end; ++t) {
+        const Tet& v = tets_[t];
+        bool ok = true;
+        for (int i = 0; i < 4 && ok; ++i) {
+          if (v[i] >= n) ok = false;
+          for (int j = 0; j < i && ok; ++j)
+            if (v[i] == v[j]) ok = false;
+        }
+        if (!ok) {
+          ++c.bad_tets;
+          continue;
+        }
+        // Threads may mark one vertex at once; they all store the same value.
+        for (int i = 0; i < 4; ++i)
+          std::atomic_ref<std::uint8_t>(used_[v[i]]).store(1, std::memory_order_relaxed);
+        const int o = sign_of(CGAL::orientation(point(v[0]), point(v[1]), point(v[2]), point(v[3])));
+        orient_[t] = static_cast<std::int8_t>(o);
+        if (o == 0) ++c.flat;
+        if (o < 0) ++c.inverted;
       }
-      if (!ok) {
-        ++c_.bad_tets;
-        continue;
-      }
-      for (int i = 0; i < 4; ++i) used_[v[i]] = 1;
-      const int o = sign_of(CGAL::orientation(point(v[0]), point(v[1]), point(v[2]), point(v[3])));
-      orient_[t] = static_cast<std::int8_t>(o);
-      if (o == 0) ++c_.flat;
-      if (o < 0) ++c_.inverted;
-    }
+    });
+    for (const CheckCounts& c : local) add_counts(c_, c);
     c_.vertices = static_cast<std::size_t>(std::count(used_.begin(), used_.end(), 1));
   }
 
@@ -141,117 +211,224 @@ class Checker {
     }
   }
 
-  /// Groups the face slots 4t+f of all good tetrahedra by their vertex triple: a counting sort on the
-  /// smallest vertex id of each face, then a sort of each (small) bucket on the other two ids. Each
-  /// group is judged at once. Buckets are laid out and visited in the order in which the vertices
-  /// first appear in the tetrahedron array, not by id: builders emit tetrahedra in a spatially
-  /// coherent order while input ids are arbitrary, so this keeps the tetrahedra and points a bucket
-  /// touches in cache (measured 1.4x less CPU than id order on 1M random points from CGAL).
+  /// Groups the face slots 4t+f of all good tetrahedra by their vertex triple. Vertices are first
+  /// renamed by rank, the order in which they first appear in the tetrahedron array, and their
+  /// coordinates copied in that order: builders emit tetrahedra in a spatially coherent order while
+  /// input ids are arbitrary, so in rank space the scatter's writes and the points a bucket's
+  /// predicates read are near each other (on 1M uniform points, looking points up by id cost a cache
+  /// miss per predicate argument, half of the bucket pass). Then a counting sort on the smallest
+  /// rank a of each face into buckets of entries (b, c, slot, apex, neighbour), and a sort of each
+  /// (small) bucket in place; each group is judged at once from its entries alone. Each
+  /// tetrahedron's ranks are sorted once per pass (five compare-exchanges) and its four faces read
+  /// off the sorted order.
   void match_faces() {
     const std::size_t n = points_.size();
-    // The face opposite vertex f has the tetrahedron's smallest id as its minimum, unless f holds
-    // that smallest id; then its minimum is the second smallest.
-    const auto bucket_of = [](const Tet& v, int f) {
-      Index lo = no_index, second = no_index;
-      for (int i = 0; i < 4; ++i) {
-        if (v[i] < lo)
-          second = lo, lo = v[i];
-        else if (v[i] < second)
-          second = v[i];
-      }
-      return v[f] == lo ? second : lo;
+    const bool shared = threads_ > 1;
+    // Several threads count into (and later fill) one bucket: atomically then, plainly alone.
+    const auto bump = [shared](Index& x) {
+      return shared ? std::atomic_ref<Index>(x).fetch_add(1, std::memory_order_relaxed) : x++;
     };
-    std::vector<Index> order;  // vertices by first appearance
-    order.reserve(c_.vertices);
-    std::vector<Index> first(n, 0), fill(n, 0);  // fill: first counts, then the insertion point
-    {
-      std::vector<std::uint8_t> seen(n, 0);
-      for (std::size_t t = 0; t < tets_.size(); ++t) {
+    // Vertices by first appearance: each thread lists the vertices it meets first within its own
+    // range (a bit per vertex and thread); the lists, concatenated in range order without the
+    // vertices an earlier range already had, are the first-appearance order of the whole array.
+    std::vector<std::vector<Index>> met(threads_);
+    in_parallel(threads_, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+      std::vector<std::uint64_t> seen((n + 63) / 64, 0);
+      std::vector<Index>& list = met[k];
+      for (std::size_t t = begin; t < end; ++t) {
         if (orient_[t] == bad) continue;
-        const Tet& v = tets_[t];
-        for (int f = 0; f < 4; ++f) {
-          if (!seen[v[f]]) seen[v[f]] = 1, order.push_back(v[f]);
-          ++fill[bucket_of(v, f)];
+        for (Index v : tets_[t]) {
+          std::uint64_t& word = seen[v / 64];
+          const std::uint64_t bit = std::uint64_t{1} << (v % 64);
+          if (!(word & bit)) word |= bit, list.push_back(v);
         }
       }
+    });
+    std::vector<Index> order;
+    if (threads_ == 1) {
+      order = std::move(met[0]);
+    } else {
+      order.reserve(c_.vertices);
+      std::vector<std::uint8_t> seen(n, 0);
+      for (const std::vector<Index>& list : met)
+        for (Index v : list)
+          if (!seen[v]) seen[v] = 1, order.push_back(v);
     }
+    met = {};
+    const std::size_t m = order.size();
+    rank_.assign(n, no_index);
+    ranked_.resize(3 * m);
+    in_parallel(threads_, m, [&](unsigned, std::size_t begin, std::size_t end) {
+      for (std::size_t r = begin; r < end; ++r) {
+        rank_[order[r]] = static_cast<Index>(r);
+        for (int k = 0; k < 3; ++k) ranked_[3 * r + k] = points_[order[r]][k];
+      }
+    });
+    const auto ranks = [this](std::size_t t) {
+      const Tet& v = tets_[t];
+      return sorted({rank_[v[0]], rank_[v[1]], rank_[v[2]], rank_[v[3]]});
+    };
+    // Bucket sizes: the face without the smallest rank s0 is in bucket s1, the other three in s0.
+    std::vector<Index> start(m + 1, 0);
+    in_parallel(threads_, tets_.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+      for (std::size_t t = begin; t < end; ++t) {
+        if (orient_[t] == bad) continue;
+        const SortedTet st = ranks(t);
+        bump(start[st.v[1]]);
+        for (int i = 0; i < 3; ++i) bump(start[st.v[0]]);
+      }
+    });
     Index total = 0;
-    for (Index v : order) {
-      first[v] = total;
-      total += fill[v];
-      fill[v] = first[v];
+    for (std::size_t r = 0; r <= m; ++r) {
+      const Index size = start[r];
+      start[r] = total;
+      total += size;
     }
-    // Each slot entry carries, in its top two bits, the side of the face on which the slot's apex
+    std::vector<Index> fill(start.begin(), start.end() - 1);
+    // Each entry's slot carries, in its top two bits, the side of the face on which the slot's apex
     // lies (orientation(a, b, c, apex) = orientation(tet) * parity), so the bucket pass need not
     // look up the tetrahedron's orientation again.
-    std::vector<Index> slots(total);
-    for (std::size_t t = 0; t < tets_.size(); ++t) {
-      if (orient_[t] == bad) continue;
-      for (int f = 0; f < 4; ++f) {
-        const Face face = face_of(tets_[t], f);
-        const int side = orient_[t] * face.parity;
-        const Index code = side > 0 ? side_positive : (side < 0 ? side_negative : 0);
-        slots[fill[face.a]++] = static_cast<Index>(4 * t + f) | code;
+    std::vector<Entry> entries(total);
+    const bool has_neighbours = !neighbours_.empty();
+    in_parallel(threads_, tets_.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+      for (std::size_t t = begin; t < end; ++t) {
+        const int o = orient_[t];
+        if (o == bad) continue;
+        const SortedTet st = ranks(t);
+        for (int i = 0; i < 4; ++i) {
+          // The face opposite the sorted vertex i: the other three ascending, apex s_i moved to the
+          // end by 3 - i transpositions.
+          Index f[3];
+          for (int j = 0, k = 0; j < 4; ++j)
+            if (j != i) f[k++] = st.v[j];
+          const int side = o * st.parity * ((3 - i) % 2 ? -1 : 1);
+          const Index code = side > 0 ? side_positive : (side < 0 ? side_negative : 0);
+          const Index slot = static_cast<Index>(4 * t + st.pos[i]);
+          entries[bump(fill[f[0]])] = {f[1], f[2], slot | code, st.v[i],
+                                       has_neighbours ? neighbours_[slot] : no_index};
+        }
       }
-    }
+    });
+    fill = {};
 
-    struct Entry {
-      std::uint64_t key;  // (b << 32) | c of the face's ascending ids (a, b, c); a is the bucket's
-      Index slot;
-      std::int8_t side;    // orientation(a, b, c, apex): the apex's side of the face
-      std::int8_t orient;  // the slot's tetrahedron's orientation
+    // The buckets split into one run of whole buckets per thread with about as many entries each;
+    // each thread judges its buckets into its own counts and boundary list.
+    std::vector<std::size_t> cut(threads_ + 1, m);
+    cut[0] = 0;
+    for (unsigned k = 1; k < threads_; ++k) {
+      const std::uint64_t target = std::uint64_t{total} * k / threads_;
+      cut[k] = static_cast<std::size_t>(std::lower_bound(start.begin(), start.end() - 1, target,
+                                                         [](Index x, std::uint64_t y) { return x < y; }) -
+                                        start.begin());
+    }
+    std::vector<CheckCounts> local(threads_);
+    std::vector<std::vector<Index>> boundary(threads_);
+    in_parallel(threads_, threads_, [&](unsigned k, std::size_t, std::size_t) {
+      CheckCounts& c = local[k];
+      for (std::size_t r = cut[k]; r < cut[k + 1]; ++r) {
+        Entry* const e = entries.data() + start[r];
+        const std::size_t size = start[r + 1] - start[r];
+        sort_bucket(e, size);
+        for (std::size_t a = 0; a < size;) {
+          std::size_t b = a + 1;
+          while (b < size && e[b].b == e[a].b && e[b].c == e[a].c) ++b;
+          if (b - a == 1)
+            boundary_face(c, boundary[k], e[a]);
+          else if (b - a == 2)
+            interior_face(c, static_cast<Index>(r), e[a], e[a + 1]);
+          else
+            ++c.overshared_faces;
+          a = b;
+        }
+      }
+    });
+    for (const CheckCounts& c : local) add_counts(c_, c);
+    for (const std::vector<Index>& b : boundary) boundary_.insert(boundary_.end(), b.begin(), b.end());
+    rank_ = {};
+    ranked_ = {};
+  }
+
+  /// The point of rank r (match_faces).
+  P3 ranked(Index r) const { return P3(ranked_[3 * r], ranked_[3 * r + 1], ranked_[3 * r + 2]); }
+
+  /// A face (a, b, c) of ranks a < b < c, in bucket a: its other two ranks, its slot 4t+f, whose top two
+  /// bits hold the apex's side (side_positive, side_negative), the apex, and the builder's
+  /// neighbour entry of that slot if it gave one. Both are read in slot order by the scatter:
+  /// looked up per face in bucket order, the neighbour entry and the apex's tetrahedron each cost
+  /// a cache miss, together half of the bucket pass on 1M points.
+  struct Entry {
+    Index b, c, slot, apex, neighbour;
+  };
+
+  /// A tetrahedron's vertices ascending, the position in the tetrahedron of each, and the sign of
+  /// the permutation from the tetrahedron's order to the ascending one.
+  struct SortedTet {
+    Index v[4];
+    int pos[4];
+    int parity;
+  };
+  static SortedTet sorted(const Tet& t) {
+    SortedTet s{{t[0], t[1], t[2], t[3]}, {0, 1, 2, 3}, 1};
+    const auto exchange = [&s](int i, int j) {
+      if (s.v[i] > s.v[j]) std::swap(s.v[i], s.v[j]), std::swap(s.pos[i], s.pos[j]), s.parity = -s.parity;
     };
-    std::vector<Entry> bucket;
-    for (Index lo : order) {
-      bucket.clear();
-      for (Index k = first[lo]; k < fill[lo]; ++k) {
-        const Index s = slots[k] & slot_mask;
-        const int side = (slots[k] & side_positive) ? 1 : ((slots[k] & side_negative) ? -1 : 0);
-        const Face face = face_of(tets_[s / 4], static_cast<int>(s % 4));
-        bucket.push_back({(static_cast<std::uint64_t>(face.b) << 32) | face.c, s,
-                          static_cast<std::int8_t>(side), static_cast<std::int8_t>(side * face.parity)});
-      }
-      std::sort(bucket.begin(), bucket.end(), [](const Entry& x, const Entry& y) {
-        return x.key != y.key ? x.key < y.key : x.slot < y.slot;
-      });
-      for (std::size_t i = 0; i < bucket.size();) {
-        std::size_t j = i + 1;
-        while (j < bucket.size() && bucket[j].key == bucket[i].key) ++j;
-        if (j - i == 1)
-          boundary_face(bucket[i].slot);
-        else if (j - i == 2)
-          interior_face(bucket[i], bucket[i + 1]);
-        else
-          ++c_.overshared_faces;
-        i = j;
-      }
-    }
+    exchange(0, 1);
+    exchange(2, 3);
+    exchange(0, 2);
+    exchange(1, 3);
+    exchange(1, 2);
+    return s;
   }
 
-  void boundary_face(Index slot) {
-    ++c_.boundary_faces;
-    if (!neighbours_.empty() && neighbours_[slot] != no_index) ++c_.asymmetric_neighbours;
-    boundary_.push_back(slot);
-  }
-
-  template <class Entry>
-  void interior_face(const Entry& e1, const Entry& e2) {
-    const Index s1 = e1.slot, s2 = e2.slot;
-    ++c_.interior_faces;
-    if (!neighbours_.empty()) {
-      if (neighbours_[s1] != s2) ++c_.asymmetric_neighbours;
-      if (neighbours_[s2] != s1) ++c_.asymmetric_neighbours;
-    }
-    // The two apexes must lie on opposite sides of the common face (a, b, c).
-    if (e1.side != 0 && e1.side == e2.side) {
-      ++c_.overlapping;
+  /// Sorts a bucket on (b, c, slot) by insertion, as buckets hold about 27 entries (4·6.7
+  /// tetrahedra per vertex of a Delaunay mesh); std::sort beyond a few dozen.
+  static void sort_bucket(Entry* e, std::size_t size) {
+    const auto less = [](const Entry& x, const Entry& y) {
+      if (x.b != y.b) return x.b < y.b;
+      if (x.c != y.c) return x.c < y.c;
+      return (x.slot & slot_mask) < (y.slot & slot_mask);
+    };
+    if (size > 48) {
+      std::sort(e, e + size, less);
       return;
     }
-    if (e1.orient <= 0 || e2.orient <= 0) return;  // flat or inverted, counted already
-    const Tet& t = tets_[s1 / 4];
-    const CGAL::Oriented_side s = CGAL::side_of_oriented_sphere(point(t[0]), point(t[1]), point(t[2]),
-                                                                point(t[3]), point(tets_[s2 / 4][s2 % 4]));
-    if (s == CGAL::ON_POSITIVE_SIDE) ++c_.non_delaunay_faces;
+    for (std::size_t i = 1; i < size; ++i) {
+      const Entry x = e[i];
+      std::size_t j = i;
+      for (; j > 0 && less(x, e[j - 1]); --j) e[j] = e[j - 1];
+      e[j] = x;
+    }
+  }
+
+  void boundary_face(CheckCounts& c, std::vector<Index>& boundary, const Entry& e) const {
+    ++c.boundary_faces;
+    if (!neighbours_.empty() && e.neighbour != no_index) ++c.asymmetric_neighbours;
+    boundary.push_back(e.slot & slot_mask);
+  }
+
+  static int side_bits(Index slot) { return (slot & side_positive) ? 1 : ((slot & side_negative) ? -1 : 0); }
+
+  void interior_face(CheckCounts& c, Index a, const Entry& e1, const Entry& e2) const {
+    const Index s1 = e1.slot & slot_mask, s2 = e2.slot & slot_mask;
+    ++c.interior_faces;
+    if (!neighbours_.empty()) {
+      if (e1.neighbour != s2) ++c.asymmetric_neighbours;
+      if (e2.neighbour != s1) ++c.asymmetric_neighbours;
+    }
+    // The two apexes must lie on opposite sides of the common face (a, b, c).
+    const int side1 = side_bits(e1.slot);
+    if (side1 != 0 && side1 == side_bits(e2.slot)) {
+      ++c.overlapping;
+      return;
+    }
+    if (orient_[s1 / 4] <= 0 || orient_[s2 / 4] <= 0) return;  // flat or inverted, counted already
+    // (a, b, c, apex1) is positively oriented when side1 > 0, (b, a, c, apex1) otherwise: the in-sphere
+    // sign of a positively oriented tetrahedron does not depend on which positive order it is in.
+    const P3 pa = ranked(a), pb = ranked(e1.b), pc = ranked(e1.c);
+    const P3 apex1 = ranked(e1.apex), apex2 = ranked(e2.apex);
+    const CGAL::Oriented_side s = side1 > 0 ? CGAL::side_of_oriented_sphere(pa, pb, pc, apex1, apex2)
+                                            : CGAL::side_of_oriented_sphere(pb, pa, pc, apex1, apex2);
+    if (s == CGAL::ON_POSITIVE_SIDE) ++c.non_delaunay_faces;
   }
 
   /// The boundary faces form a closed surface (each boundary edge in exactly two of them) that is
@@ -315,7 +492,12 @@ class Checker {
   /// ulps apart let floating/none build such a surface; found by scripts/fuzz --seed 9000, kept in
   /// tests/regression/). At a convex vertex v every neighbour of v on the surface lies on the inner
   /// side of (or in) every face at v; a link that winds twice puts some neighbour strictly outside
-  /// a face. Cost Σ deg(v)² over boundary vertices, linear for bounded degrees.
+  /// a face — unless v is flat, all its faces in one plane: then every neighbour is in every face's
+  /// plane and the faces may still turn twice around v (a pentagram fan, tests/unit/checker_test.cpp
+  /// FlatVertexWhoseFacesTurnTwiceIsNotConvex). At a flat vertex the faces are counted instead:
+  /// the edge test makes consecutive coplanar faces turn the same way round v, so every direction
+  /// in the plane lies in as many faces as the faces turn around v, which must be once
+  /// (flat_turns). Cost Σ deg(v)² over boundary vertices, linear for bounded degrees.
   void check_boundary_vertices() {
     const std::size_t n = points_.size();
     const std::vector<Side>& side = sides_;
@@ -334,20 +516,68 @@ class Checker {
           if (w != v) around.push_back(w);
       std::sort(around.begin(), around.end());
       around.erase(std::unique(around.begin(), around.end()), around.end());
-      bool convex = true;
+      bool convex = true, flat = true;
       for (Index k = first[v]; k < first[v + 1] && convex; ++k) {
         const Side& f = side[faces[k]];
         if (f.inner == 0) continue;  // flat tetrahedron, counted already
         const P3 pa = point(f.a), pb = point(f.b), pc = point(f.c);
-        for (Index w : around)
-          if (w != f.a && w != f.b && w != f.c &&
-              sign_of(CGAL::orientation(pa, pb, pc, point(w))) == -f.inner) {
+        for (Index w : around) {
+          if (w == f.a || w == f.b || w == f.c) continue;
+          const int s = sign_of(CGAL::orientation(pa, pb, pc, point(w)));
+          if (s != 0) flat = false;
+          if (s == -f.inner) {
             convex = false;
             break;
           }
+        }
       }
+      if (convex && flat)
+        convex =
+            flat_turns(static_cast<Index>(v), {faces.data() + first[v], faces.data() + first[v + 1]}) == 1;
       if (!convex) ++c_.nonconvex_boundary_vertices;
     }
+  }
+
+  /// How many times the boundary faces `at` (all containing v, all in one plane) turn around the
+  /// flat vertex v: the number of faces whose wedge at v holds a fixed direction d of the plane,
+  /// exactly (CGAL's coplanar_orientation and angle). d is the ray from v through one neighbour w,
+  /// turned by an infinitesimal angle towards the side of the line (v, w) that holds r, the third
+  /// vertex of a face (v, w, r); so d lies on no face's edge, and a wedge with an edge on the ray
+  /// holds d exactly when its other edge is on r's side. 0 when every face at v is degenerate
+  /// (their tetrahedra are flat, counted already).
+  int flat_turns(Index v, std::span<const Index> at) const {
+    const Side* base = nullptr;
+    for (Index i : at)
+      if (sides_[i].inner != 0) {
+        base = &sides_[i];
+        break;
+      }
+    if (!base) return 1;  // nothing to judge: only flat tetrahedra here
+    const auto others = [v](const Side& f) {
+      return f.a == v ? std::pair{f.b, f.c} : (f.b == v ? std::pair{f.a, f.c} : std::pair{f.a, f.b});
+    };
+    const auto [w, r] = others(*base);
+    const P3 pv = point(v), pw = point(w), pr = point(r);
+    // On the ray from v through w (not the opposite ray).
+    const auto on_ray = [&](const P3& p) {
+      return CGAL::coplanar_orientation(pv, pw, pr, p) == CGAL::COLLINEAR &&
+             CGAL::angle(p, pv, pw) == CGAL::ACUTE;
+    };
+    int turns = 0;
+    for (Index i : at) {
+      const Side& f = sides_[i];
+      if (f.inner == 0) continue;
+      const auto [a, b] = others(f);
+      const P3 pa = point(a), pb = point(b);
+      if (on_ray(pa))
+        turns += CGAL::coplanar_orientation(pv, pw, pr, pb) == CGAL::POSITIVE;
+      else if (on_ray(pb))
+        turns += CGAL::coplanar_orientation(pv, pw, pr, pa) == CGAL::POSITIVE;
+      else  // w strictly inside the wedge: on b's side of (v, a) and on a's side of (v, b)
+        turns += CGAL::coplanar_orientation(pv, pa, pb, pw) == CGAL::POSITIVE &&
+                 CGAL::coplanar_orientation(pv, pb, pa, pw) == CGAL::POSITIVE;
+    }
+    return turns;
   }
 
   /// Whether the surface is locally convex across the boundary edge shared by the faces of e1 and
@@ -396,6 +626,7 @@ class Checker {
         {{1, 1, 1, 1}, {1, 2, 3, 4}, {4, 3, 2, 1}, {3, 1, 4, 2}}};
     constexpr int max_attempts = 32;
     int attempts = 0;
+    beyond_.resize(points_.size());
     for (std::size_t t = 0; t < tets_.size() && attempts < max_attempts; ++t) {
       if (orient_[t] != 1) continue;
       for (const auto& w : weights) {
@@ -409,14 +640,41 @@ class Checker {
           q.approx[k] = q.x[k].convert_to<double>();
         }
         if (contains(t, q) != 1) continue;
+        // The bounding-box rejection of contains() by a byte per vertex: bit k set when the vertex
+        // is beyond the sample's widened coordinate k on the high side, bit 3+k on the low side. A
+        // tetrahedron whose four vertices share a bit is rejected, as contains() would, but from 1
+        // byte per vertex instead of 24.
+        in_parallel(threads_, points_.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+          for (std::size_t i = begin; i < end; ++i) {
+            std::uint8_t code = 0;
+            for (int k = 0; k < 3; ++k) {
+              const double margin = std::abs(q.approx[k]) * 0x1p-50 + 0x1p-1060;
+              if (q.approx[k] + margin < points_[i][k]) code |= std::uint8_t(1u << k);
+              if (q.approx[k] - margin > points_[i][k]) code |= std::uint8_t(8u << k);
+            }
+            beyond_[i] = code;
+          }
+        });
+        std::vector<long> windings(threads_, 0);
+        std::vector<std::uint8_t> degenerates(threads_, 0);
+        in_parallel(threads_, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+          long sum = 0;
+          for (std::size_t u = begin; u < end; ++u) {
+            if (orient_[u] == bad) continue;
+            const Tet& v = tets_[u];
+            if (beyond_[v[0]] & beyond_[v[1]] & beyond_[v[2]] & beyond_[v[3]]) continue;
+            const int in = contains(u, q);
+            if (in == 2) {
+              degenerates[k] = 1;
+              break;
+            }
+            sum += in;
+          }
+          windings[k] = sum;
+        });
+        if (std::find(degenerates.begin(), degenerates.end(), 1) != degenerates.end()) continue;
         long winding = 0;
-        bool degenerate = false;
-        for (std::size_t u = 0; u < tets_.size() && !degenerate; ++u) {
-          const int in = contains(u, q);
-          if (in == 2) degenerate = true;
-          winding += in;
-        }
-        if (degenerate) continue;
+        for (long w : windings) winding += w;
         c_.winding_errors = static_cast<std::size_t>(winding > 1 ? winding - 1 : 1 - winding);
         return;
       }
@@ -489,7 +747,11 @@ class Checker {
   CheckCounts c_;
   std::vector<std::int8_t> orient_;
   std::vector<std::uint8_t> used_;
-  std::vector<Index> boundary_;  // face slots 4t+f of boundary faces
+  std::vector<Index> boundary_;       // face slots 4t+f of boundary faces
+  std::vector<std::uint8_t> beyond_;  // per vertex, for the winding sample: see check_winding
+  std::vector<Index> rank_;           // match_faces: vertex id -> rank (first appearance)
+  std::vector<double> ranked_;        // match_faces: coordinates by rank
+  unsigned threads_;
 };
 
 }  // namespace
