@@ -336,11 +336,21 @@ class Watson {
     }
     for (std::size_t i = 0; i < cavity_.size(); ++i) {
       const Index c = cavity_[i];
-      // The four neighbours are independent cache misses: start them all before waiting on one.
+      // The four neighbours are independent cache misses: start them all before waiting on one, and
+      // those of the next cavity tetrahedron too (its neighbour row was fetched when it joined the
+      // cavity), so that their latency overlaps this one's conflict tests.
       for (int f = 0; f < 4; ++f) {
         const Index u = mesh_.neighbour(c, f) >> 2;
         __builtin_prefetch(&mesh_.mark(u));
         __builtin_prefetch(mesh_.vertices(u));
+      }
+      if (i + 1 < cavity_.size()) {
+        const Index d = cavity_[i + 1];
+        for (int f = 0; f < 4; ++f) {
+          const Index u = mesh_.neighbour(d, f) >> 2;
+          __builtin_prefetch(&mesh_.mark(u));
+          __builtin_prefetch(mesh_.vertices(u));
+        }
       }
       for (int f = 0; f < 4; ++f) {
         const Index u = mesh_.neighbour(c, f) >> 2;
@@ -444,6 +454,7 @@ class Watson {
   void add_to_cavity(Index t) {
     mesh_.mark(t) = base_ + 1 + static_cast<std::uint32_t>(cavity_.size());
     cavity_.push_back(t);
+    __builtin_prefetch(&mesh_.neighbour(t, 0));  // read when t's turn in the search comes
   }
   std::size_t cavity_position(Index t) const noexcept { return mesh_.mark(t) - base_ - 1; }
 
