@@ -36,6 +36,7 @@
 /// - incremental: `start` builds the mesh from a first batch, `insert_batch` adds more points later
 ///   (the tooth pipeline inserts Steiner points into a finished mesh); both go through `insert`.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -65,7 +66,9 @@ class Watson {
   /// through `coords.data()` at every access, so a strategy's `recover` may move a point or append
   /// Steiner points (growing the vector) on the refusal path.
   Watson(std::vector<double>& coords, S& strategy, const DelaunayOptions& options)
-      : coords_(coords), strategy_(strategy), options_(options) {}
+      : coords_(coords), strategy_(strategy), options_(options) {
+    local_key_.fill(no_index);
+  }
 
   /// Builds the first tetrahedron (and its four ghosts) from `order`; the other points of `order`
   /// are returned in `rest`, in order, for `insert_batch`.
@@ -133,7 +136,8 @@ class Watson {
     return (cavity_.capacity() + boundary_.capacity() + new_v_.capacity() + new_outer_.capacity() +
             links_.capacity() + slot_.capacity() + face_new_.capacity() + edge_table_.capacity()) *
                sizeof(Index) +
-           vertex_local_.capacity() * sizeof(std::uint64_t) + used_edges_.capacity() * sizeof(std::size_t);
+           sizeof(local_key_) + sizeof(local_number_) + sizeof(local_used_) +
+           used_edges_.capacity() * sizeof(std::uint32_t);
   }
 
  private:
@@ -460,7 +464,6 @@ class Watson {
 
   void reset_marks() {
     for (Index t = 0; t < mesh_.slots(); ++t) mesh_.mark(t) = 0;
-    std::fill(vertex_local_.begin(), vertex_local_.end(), 0);  // its tags derive from the marks
     stamp_ = 1;
   }
 
@@ -504,22 +507,37 @@ class Watson {
   /// The usual case: the cavity boundary has at most 63 vertices. Each gets a small local number
   /// (the ghost is 0), and a (side × side) table indexed by the local numbers of an edge holds the
   /// first new face seen on that edge until its partner arrives — a perfect hash, no probing.
+  /// The local numbers live in a 128-entry open-addressing table (at most 63 keys: never more than
+  /// half full), cleared after each insertion through the list of the slots it used: no per-vertex
+  /// array (8 bytes per point before) and no cache miss on a vertex-indexed one.
   LinkResult link_by_edge_table() {
     if (edge_table_.empty()) edge_table_.assign(edge_table_side * edge_table_side, no_index);
-    if (vertex_local_.size() < coords_.size() / 3) vertex_local_.resize(coords_.size() / 3, 0);
-    const std::uint64_t tag = std::uint64_t(base_) << 8;
+    const std::size_t nb = boundary_.size();
+    if (used_edges_.size() < 3 * nb) used_edges_.resize(3 * nb);
     int count = 1;
-    std::size_t open = 0;
-    used_edges_.clear();
+    std::size_t open = 0, used = 0;
     auto local = [&](Index v) -> int {
       if (v == infinite_vertex) return 0;
-      std::uint64_t& e = vertex_local_[v];
-      if ((e & ~std::uint64_t(0xFF)) == tag) return static_cast<int>(e & 0xFF);
+      unsigned h = (v * 0x9E3779B1u) >> (32 - local_bits);
+      while (true) {
+        const Index key = local_key_[h];
+        if (key == v) return local_number_[h];
+        if (key == no_index) break;
+        h = (h + 1) & (local_slots - 1);
+      }
       if (count == edge_table_side) return -1;
-      e = tag | static_cast<std::uint64_t>(count);
+      local_key_[h] = v;
+      local_number_[h] = static_cast<std::uint8_t>(count);
+      local_used_[count] = static_cast<std::uint8_t>(h);
       return count++;
     };
-    const std::size_t nb = boundary_.size();
+    // Every exit clears what this call wrote into the two tables (a closed boundary has already
+    // emptied the edge table: every entry met its partner).
+    auto clear = [&](bool edges) {
+      for (int i = 1; i < count; ++i) local_key_[local_used_[i]] = no_index;
+      if (edges)
+        for (std::size_t k = 0; k < used; ++k) edge_table_[used_edges_[k]] = no_index;
+    };
     for (std::size_t k = 0; k < nb; ++k) {
       const int f = static_cast<int>(boundary_[k] & 3u);
       const Index* nv = new_v_.data() + 4 * k;
@@ -528,7 +546,7 @@ class Watson {
         if (i == f) continue;
         l[i] = local(nv[i]);
         if (l[i] < 0) {
-          for (std::size_t e : used_edges_) edge_table_[e] = no_index;
+          clear(true);
           return LinkResult::too_many_vertices;
         }
       }
@@ -536,12 +554,12 @@ class Watson {
         if (j == f) continue;
         const int x = other_slots[f][j][0], y = other_slots[f][j][1];
         const int lo = std::min(l[x], l[y]), hi = std::max(l[x], l[y]);
-        const std::size_t e = std::size_t(lo) * edge_table_side + std::size_t(hi);
+        const std::uint32_t e = static_cast<std::uint32_t>(lo * edge_table_side + hi);
         const Index code = static_cast<Index>(4 * k + j);
         const Index first = edge_table_[e];
         if (first == no_index) {
           edge_table_[e] = code;
-          used_edges_.push_back(e);
+          used_edges_[used++] = e;
           ++open;
         } else {
           links_[code] = first;
@@ -551,10 +569,9 @@ class Watson {
         }
       }
     }
-    if (open == 0) return LinkResult::linked;
-    // An edge on one or three faces: not a closed 2-manifold (inexact predicates).
-    for (std::size_t e : used_edges_) edge_table_[e] = no_index;
-    return LinkResult::inconsistent;
+    // Otherwise an edge on one or three faces: not a closed 2-manifold (inexact predicates).
+    clear(open != 0);
+    return open == 0 ? LinkResult::linked : LinkResult::inconsistent;
   }
 
   /// The two slots other than f and j, for every f != j.
@@ -653,8 +670,13 @@ class Watson {
   std::uint32_t base_ = 0;
   std::vector<Index> cavity_, boundary_, new_v_, new_outer_, links_, slot_, face_new_;
   std::vector<Index> edge_table_;  ///< edge_table_side² first faces, no_index = empty
-  std::vector<std::size_t> used_edges_;
-  std::vector<std::uint64_t> vertex_local_;  ///< per vertex: (insertion tag << 8) | local number
+  std::vector<std::uint32_t> used_edges_;  ///< edge_table_ entries written by this insertion
+  static constexpr int local_bits = 7, local_slots = 1 << local_bits;
+  /// The cavity boundary's local vertex numbers (link_by_edge_table): keys (no_index = empty), numbers,
+  /// and the slot of each number for clearing.
+  std::array<Index, local_slots> local_key_;
+  std::array<std::uint8_t, local_slots> local_number_{};
+  std::array<std::uint8_t, edge_table_side> local_used_{};
 
  public:
   bool degenerate_input() const noexcept { return degenerate_input_; }
