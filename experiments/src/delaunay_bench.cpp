@@ -89,6 +89,10 @@ double median_of(std::vector<double> s) {
 }
 double BenchSide::median() const { return median_of(seconds); }
 double BenchSide::cpu_median() const { return median_of(cpu_seconds); }
+double BenchSide::cells_per_second() const {
+  const double s = median();
+  return s > 0 ? double(tetrahedra) / s : 0.0;
+}
 
 BenchRow bench_case(const BenchCase& c, int repeat, const std::string& backend, const std::string& strategy,
                     std::uint64_t seed) {
@@ -120,7 +124,9 @@ nlohmann::json to_json(const BenchRow& r) {
                           {"peak_rss_bytes", s.peak_bytes},
                           {"base_rss_bytes", s.base_bytes},
                           {"bytes_per_point", r.points ? double(s.peak_bytes) / double(r.points) : 0.0},
-                          {"tetrahedra", s.tetrahedra}};
+                          {"tetrahedra", s.tetrahedra},
+                          {"cells_per_second", s.cells_per_second()},
+                          {"threads", s.threads}};
   };
   return {{"family", r.c.family},
           {"points", r.points},
@@ -134,16 +140,19 @@ nlohmann::json to_json(const BenchRow& r) {
 std::string format_table(const std::vector<BenchRow>& rows) {
   std::ostringstream os;
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s %9s %9s %9s %7s %9s %10s %10s %7s\n", "family", "points", "molar s",
-                "CGAL s", "ratio", "cpu ratio", "molar B/pt", "CGAL B/pt", "mem");
+  std::snprintf(line, sizeof line, "%-10s %9s %9s %9s %7s %9s %10s %10s %7s %10s %10s %7s\n", "family",
+                "points", "molar s", "CGAL s", "ratio", "cpu ratio", "molar B/pt", "CGAL B/pt", "mem",
+                "molar Mc/s", "CGAL Mc/s", "threads");
   os << line;
   for (const auto& r : rows) {
     const double n = double(std::max<std::size_t>(r.points, 1));
-    std::snprintf(line, sizeof line, "%-10s %9zu %9.3f %9.3f %7.3f %9.3f %10.0f %10.0f %7.3f\n",
-                  r.c.family.c_str(), r.points, r.molar.median(), r.cgal.median(),
-                  r.molar.median() / r.cgal.median(), r.molar.cpu_median() / r.cgal.cpu_median(),
-                  double(r.molar.peak_bytes) / n, double(r.cgal.peak_bytes) / n,
-                  double(r.molar.peak_bytes) / double(r.cgal.peak_bytes));
+    const std::string threads = std::to_string(r.molar.threads) + "/" + std::to_string(r.cgal.threads);
+    std::snprintf(
+        line, sizeof line, "%-10s %9zu %9.3f %9.3f %7.3f %9.3f %10.0f %10.0f %7.3f %10.3f %10.3f %7s\n",
+        r.c.family.c_str(), r.points, r.molar.median(), r.cgal.median(), r.molar.median() / r.cgal.median(),
+        r.molar.cpu_median() / r.cgal.cpu_median(), double(r.molar.peak_bytes) / n,
+        double(r.cgal.peak_bytes) / n, double(r.molar.peak_bytes) / double(r.cgal.peak_bytes),
+        1e-6 * r.molar.cells_per_second(), 1e-6 * r.cgal.cells_per_second(), threads.c_str());
     os << line;
   }
   return os.str();

@@ -36,21 +36,23 @@ TEST_F(BenchCli, DelaunayTableAndJson) {
       run("bench delaunay --points 2000 --repeat 1 --families uniform --seed 1 --json " + json.string());
   ASSERT_EQ(r.code, 0) << r.text();
 
-  // The table: a header with the nine columns, then one row for the one family.
+  // The table: a header with the twelve columns, then one row for the one family.
   std::istringstream out(r.out);
   std::vector<std::vector<std::string>> lines;
   for (std::string l; std::getline(out, l);)
     if (!l.empty()) lines.push_back(words(l));
   ASSERT_EQ(lines.size(), 2u) << r.out;
-  const std::vector<std::string> header = {"family", "points", "molar", "s",    "CGAL", "s",    "ratio",
-                                           "cpu",    "ratio",  "molar", "B/pt", "CGAL", "B/pt", "mem"};
+  const std::vector<std::string> header = {"family", "points", "molar", "s",    "CGAL",   "s",    "ratio",
+                                           "cpu",    "ratio",  "molar", "B/pt", "CGAL",   "B/pt", "mem",
+                                           "molar",  "Mc/s",   "CGAL",  "Mc/s", "threads"};
   EXPECT_EQ(lines[0], header) << r.out;
   const auto& row = lines[1];
-  ASSERT_EQ(row.size(), 9u) << r.out;
+  ASSERT_EQ(row.size(), 12u) << r.out;
+  EXPECT_EQ(row[11], "1/1");  // both sides build with one thread
   EXPECT_EQ(row[0], "uniform");
   EXPECT_EQ(row[1], "2000");
   std::vector<double> v;
-  for (std::size_t k = 2; k < row.size(); ++k) v.push_back(std::stod(row[k]));
+  for (std::size_t k = 2; k < 11; ++k) v.push_back(std::stod(row[k]));
   // molar s, CGAL s (printed to 3 decimals: at least 0), then ratio, cpu ratio, B/pt, B/pt, mem.
   EXPECT_GE(v[0], 0.0);
   EXPECT_GE(v[1], 0.0);
@@ -74,6 +76,15 @@ TEST_F(BenchCli, DelaunayTableAndJson) {
   EXPECT_NEAR(v[2], molar_s / cgal_s, 0.0005 + 1e-9) << "table ratio vs JSON";
   EXPECT_NEAR(v[0], molar_s, 0.0005 + 1e-9);
   EXPECT_NEAR(v[1], cgal_s, 0.0005 + 1e-9);
+  // Cells per second: the side's tetrahedra over its median time, in millions in the table.
+  for (const char* side : {"molar", "cgal"}) {
+    const double cps = x[side]["cells_per_second"];
+    EXPECT_DOUBLE_EQ(cps, x[side]["tetrahedra"].get<double>() / x[side]["median_seconds"].get<double>())
+        << side;
+    EXPECT_EQ(x[side]["threads"], 1) << side;
+  }
+  EXPECT_NEAR(v[7], 1e-6 * x["molar"]["cells_per_second"].get<double>(), 0.0005 + 1e-9);
+  EXPECT_NEAR(v[8], 1e-6 * x["cgal"]["cells_per_second"].get<double>(), 0.0005 + 1e-9);
   for (const char* side : {"molar", "cgal"}) {
     EXPECT_GT(x[side]["peak_rss_bytes"].get<double>(), 0.0) << side;
     EXPECT_GE(x[side]["peak_rss_bytes"].get<double>(), x[side]["base_rss_bytes"].get<double>()) << side;

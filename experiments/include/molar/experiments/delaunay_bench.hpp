@@ -21,8 +21,11 @@ struct BenchSide {
   std::size_t peak_bytes = 0;       ///< largest peak RSS of the child
   std::size_t base_bytes = 0;       ///< RSS after generating the points, before building
   std::size_t tetrahedra = 0;
+  int threads = 1;  ///< threads of the build (both sides insert sequentially today)
   double median() const;
   double cpu_median() const;
+  /// Finite tetrahedra built per second of the median build time.
+  double cells_per_second() const;
 };
 
 struct BenchRow {
@@ -37,7 +40,8 @@ BenchRow bench_case(const BenchCase& c, int repeat, const std::string& molar_bac
                     const std::string& molar_strategy = "symbolic", std::uint64_t seed = 1);
 
 nlohmann::json to_json(const BenchRow& r);
-/// The table of the closing notes: family, points, molar s, CGAL s, ratio, bytes/point for both.
+/// The table of the closing notes: family, points, molar s, CGAL s, ratio, cpu ratio, bytes/point for
+/// both, memory ratio, million cells per second for both, and the threads of each side (molar/CGAL).
 std::string format_table(const std::vector<BenchRow>& rows);
 
 }  // namespace molar::experiments

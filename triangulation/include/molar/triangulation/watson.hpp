@@ -669,7 +669,7 @@ class Watson {
   std::uint32_t stamp_ = 1;
   std::uint32_t base_ = 0;
   std::vector<Index> cavity_, boundary_, new_v_, new_outer_, links_, slot_, face_new_;
-  std::vector<Index> edge_table_;  ///< edge_table_side² first faces, no_index = empty
+  std::vector<Index> edge_table_;          ///< edge_table_side² first faces, no_index = empty
   std::vector<std::uint32_t> used_edges_;  ///< edge_table_ entries written by this insertion
   static constexpr int local_bits = 7, local_slots = 1 << local_bits;
   /// The cavity boundary's local vertex numbers (link_by_edge_table): keys (no_index = empty), numbers,
