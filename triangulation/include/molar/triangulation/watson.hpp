@@ -79,7 +79,12 @@ class Watson {
     deferred_.clear();
     refusals_.clear();
     mesh_.clear();
-    mesh_.reserve(7 * order.size() + 64);
+    // Slots at the high-water mark: about 6.7 finite tetrahedra per point for points in general
+    // position (fewer when many are on the hull), plus two ghosts per hull vertex — up to 2 per
+    // point when every point is on the hull (stacked contours: 5.9 + 2). Reserving only address
+    // space costs no resident memory, while outgrowing the reservation copies the whole mesh with
+    // both copies resident (contours at 7 per point: 437 bytes per point, half of it the copy).
+    mesh_.reserve(8 * order.size() + 64);
     Index first[4];
     if (!initial_tetrahedron(order, first, rest)) return false;
     build_initial(first);
