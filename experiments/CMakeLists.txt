@@ -3,6 +3,11 @@ molar_folder_library(experiments DEPS molar::degeneracy molar::tooth)
 # zlib writes the PNG failure maps (failure_map.cpp).
 find_package(ZLIB REQUIRED)
 target_link_libraries(molar_experiments PRIVATE ZLIB::ZLIB)
+# toml++ (Debian's libtomlplusplus-dev) parses the grid configs, header-only in grid_config.cpp (so
+# no toml++ ABI is linked: the libc++ toolchain build works too); RapidCheck's headers come with
+# generators.hpp, whose plain-C++ clouds are the configs' `gen:` families.
+pkg_check_modules(TOMLPLUSPLUS REQUIRED tomlplusplus>=3)
+target_include_directories(molar_experiments PRIVATE ${TOMLPLUSPLUS_INCLUDE_DIRS})
 
 # Google Benchmark targets (experiments/bench/*_benchmark.cpp → <name>_benchmark); run them from
 # the build tree, e.g. build/release/experiments/predicates_benchmark --benchmark_filter=uniform.

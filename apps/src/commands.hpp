@@ -27,6 +27,7 @@ void add_slices_from_stl(CLI::App& slices, int& exit_code);  // slices_from_stl_
 void add_slices_points(CLI::App& slices, int& exit_code);    // slices_points_command.cpp
 void add_bench_command(CLI::App& app, int& exit_code);       // bench_command.cpp
 void add_mesh_command(CLI::App& app, int& exit_code);        // mesh_command.cpp
+void add_experiment_command(CLI::App& app, int& exit_code);  // experiment_command.cpp
 
 /// One line after writing a slice file: slices, heights, contours (slices_command.cpp).
 void summarise_slices(const tooth::SliceSet& set, const std::string& output);

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   molar::apps::add_slices_command(app, exit_code);
   molar::apps::add_mesh_command(app, exit_code);
   molar::apps::add_bench_command(app, exit_code);
+  molar::apps::add_experiment_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,6 +2,7 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
@@ -71,6 +72,8 @@ IsolatedRun run_isolated(const std::function<int(std::string&)>& job, const Isol
   if (pid == 0) {
     // Child: limit, run, send, and leave with _exit (no atexit handlers, no parent destructors).
     ::close(fds[0]);
+    // A child whose parent dies (a killed grid worker, Ctrl-C) dies with it rather than running on.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (limits.memory_mb > 0) {
       rlimit rl{};
       rl.rlim_cur = rl.rlim_max = static_cast<rlim_t>(limits.memory_mb) << 20;

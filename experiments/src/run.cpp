@@ -210,7 +210,7 @@ RunRecord run_isolated_record(const PointSet& points, const std::string& source,
       rec.failure = "could not start the isolated child process";
       break;
     case IsolatedRun::End::returned:
-      rec.outcome = Outcome::failed;
+      rec.outcome = run.exit_code == 3 ? Outcome::out_of_memory : Outcome::failed;
       rec.failure = run.exit_code == 3
                         ? run.payload
                         : "child exited with code " + std::to_string(run.exit_code) +
@@ -270,8 +270,9 @@ void to_json(nlohmann::json& j, const RunRecord& r) {
   if (r.box) j["box"] = *r.box;
   j["seconds"] = r.seconds;
   j["peak_rss_bytes"] = r.peak_rss_bytes;
-  j["predicates"] = r.predicates;
-  j["strategy"] = r.strategy;
+  // A run that never reached the core (crashed, timeout) has no statistics: empty objects, not null.
+  j["predicates"] = r.predicates.is_null() ? nlohmann::json::object() : r.predicates;
+  j["strategy"] = r.strategy.is_null() ? nlohmann::json::object() : r.strategy;
   j["provenance"] = r.provenance;
 }
 

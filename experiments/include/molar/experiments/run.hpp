@@ -70,7 +70,7 @@ struct Provenance {
 Provenance current_provenance();
 
 struct RunRecord {
-  static constexpr int schema_version = 1;
+  static constexpr int schema_version = 2;
   std::string input;  ///< file name or generator recipe
   RunOptions options;
   triangulation::Outcome outcome = triangulation::Outcome::failed;

@@ -6,17 +6,28 @@
 
 namespace molar::triangulation {
 
-/// `unchecked`: the checker was not run (--no-check).
-enum class Outcome { valid_delaunay, valid_not_delaunay, invalid, failed, crashed, timeout, unchecked };
+/// `unchecked`: the checker was not run (--no-check). `out_of_memory`: an isolated run exhausted its
+/// memory limit (an allocation failed under RLIMIT_AS).
+enum class Outcome {
+  valid_delaunay,
+  valid_not_delaunay,
+  invalid,
+  failed,
+  crashed,
+  timeout,
+  unchecked,
+  out_of_memory
+};
 
 constexpr std::string_view to_string(Outcome o) noexcept {
   constexpr std::string_view names[] = {
-      "valid-delaunay", "valid-not-delaunay", "invalid", "failed", "crashed", "timeout", "unchecked"};
+      "valid-delaunay", "valid-not-delaunay", "invalid",      "failed", "crashed",
+      "timeout",        "unchecked",          "out-of-memory"};
   return names[static_cast<int>(o)];
 }
 
 inline std::optional<Outcome> outcome_from_string(std::string_view s) noexcept {
-  for (int i = 0; i <= static_cast<int>(Outcome::unchecked); ++i)
+  for (int i = 0; i <= static_cast<int>(Outcome::out_of_memory); ++i)
     if (to_string(static_cast<Outcome>(i)) == s) return static_cast<Outcome>(i);
   return std::nullopt;
 }
