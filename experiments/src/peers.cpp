@@ -175,19 +175,22 @@ RunRecord external_run(const Cell& cell, const PointSet& points, nlohmann::json&
     }
   }
   // TetGen: Delaunay tetrahedralisation of the points (no -p), quiet, no .node/.face/.edge output.
-  // qdelaunay: triangulated output (Qt) of the Delaunay regions as vertex indices (i), with SciPy's
-  // options for 3D (Qbb scale the paraboloid, Qc keep coplanar points, Qz a point at infinity, without
-  // which Qhull refuses cospherical input outright).
-  std::vector<std::string> argv =
-      tetgen ? std::vector<std::string>{"tetgen", "-QNF", input.string()}
-             : std::vector<std::string>{"qdelaunay", "Qt", "Qbb",          "Qc", "Qz",
-                                        "i",         "TI", input.string(), "TO", output.string()};
+  // qdelaunay: triangulated output (Qt) of the Delaunay regions as vertex indices (i), and Qz (a point
+  // at infinity, as SciPy passes in 3D), without which Qhull refuses cospherical input outright. Both run in
+  // the scratch directory on relative names, so the recorded command is the same for every run.
+  std::vector<std::string> argv = tetgen
+                                      ? std::vector<std::string>{"tetgen", "-QNF", input.filename().string()}
+                                      : std::vector<std::string>{"qdelaunay", "Qt",
+                                                                 "Qz",        "i",
+                                                                 "TI",        input.filename().string(),
+                                                                 "TO",        output.filename().string()};
   std::string command;
   for (const auto& a : argv) command += (command.empty() ? "" : " ") + a;
   options["command"] = command;
   const std::string log = (dir / "log.txt").string();
   const IsolatedRun run = run_isolated(
       [&](std::string&) {
+        if (::chdir(dir.c_str()) != 0) return 126;
         const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         if (fd >= 0) {
           ::dup2(fd, 1);
@@ -220,7 +223,10 @@ RunRecord external_run(const Cell& cell, const PointSet& points, nlohmann::json&
     if (run.end == IsolatedRun::End::returned && run.exit_code != 127) {
       std::ifstream in(log);
       std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      if (!text.empty()) rec.failure += ": " + text.substr(0, 300);
+      // The first line says why (the rest of Qhull's report carries a random run id).
+      const auto start = text.find_first_not_of(" \n");
+      if (start != std::string::npos)
+        rec.failure += ": " + text.substr(start, text.find('\n', start) - start);
     }
   }
   std::error_code ec;
