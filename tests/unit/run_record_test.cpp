@@ -61,6 +61,7 @@ TEST(RunRecord, KeysAreTheDocumentedOnes) {
   const std::regex row(R"(^\| ([^|]+) \|)");
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("### ", 0) == 0) break;  // the grid lines' own keys follow (tool, cell)
     std::smatch m;
     if (!std::regex_search(line, m, row)) continue;
     const std::regex key("`([a-z_]+)`");
