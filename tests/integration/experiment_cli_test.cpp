@@ -26,6 +26,13 @@ using molar::test_support::TempDir;
 
 namespace {
 
+#if defined(__SANITIZE_ADDRESS__)
+// The cluster tests check job plumbing, not memory safety: the release pass runs them (CI time).
+constexpr bool sanitized = true;
+#else
+constexpr bool sanitized = false;
+#endif
+
 const std::string source_dir = std::string(MOLAR_TEST_DATA_DIR) + "/..";
 const std::string quick = source_dir + "/experiments/configs/quick.toml";
 
@@ -104,6 +111,28 @@ TEST(ExperimentCommand, ABadConfigIsExitCodeTwoNamingTheLine) {
   EXPECT_EQ(run_molar("experiment emit-jobs '" + quick + "'", dir.path()).code, 2);  // neither output
 }
 
+TEST(ExperimentCommand, DelaunayStatsFilesValidateAgainstTheSameSchema) {
+  TempDir dir;
+  const auto ok =
+      run_molar("delaunay --random-points 300 --stats '" + (dir / "a.json").string() + "'", dir.path());
+  ASSERT_EQ(ok.code, 0) << ok.text();
+  const auto isolated = run_molar(
+      "delaunay --random-points 300 --family grid --predicates floating --strategy none "
+      "--isolate --stats '" +
+          (dir / "b.json").string() + "'",
+      dir.path());
+  ASSERT_TRUE(fs::exists(dir / "b.json")) << isolated.text();
+  for (const char* f : {"a.json", "b.json"}) {
+    EXPECT_EQ(sh("/usr/bin/python3 '" + source_dir + "/experiments/validate_records.py' '" +
+                 (dir / f).string() + "'"),
+              0)
+        << f;
+    const auto j = nlohmann::json::parse(slurp(dir / f));
+    EXPECT_EQ(j["schema"], 2);
+    EXPECT_FALSE(j.contains("cell"));
+  }
+}
+
 TEST_F(ExperimentCli, QuickGridRecordsValidateAndCoverEveryCombination) {
   ASSERT_EQ(run_->code, 0) << run_->err;
   const auto rs = read(local());
@@ -177,6 +206,7 @@ TEST_F(ExperimentCli, MergeListsMissingCellsWithExitCodeOne) {
 
 TEST_F(ExperimentCli, GnuParallelRecordsEqualTheLocalRun) {
   ASSERT_EQ(run_->code, 0);
+  if (sanitized) GTEST_SKIP() << "the GNU parallel test runs in the release pass only";
   if (!have("parallel") || sh("parallel --version 2>/dev/null | grep -q 'GNU parallel'") != 0)
     GTEST_SKIP() << "GNU parallel is not installed (Debian package 'parallel'; scripts/setup installs it)";
   TempDir dir;
@@ -275,6 +305,7 @@ class LocalSlurm {
 
 TEST_F(ExperimentCli, SlurmJobArrayRecordsEqualTheLocalRun) {
   ASSERT_EQ(run_->code, 0);
+  if (sanitized) GTEST_SKIP() << "the Slurm test runs in the release pass only";
   if (::geteuid() != 0) GTEST_SKIP() << "the Slurm test starts slurmctld/slurmd as root: not root";
   for (const char* p : {"slurmctld", "slurmd", "sbatch", "sinfo", "munged", "mungekey"})
     if (!have(p))
