@@ -149,8 +149,10 @@ TEST_F(IsolationCli, OutOfMemoryInTheChildIsAClassifiedFailure) {
   ASSERT_TRUE(fs::exists(s)) << r.text();
   const auto j = stats(s);
   const std::string outcome = j["outcome"];
-  EXPECT_TRUE(outcome == "failed" || outcome == "crashed") << outcome;
-  if (outcome == "failed") {
+  // An allocation that fails under the limit is the outcome out-of-memory (schema 2); an allocation
+  // inside a noexcept path aborts instead.
+  EXPECT_TRUE(outcome == "out-of-memory" || outcome == "crashed") << outcome;
+  if (outcome == "out-of-memory") {
     EXPECT_NE(j["failure"].get<std::string>().find("memory"), std::string::npos);
   }
 }
