@@ -74,7 +74,7 @@ Provenance current_provenance();
 nlohmann::json current_provenance_json();
 
 struct RunRecord {
-  static constexpr int schema_version = 1;
+  static constexpr int schema_version = 2;
   std::string input;  ///< file name or generator recipe
   RunOptions options;
   triangulation::Outcome outcome = triangulation::Outcome::failed;
