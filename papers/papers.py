@@ -503,7 +503,18 @@ def scaling_figure(runs, out, pdf, plt):
     ax_m.set_xlabel("points")
     ax_m.set_ylabel("peak memory per point (bytes)")
     ax_m.grid(True, which="both", alpha=0.3)
-    ax_t.legend(fontsize=7)
+    # Two small legends, outside the axes: colour = tool, marker and line = family (one entry
+    # per tool × family overflowed the axes with seven families).
+    from matplotlib.lines import Line2D
+    present = [t for t in TOOLS if any(k[1] == t for k in g)]
+    tool_handles = [Line2D([], [], color=COLOURS[t], marker="o", linestyle="-", label=TOOLS[t]) for t in present]
+    family_handles = [Line2D([], [], color="grey", marker=FAMILY_STYLE[fi % len(FAMILY_STYLE)][0],
+                             linestyle=FAMILY_STYLE[fi % len(FAMILY_STYLE)][1], label=f)
+                      for fi, f in enumerate(families)]
+    fig.legend(handles=tool_handles, title="tool", fontsize=7, title_fontsize=7, loc="upper left",
+               bbox_to_anchor=(1.0, 0.9))
+    fig.legend(handles=family_handles, title="family", fontsize=7, title_fontsize=7, loc="upper left",
+               bbox_to_anchor=(1.0, 0.55))
     miss = missing_tools(chosen)
     fig.suptitle("Time and memory against points" + (f" (no records of {', '.join(miss)})" if miss else ""))
     fig.tight_layout()
@@ -611,9 +622,9 @@ def tooth_part(recs, out, pdf):
 
 def save(fig, out, stem, pdf, plt, cap):
     path = os.path.join(out, "figures", stem + ".png")
-    fig.savefig(path, dpi=130)
+    fig.savefig(path, dpi=130, bbox_inches="tight")
     if pdf:
-        fig.savefig(os.path.join(out, "figures", stem + ".pdf"))
+        fig.savefig(os.path.join(out, "figures", stem + ".pdf"), bbox_inches="tight")
     plt.close(fig)
     return path, cap
 
