@@ -79,29 +79,6 @@ void judge(RunRecord& rec, const PointSet& points, const std::vector<Tet>& tets,
   rec.counts.duplicates = report.counts.duplicates;
 }
 
-/// A record of a run that did not return normally.
-void classify_abnormal(RunRecord& rec, const IsolatedRun& run, const std::string& program) {
-  switch (run.end) {
-    case IsolatedRun::End::crashed:
-      rec.outcome = Outcome::crashed;
-      rec.signal = run.signal_name;
-      break;
-    case IsolatedRun::End::timeout:
-      rec.outcome = Outcome::timeout;
-      break;
-    case IsolatedRun::End::fork_failed:
-      rec.outcome = Outcome::failed;
-      rec.failure = "could not start the isolated child process";
-      break;
-    case IsolatedRun::End::returned:
-      rec.outcome = run.exit_code == 3 ? Outcome::out_of_memory : Outcome::failed;
-      rec.failure = run.exit_code == 127 ? program + ": command not found"
-                                         : program + " exited with code " + std::to_string(run.exit_code) +
-                                               (run.payload.empty() ? "" : ": " + run.payload.substr(0, 300));
-      break;
-  }
-}
-
 RunRecord cgal_run(const Cell& cell, const PointSet& points, nlohmann::json& options) {
   options["command"] = "CGAL::Delaunay_triangulation_3<Epick> (range insertion, linked)";
   RunRecord rec;
@@ -142,7 +119,7 @@ RunRecord cgal_run(const Cell& cell, const PointSet& points, nlohmann::json& opt
   if (run.end == IsolatedRun::End::returned && run.exit_code == 0) {
     rec = nlohmann::json::parse(run.payload).get<RunRecord>();
   } else {
-    classify_abnormal(rec, run, "CGAL");
+    record_abnormal_end(rec, run, "CGAL");
     rec.peak_rss_bytes = run.peak_rss_bytes;
   }
   rec.seconds.child = run.seconds;
@@ -219,7 +196,7 @@ RunRecord external_run(const Cell& cell, const PointSet& points, nlohmann::json&
       judge(rec, points, tets, cell.options.check);
     }
   } else {
-    classify_abnormal(rec, run, argv[0]);
+    record_abnormal_end(rec, run, argv[0]);
     if (run.end == IsolatedRun::End::returned && run.exit_code != 127) {
       std::ifstream in(log);
       std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -201,26 +201,7 @@ RunRecord run_isolated_record(const PointSet& points, const std::string& source,
   rec.provenance = current_provenance();
   rec.seconds.child = run.seconds;
   rec.peak_rss_bytes = run.peak_rss_bytes;
-  switch (run.end) {
-    case IsolatedRun::End::crashed:
-      rec.outcome = Outcome::crashed;
-      rec.signal = run.signal_name;
-      break;
-    case IsolatedRun::End::timeout:
-      rec.outcome = Outcome::timeout;
-      break;
-    case IsolatedRun::End::fork_failed:
-      rec.outcome = Outcome::failed;
-      rec.failure = "could not start the isolated child process";
-      break;
-    case IsolatedRun::End::returned:
-      rec.outcome = run.exit_code == 3 ? Outcome::out_of_memory : Outcome::failed;
-      rec.failure = run.exit_code == 3
-                        ? run.payload
-                        : "child exited with code " + std::to_string(run.exit_code) +
-                              (run.payload.empty() ? std::string() : ": " + run.payload.substr(0, 500));
-      break;
-  }
+  record_abnormal_end(rec, run, "child");
   return rec;
 }
 
@@ -236,6 +217,32 @@ std::string read_cpu_model() {
 }
 
 }  // namespace
+
+void record_abnormal_end(RunRecord& rec, const IsolatedRun& run, const std::string& who) {
+  switch (run.end) {
+    case IsolatedRun::End::crashed:
+      rec.outcome = Outcome::crashed;
+      rec.signal = run.signal_name;
+      break;
+    case IsolatedRun::End::timeout:
+      rec.outcome = Outcome::timeout;
+      break;
+    case IsolatedRun::End::fork_failed:
+      rec.outcome = Outcome::failed;
+      rec.failure = "could not start the isolated child process";
+      break;
+    case IsolatedRun::End::returned:
+      rec.outcome = run.exit_code == 3 ? Outcome::out_of_memory : Outcome::failed;
+      if (run.exit_code == 3)
+        rec.failure = run.payload.empty() ? who + ": out of memory" : run.payload;
+      else if (run.exit_code == 127)
+        rec.failure = who + ": command not found";
+      else
+        rec.failure = who + " exited with code " + std::to_string(run.exit_code) +
+                      (run.payload.empty() ? std::string() : ": " + run.payload.substr(0, 500));
+      break;
+  }
+}
 
 std::size_t peak_rss_bytes() {
   rusage u{};

@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "molar/experiments/isolation.hpp"
 #include "molar/triangulation/checker.hpp"
 #include "molar/triangulation/delaunay_types.hpp"
 #include "molar/triangulation/mesh_data.hpp"
@@ -110,5 +111,11 @@ std::string summary_text(const RunRecord& r);
 
 /// Peak resident memory of this process so far.
 std::size_t peak_rss_bytes();
+
+/// The outcome of an isolated run that ended without a record: `crashed` with its signal,
+/// `timeout`, `out-of-memory` (exit code 3; `failure` is the child's message) or `failed` naming
+/// `who` and its exit code (127: command not found). The one rule for molar's own children and the
+/// peers' commands alike.
+void record_abnormal_end(RunRecord& rec, const IsolatedRun& run, const std::string& who);
 
 }  // namespace molar::experiments
