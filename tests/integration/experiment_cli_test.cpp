@@ -9,13 +9,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "cli.hpp"
+#include "markdown_table.hpp"
 #include "molar/experiments/grid.hpp"
 #include "temp_dir.hpp"
 
@@ -176,6 +179,52 @@ TEST_F(ExperimentCli, QuickGridRecordsValidateAndCoverEveryCombination) {
   EXPECT_NE(again.err.find(std::to_string(rs.size()) + " already recorded, 0 run"), std::string::npos)
       << again.err;
   EXPECT_EQ(read(local()).size(), rs.size());
+}
+
+TEST_F(ExperimentCli, PapersRegeneratesTheCureComparisonFromTheQuickGridsRecords) {
+  // scripts/papers on the quick grid's own records: one cure table per family with a row per
+  // backend × strategy, its outcome shares recomputed here (Wilson), and the scaling figure.
+  ASSERT_EQ(run_->code, 0) << run_->err;
+  const fs::path out = *dir_ / "papers";
+  ASSERT_EQ(sh("'" + source_dir + "/scripts/papers' '" + local().string() + "' -o '" + out.string() +
+               "' --no-pdf > '" + (*dir_ / "papers.log").string() + "' 2>&1"),
+            0)
+      << slurp(*dir_ / "papers.log");
+  EXPECT_TRUE(fs::exists(out / "figures" / "scaling.png")) << slurp(*dir_ / "papers.log");
+  const auto rs = read(local());
+  using molar::test_support::cell;
+  using molar::test_support::column;
+  for (const std::string family :
+       {"uniform", "grid", "lattice-sphere", "sphere", "contours", "gen:pythagorean", "gen:kettner"}) {
+    std::string stem = family;
+    std::replace(stem.begin(), stem.end(), ':', '_');
+    std::replace(stem.begin(), stem.end(), '-', '_');
+    const std::string md = slurp(out / "tables" / ("cure_" + stem + ".md"));
+    ASSERT_FALSE(md.empty()) << "no cure table for " << family;
+    for (const std::string b : {"floating", "adaptive", "exact", "cgal"})
+      for (const std::string s : {"none", "symbolic", "reject", "perturb", "steiner"}) {
+        // the default hull/locate/order cells (the quick grid's box/scan/input runs are on grid only)
+        int n = 0, valid = 0;
+        for (const auto& r : rs)
+          if (r["tool"] == "molar" && r["cell"]["family"] == family && r["cell"]["predicates"] == b &&
+              r["cell"]["strategy"] == s && r["options"]["hull"] == "infinite") {
+            ++n;
+            valid += r["outcome"] == "valid-delaunay";
+          }
+        ASSERT_GT(n, 0) << family << " " << b << "/" << s;
+        std::string row;
+        std::istringstream lines(md);
+        for (std::string line; std::getline(lines, line);)
+          if (line.rfind("| " + b + " | " + s + " |", 0) == 0 &&
+              line.find("| infinite |") != std::string::npos)
+            row = line;
+        if (row.empty()) row = molar::test_support::row_of(md, {b, s, std::to_string(n)});
+        ASSERT_FALSE(row.empty()) << family << " " << b << "/" << s << " missing from\n" << md;
+        const auto k = column(md, "valid-delaunay");
+        ASSERT_NE(k, 999u) << md;
+        EXPECT_EQ(cell(row, k), molar::test_support::wilson_text(valid, n)) << family << " " << row;
+      }
+  }
 }
 
 TEST_F(ExperimentCli, MergeListsMissingCellsWithExitCodeOne) {
