@@ -173,9 +173,9 @@ class Checker {
           ++c.bad_tets;
           continue;
         }
-        // Threads may mark one vertex at once; they all store the same value.
-        for (int i = 0; i < 4; ++i)
-          std::atomic_ref<std::uint8_t>(used_[v[i]]).store(1, std::memory_order_relaxed);
+        // Threads may mark one vertex at once; they all store the same value (a relaxed atomic
+        // store: the builtin, since libc++ 14 has no std::atomic_ref).
+        for (int i = 0; i < 4; ++i) __atomic_store_n(&used_[v[i]], std::uint8_t{1}, __ATOMIC_RELAXED);
         const int o = sign_of(CGAL::orientation(point(v[0]), point(v[1]), point(v[2]), point(v[3])));
         orient_[t] = static_cast<std::int8_t>(o);
         if (o == 0) ++c.flat;
@@ -224,9 +224,10 @@ class Checker {
   void match_faces() {
     const std::size_t n = points_.size();
     const bool shared = threads_ > 1;
-    // Several threads count into (and later fill) one bucket: atomically then, plainly alone.
-    const auto bump = [shared](Index& x) {
-      return shared ? std::atomic_ref<Index>(x).fetch_add(1, std::memory_order_relaxed) : x++;
+    // Several threads count into (and later fill) one bucket: atomically then, plainly alone. The
+    // GCC/Clang builtins rather than std::atomic_ref, which libc++ 14 (the toolchain check) lacks.
+    const auto bump = [shared](Index& x) -> Index {
+      return shared ? __atomic_fetch_add(&x, Index{1}, __ATOMIC_RELAXED) : x++;
     };
     // Vertices by first appearance: each thread lists the vertices it meets first within its own
     // range (a bit per vertex and thread); the lists, concatenated in range order without the
