@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "cli.hpp"
 #include "markdown_table.hpp"
 #include "png.hpp"
 #include "shell.hpp"
@@ -33,17 +34,11 @@ using molar::test_support::png_size;
 using molar::test_support::quote;
 using molar::test_support::row_of;
 using molar::test_support::run_shell;
+using molar::test_support::slurp;
 using molar::test_support::wilson_text;
 using nlohmann::json;
 
 const std::string papers = std::string(MOLAR_TEST_DATA_DIR) + "/../scripts/papers";
-
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// A count as the tables print it: thousands separated by a space.
 std::string grouped(long n) {

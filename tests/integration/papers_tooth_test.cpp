@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cli.hpp"
 #include "png.hpp"
 #include "shell.hpp"
 #include "temp_dir.hpp"
@@ -21,15 +22,9 @@ namespace fs = std::filesystem;
 using molar::test_support::png_size;
 using molar::test_support::quote;
 using molar::test_support::run_shell;
+using molar::test_support::slurp;
 
 const std::string papers = std::string(MOLAR_TEST_DATA_DIR) + "/../papers/";
-
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// A count as tooth_table.py prints it: thousands separated by a space (a thin space, \, in LaTeX).
 std::string grouped(long n, const std::string& separator = " ") {
