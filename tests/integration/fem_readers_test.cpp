@@ -187,7 +187,8 @@ TEST(FemGmsh, CheckPasses) {
   MOLAR_NEED_TOOL(fs::exists("/usr/bin/gmsh"), "gmsh not installed (Debian: apt-get install gmsh)");
   ts::TempDir dir;
   tooth::write_material_mesh(dir / "t.msh", three_layers(), {});
-  const ts::CommandResult r = ts::run_shell("/usr/bin/gmsh " + ts::quote(dir / "t.msh") + " -check -nt 1");
+  const ts::CommandResult r = ts::run_shell("cd " + ts::quote(dir.path()) + " && /usr/bin/gmsh " +
+                                            ts::quote(dir / "t.msh") + " -check -nt 1");
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(r.out.find("Error"), std::string::npos) << r.out;
   // Gmsh saw the three named volumes and all tetrahedra.

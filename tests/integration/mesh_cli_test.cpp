@@ -70,7 +70,9 @@ TEST_F(MeshCli, EveryFormatReloadsWithItsRealReaderWithTheSameMaterialCounts) {
   EXPECT_NE(s.out.find("DENTINE:" + std::to_string(want.at(2))), std::string::npos) << s.out;
   EXPECT_NE(s.out.find("PULP:" + std::to_string(want.at(3))), std::string::npos) << s.out;
   if (run_shell("command -v gmsh").status == 0) {
-    const auto g = run_shell("gmsh -check " + quote(path("t.msh")) + " 2>&1");
+    // In the test's own directory: gmsh -check writes duplicate_nodes.pos into its working directory.
+    const auto g = run_shell("cd " + quote(std::filesystem::path(path("t.msh")).parent_path()) +
+                             " && gmsh -check " + quote(path("t.msh")) + " 2>&1");
     EXPECT_EQ(g.status, 0) << g.out;
     EXPECT_EQ(g.out.find("Error"), std::string::npos) << g.out;
   }

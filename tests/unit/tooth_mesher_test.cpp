@@ -236,6 +236,10 @@ TEST_P(PhantomMesh, ReportsTheRepairItDidAndLeft) {
   EXPECT_GT(r.ruptures_found, 0u);  // the Delaunay mesh of the slices is not conforming by itself
   EXPECT_GT(r.repair_points, 0u);
   EXPECT_LT(r.ruptures_left, r.ruptures_found / 10);
+  // What is left is mostly what the shortest-edge bound refuses to repair (62 of 66 on the
+  // three-material phantom), not what the rounds did not reach.
+  EXPECT_LE(r.ruptures_left_at_min_edge, r.ruptures_left);
+  EXPECT_GE(2 * r.ruptures_left_at_min_edge, r.ruptures_left);
   if (!GetParam()) {
     EXPECT_GT(r.labelled_by_solid, 0u);
     EXPECT_GT(r.slice_vs_solid_disagreements, 0u);

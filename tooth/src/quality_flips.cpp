@@ -88,6 +88,7 @@ class Flipper {
     const double target = std::sin(opt_.target_degrees * std::numbers::pi / 180.0);
     r.min_sine_before = min_quality();
     r.below_target_before = count_below(target);
+    touched_.assign(p_.size(), 0);
     for (std::size_t round = 0; round < opt_.max_rounds; ++round) {
       std::vector<Index> bad;
       for (std::size_t t = 0; t < tets_.size(); ++t)
@@ -97,8 +98,19 @@ class Flipper {
         return quality_[x] != quality_[y] ? quality_[x] < quality_[y] : x < y;
       });
       std::size_t flips = 0;
+      round_ = static_cast<std::uint32_t>(round);
+      // After the first round, only tetrahedra with a vertex that a flip touched since this
+      // tetrahedron's last try (in the previous round or earlier in this one) are tried again:
+      // whether a flip removes t depends only on the tetrahedra that share an edge with t (the 2-3
+      // partner shares a face, the rings share an edge), and a flip that changed any of them touched
+      // both ends of that edge. Any other tetrahedron would fail again as it did, on the same mesh
+      // around it, so skipping it changes nothing but the time.
+      const auto touched_since_last_try = [&](Index t) {
+        return std::any_of(tets_[t].begin(), tets_[t].end(), [&](Index v) { return touched_[v] >= round_; });
+      };
       for (Index t : bad)
-        if (alive_[t] && quality_[t] < target) flips += improve(t);
+        if (alive_[t] && quality_[t] < target && (round == 0 || touched_since_last_try(t)))
+          flips += improve(t);
       r.rounds = round + 1;
       if (flips == 0) break;
     }
@@ -122,6 +134,8 @@ class Flipper {
   FlipOptions opt_;
   std::vector<bool> alive_;
   std::vector<double> quality_;
+  std::vector<std::uint32_t> touched_;  // per vertex: 1 + the last round in which a flip touched it (0: none)
+  std::uint32_t round_ = 0;
   std::vector<Index> nbr_;  // 4 per tetrahedron: the tetrahedron across face f (opposite vertex f), or none
   std::size_t flips_23_ = 0, flips_32_ = 0, flips_44_ = 0, flips_edge_ = 0;
 
@@ -155,7 +169,10 @@ class Flipper {
         if (n == none || std::find(old.begin(), old.end(), n) == old.end())
           outer.push_back({face_of(tets_[o], f), n});
       }
-    for (Index o : old) alive_[o] = false;
+    for (Index o : old) {
+      alive_[o] = false;
+      for (Index v : tets_[o]) touched_[v] = round_ + 1;
+    }
     const auto first = static_cast<Index>(tets_.size());
     for (const Tet& m : made) {
       tets_.push_back(m);

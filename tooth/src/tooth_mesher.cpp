@@ -37,7 +37,12 @@ std::uint64_t edge_key(Index a, Index b) noexcept {
 }
 
 Vec3 mid(const Vec3& a, const Vec3& b) { return {(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2}; }
-double dist(const Vec3& a, const Vec3& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
+// Not std::hypot, whose overflow guard makes it several times slower: mesh coordinates are
+// millimetres.
+double dist(const Vec3& a, const Vec3& b) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
 double tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
   const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
@@ -123,7 +128,11 @@ class Mesher {
   void relabel_nonmanifold();
   void improve_quality();
   std::unordered_map<std::uint64_t, int> surface_edges(Material m) const;
-  std::size_t find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32_t>& cuts);
+  /// Tetrahedra that fail the rupture test; their repair points appended to pts. `at_min_edge`:
+  /// how many of them have no repair point because it would be within the shortest-edge bound of a
+  /// vertex (the bound that stops the repair, not the rounds).
+  std::size_t find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32_t>& cuts,
+                            std::size_t& at_min_edge);
   std::size_t nonmanifold_edges(std::vector<Vec3>* pts, std::vector<std::int32_t>* cuts);
   bool far_enough(const Vec3& p, const Tet& tet) const;
   bool isolated(const Vec3& p, const std::vector<Vec3>& pending);
@@ -159,16 +168,23 @@ class Mesher {
     std::sort(k.begin(), k.end());
     return k;
   }
-  std::unordered_set<TetKey, TetKeyHash> passed_;
-  // Memos across rounds. A vertex keeps its name once inserted, and a tetrahedron's label and its
-  // samples are functions of its vertices alone, so each is computed once however many rounds see
-  // it (the fields' distance queries are most of the time of repair).
-  struct LabelMemo {
-    Material material;
-    bool by_solid;
-    bool disagrees;
+  // Memos across rounds. A vertex keeps its name once inserted, and a tetrahedron's label, its
+  // rupture verdict and its samples are functions of its vertices alone, so each is computed once
+  // however many rounds see it (the fields' distance queries are most of the time of repair).
+  // The tetrahedra's memo is a vector sorted by key, rebuilt at every refresh by one sort of the
+  // current keys and a merge with the previous one (dead tetrahedra drop out): a hash set of every
+  // tetrahedron seen was a fifth of repair at 10x the paper's density.
+  struct TetMemo {
+    TetKey key;
+    Material material = Material::outside;
+    bool labelled = false;
+    bool by_solid = false;
+    bool disagrees = false;
+    bool passed = false;  ///< passed the rupture test
   };
-  std::unordered_map<TetKey, LabelMemo, TetKeyHash> label_memo_;
+  std::vector<TetMemo> memo_;   // sorted by key, one entry per tetrahedron of mesh_
+  std::vector<Index> memo_of_;  // entry of each tetrahedron of mesh_; empty after the flips
+  void join_memo();
   std::unordered_map<TetKey, std::array<double, 3>, TetKeyHash>
       sample_memo_;  // edge {a,b,b,b}, face {a,b,c,c}
   std::array<double, 3> memo_sample(const TetKey& key, const Vec3& p, std::int32_t cut);
@@ -309,6 +325,7 @@ void Mesher::insert(const std::vector<Vec3>& pts, const std::vector<std::int32_t
 
 void Mesher::refresh() {
   mesh_ = tri_->extract();
+  join_memo();
   all_.assign(v_.xyz.begin(), v_.xyz.end());
   cuts_.assign(v_.cut.begin(), v_.cut.end());
   for (std::size_t k = 0; k * 3 < mesh_.steiner_points.size(); ++k) {
@@ -318,6 +335,27 @@ void Mesher::refresh() {
     const auto it = std::find(heights_.begin(), heights_.end(), p[2]);
     cuts_.push_back(it == heights_.end() ? -1 : static_cast<std::int32_t>(it - heights_.begin()));
   }
+}
+
+void Mesher::join_memo() {
+  std::vector<std::pair<TetKey, Index>> current(mesh_.tets.size());
+  for (std::size_t t = 0; t < mesh_.tets.size(); ++t)
+    current[t] = {tet_key(mesh_.tets[t]), static_cast<Index>(t)};
+  std::sort(current.begin(), current.end());
+  std::vector<TetMemo> next(current.size());
+  memo_of_.assign(current.size(), no_index);
+  std::size_t old = 0;
+  for (std::size_t i = 0; i < current.size(); ++i) {
+    const TetKey& key = current[i].first;
+    while (old < memo_.size() && memo_[old].key < key) ++old;
+    if (old < memo_.size() && memo_[old].key == key) {
+      next[i] = memo_[old];
+    } else {
+      next[i].key = key;
+    }
+    memo_of_[current[i].second] = static_cast<Index>(i);
+  }
+  memo_.swap(next);
 }
 
 bool Mesher::conform() {
@@ -376,10 +414,20 @@ bool Mesher::conform() {
     }
     const std::size_t slab_points = pts.size();
     // Contour segments that are not edges: their midpoints (the segment is split in its loop).
-    std::unordered_set<std::uint64_t> edges;
-    edges.reserve(mesh_.tets.size() * 7);
+    // Only the edges that could be contour segments are looked up (both ends on one cut), and only
+    // in the set of the segments: hashing every edge of the mesh each round was an eighth of the time
+    // of a 10x phantom mesh.
+    const auto named = [&](Index v) { return mesh_.duplicate_of.empty() ? v : mesh_.duplicate_of[v]; };
+    std::unordered_set<std::uint64_t> segments, edges;
+    for (const auto& loop : loops_)
+      for (std::size_t i = 0; i < loop.verts.size(); ++i)
+        segments.insert(edge_key(named(loop.verts[i]), named(loop.verts[(i + 1) % loop.verts.size()])));
     for (const Tet& t : mesh_.tets)
-      for (const auto& e : edge_ends) edges.insert(edge_key(t[e[0]], t[e[1]]));
+      for (const auto& e : edge_ends)
+        if (common_cut(t[e[0]], t[e[1]]) >= 0) {
+          const std::uint64_t key = edge_key(t[e[0]], t[e[1]]);
+          if (segments.count(key)) edges.insert(key);
+        }
     std::size_t missing = 0;
     const Index next_name = static_cast<Index>(v_.xyz.size());
     for (auto& loop : loops_) {
@@ -389,9 +437,7 @@ bool Mesher::conform() {
         const Index a = loop.verts[i];
         const Index b = loop.verts[(i + 1) % loop.verts.size()];
         split.push_back(a);
-        const Index da = mesh_.duplicate_of.empty() ? a : mesh_.duplicate_of[a];
-        const Index db = mesh_.duplicate_of.empty() ? b : mesh_.duplicate_of[b];
-        if (edges.count(edge_key(da, db))) continue;
+        if (edges.count(edge_key(named(a), named(b)))) continue;
         ++missing;
         Vec3 p = mid(v_.xyz[a], v_.xyz[b]);
         p[2] = heights_[loop.slice];
@@ -479,9 +525,9 @@ void Mesher::label() {
   rep_.labelled_by_solid = 0;
   for (std::size_t ti = 0; ti < mesh_.tets.size(); ++ti) {
     const Tet& t = mesh_.tets[ti];
-    const auto [it, fresh] = label_memo_.try_emplace(tet_key(t), LabelMemo{Material::outside, false, false});
-    LabelMemo& memo = it->second;
-    if (fresh) {
+    TetMemo& memo = memo_[memo_of_[ti]];
+    if (!memo.labelled) {
+      memo.labelled = true;
       if (has_face_in_cut(t)) {
         memo.material = slice_rule_label(ti);
       } else {
@@ -612,7 +658,8 @@ bool Mesher::far_enough(const Vec3& p, const Tet& tet) const {
   return true;
 }
 
-std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32_t>& cuts) {
+std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32_t>& cuts,
+                                  std::size_t& at_min_edge) {
   // A rupture: a tetrahedron whose label's sign pattern disagrees with the fields at one of its edge
   // midpoints or face centroids by more than the tolerance. The label was decided at an anchor (the
   // centroid, or for a face-in-cut tetrahedron its face's centroid in the cut); the interface passes
@@ -620,6 +667,7 @@ std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32
   // segment, which lies in the tetrahedron) is the repair point: each one samples the interface, so
   // rounds refine the interface only, until its piecewise-linear form is within the tolerance.
   std::size_t ruptures = 0;
+  at_min_edge = 0;
   std::unordered_set<std::uint64_t> taken;
   const int regions = opt_.enamel_only ? 1 : region_count;
   const auto cell_key = [&](const Vec3& p) {
@@ -633,8 +681,8 @@ std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32
     const Tet& t = mesh_.tets[ti];
     // A tetrahedron's verdict depends on its vertices only (its label and samples are functions of
     // them): one that passed in an earlier round is not sampled again.
-    const TetKey key = tet_key(t);
-    if (passed_.count(key)) continue;
+    TetMemo* memo = memo_of_.empty() ? nullptr : &memo_[memo_of_[ti]];
+    if (memo && memo->passed) continue;
     const auto want = inside_pattern(labels_[ti]);
     struct Sample {
       Vec3 p;
@@ -680,7 +728,7 @@ std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32
         }
     }
     if (worst_sample < 0) {
-      passed_.insert(key);
+      if (memo) memo->passed = true;
       continue;
     }
     ++ruptures;
@@ -722,7 +770,11 @@ std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32
       }
     }
     const Vec3 p = at(u);
-    if (!far_enough(p, t) || !isolated(p, pts) || !taken.insert(cell_key(p)).second) continue;
+    if (!far_enough(p, t) || !isolated(p, pts)) {
+      ++at_min_edge;
+      continue;
+    }
+    if (!taken.insert(cell_key(p)).second) continue;
     pts.push_back(p);
     cuts.push_back(cut);
   }
@@ -1052,7 +1104,8 @@ MaterialMesh Mesher::run() {
       std::vector<Vec3> pts;
       std::vector<std::int32_t> cuts;
       const bool want_points = opt_.repair && round < opt_.max_repair_rounds;
-      const std::size_t ruptures = find_ruptures(pts, cuts);
+      std::size_t at_min_edge = 0;
+      const std::size_t ruptures = find_ruptures(pts, cuts, at_min_edge);
       const std::size_t nonmanifold = nonmanifold_edges(want_points ? &pts : nullptr, &cuts);
       if (round == 0) {
         rep_.ruptures_found = ruptures;
@@ -1082,10 +1135,12 @@ MaterialMesh Mesher::run() {
     improve_quality();
   }
   {
+    // Every tetrahedron judged again: the islands, the non-manifold relabelling and the flips changed
+    // labels and tetrahedra after the verdicts were memoised.
+    memo_of_.clear();
     std::vector<Vec3> none;
     std::vector<std::int32_t> no_cuts;
-    passed_.clear();
-    rep_.ruptures_left = find_ruptures(none, no_cuts);
+    rep_.ruptures_left = find_ruptures(none, no_cuts, rep_.ruptures_left_at_min_edge);
     rep_.nonmanifold_left = nonmanifold_edges(nullptr, nullptr);
   }
   MaterialMesh out = finish();
@@ -1112,6 +1167,7 @@ nlohmann::json to_json(const ToothMeshReport& r) {
   j["repair"] = {{"rounds", r.repair_rounds},
                  {"ruptures_found", r.ruptures_found},
                  {"ruptures_left", r.ruptures_left},
+                 {"ruptures_left_at_min_edge", r.ruptures_left_at_min_edge},
                  {"nonmanifold_found", r.nonmanifold_found},
                  {"nonmanifold_left", r.nonmanifold_left},
                  {"relabelled_nonmanifold", r.relabelled_nonmanifold}};
@@ -1172,7 +1228,8 @@ std::string summary_text(const ToothMeshReport& r) {
   os << "\nrepair: " << r.ruptures_found << " ruptures and " << r.nonmanifold_found
      << " non-manifold edges found, " << r.repair_points << " points in " << r.repair_rounds << " rounds, "
      << r.relabelled_nonmanifold << " tetrahedra relabelled at non-manifold edges, " << r.ruptures_left
-     << " ruptures and " << r.nonmanifold_left << " non-manifold edges left\n";
+     << " ruptures (" << r.ruptures_left_at_min_edge << " at the shortest-edge bound) and "
+     << r.nonmanifold_left << " non-manifold edges left\n";
   if (r.spanning_left || r.missing_segments_left)
     os << "conformity NOT reached: " << r.spanning_left << " tetrahedra span a cut, "
        << r.missing_segments_left << " contour segments are not edges\n";

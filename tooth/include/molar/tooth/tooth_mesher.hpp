@@ -88,7 +88,10 @@ struct ToothMeshReport {
   std::size_t relabelled_islands = 0;  ///< tetrahedra of small material islands relabelled
   std::size_t ruptures_found = 0;      ///< in the first repair round
   std::size_t ruptures_left = 0;       ///< after the last
-  std::size_t nonmanifold_found = 0;   ///< non-manifold edges and vertices of material surfaces, first round
+  /// Of ruptures_left, those whose repair point would come within the shortest-edge bound
+  /// (min_edge_fraction of the point spacing) of a vertex: left by that bound, not by the rounds.
+  std::size_t ruptures_left_at_min_edge = 0;
+  std::size_t nonmanifold_found = 0;  ///< non-manifold edges and vertices of material surfaces, first round
   std::size_t nonmanifold_left = 0;
   std::size_t relabelled_nonmanifold = 0;  ///< tetrahedra relabelled around non-manifold edges at the end
   std::size_t repair_rounds = 0;
