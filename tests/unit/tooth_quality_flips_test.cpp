@@ -175,5 +175,60 @@ TEST(QualityFlips, AdmissibilityAndMobilityAreRespected) {
   EXPECT_EQ(still, fixed);
 }
 
+/// A sliver in an interface: a twisted unit square (corners 0.01 above and below z = 0) between an
+/// apex above (its two tetrahedra labelled 2) and one below (labelled 1, as the sliver). The flips
+/// of label 1 that would remove it are made inadmissible (no new tetrahedron may hold the lower
+/// apex), so only changing sides removes it: the 3-2 flip of label 2 around its top diagonal.
+struct InterfaceSliver {
+  std::vector<P3> points{{0, 0, 0.01},  {1, 0, -0.01}, {1, 1, 0.01},
+                         {0, 1, -0.01}, {0.5, 0.5, 2}, {0.5, 0.5, -2}};
+  std::vector<Tet> tets;
+  std::vector<int> labels;
+  InterfaceSliver() {
+    triangulation::PointSet set;
+    for (const P3& p : points) set.xyz.insert(set.xyz.end(), p.begin(), p.end());
+    triangulation::DelaunayOptions o;
+    o.predicates = "adaptive";
+    o.strategy = "symbolic";
+    tets = degeneracy::triangulate(set, o).tets;
+    for (const Tet& t : tets) labels.push_back(std::count(t.begin(), t.end(), Index{4}) ? 2 : 1);
+  }
+  FlipReport flip(double max_move) {
+    FlipOptions fo;
+    fo.max_interface_move = max_move;
+    return improve_by_flips(
+        points, tets, labels, [](const Tet& t) { return std::count(t.begin(), t.end(), Index{5}) == 0; },
+        [](int) { return true; }, fo);
+  }
+};
+
+TEST(QualityFlips, AFlatTetrahedronInAnInterfaceChangesSidesOnlyWithinTheAllowedMove) {
+  InterfaceSliver s;
+  ASSERT_EQ(s.tets.size(), 5u);  // the sliver and two tetrahedra on each side
+  const double sliver_volume = [&] {
+    for (const Tet& t : s.tets)
+      if (!std::count(t.begin(), t.end(), Index{4}) && !std::count(t.begin(), t.end(), Index{5}))
+        return volume(s.points, t);
+    return -1.0;
+  }();
+  ASSERT_GT(sliver_volume, 0.0);
+  // Its thickness (least altitude, 3V/A) is 0.04: a move of 0.03 may not take it, nor no move.
+  for (const double max_move : {0.0, 0.03}) {
+    InterfaceSliver kept;
+    const FlipReport r = kept.flip(max_move);
+    EXPECT_EQ(r.interface_moves, 0u) << max_move;
+    EXPECT_EQ(kept.tets.size(), 5u) << max_move;
+  }
+  const FlipReport r = s.flip(0.05);
+  EXPECT_EQ(r.interface_moves, 1u);
+  EXPECT_NEAR(r.interface_moved_volume, sliver_volume, 1e-15);
+  ASSERT_EQ(s.tets.size(), 4u);
+  for (std::size_t t = 0; t < s.tets.size(); ++t) {
+    const bool upper = std::count(s.tets[t].begin(), s.tets[t].end(), Index{4});
+    EXPECT_EQ(s.labels[t], upper ? 2 : 1);  // the sliver's volume went to label 2, nothing else moved
+    EXPECT_GT(volume(s.points, s.tets[t]), 0.0);
+  }
+}
+
 }  // namespace
 }  // namespace molar::tooth

@@ -109,8 +109,11 @@ class Flipper {
         return std::any_of(tets_[t].begin(), tets_[t].end(), [&](Index v) { return touched_[v] >= round_; });
       };
       for (Index t : bad)
-        if (alive_[t] && quality_[t] < target && (round == 0 || touched_since_last_try(t)))
-          flips += improve(t);
+        if (alive_[t] && quality_[t] < target && (round == 0 || touched_since_last_try(t))) {
+          std::size_t made = improve(t);
+          if (!made && opt_.max_interface_move > 0) made = improve_across_interface(t);
+          flips += made;
+        }
       r.rounds = round + 1;
       if (flips == 0) break;
     }
@@ -118,6 +121,8 @@ class Flipper {
     r.flips_32 = flips_32_;
     r.flips_44 = flips_44_;
     r.edge_removals = flips_edge_;
+    r.interface_moves = interface_moves_;
+    r.interface_moved_volume = moved_volume_;
     r.min_sine_after = min_quality();
     r.below_target_after = count_below(target);
     compact();
@@ -137,7 +142,82 @@ class Flipper {
   std::vector<std::uint32_t> touched_;  // per vertex: 1 + the last round in which a flip touched it (0: none)
   std::uint32_t round_ = 0;
   std::vector<Index> nbr_;  // 4 per tetrahedron: the tetrahedron across face f (opposite vertex f), or none
-  std::size_t flips_23_ = 0, flips_32_ = 0, flips_44_ = 0, flips_edge_ = 0;
+  std::size_t flips_23_ = 0, flips_32_ = 0, flips_44_ = 0, flips_edge_ = 0, interface_moves_ = 0;
+  double moved_volume_ = 0.0;
+
+  /// Whether a tetrahedron other than t around edge (i, j) of t has `label` (true also when the
+  /// ring is open or longer than any mesh makes, to be safe).
+  bool label_around_edge(Index t, Index i, Index j, int label) const {
+    Index far = none;
+    for (Index v : tets_[t])
+      if (v != i && v != j) far = v;  // one of the two others: the ring is walked from its face
+    Index cur = t;
+    for (int guard = 0; guard < 256; ++guard) {
+      const Index n = across(cur, i, j, far);
+      if (n == none) return true;
+      if (n == t) return false;
+      if (labels_[n] == label) return true;
+      Index next_far = none;
+      for (Index v : tets_[n])
+        if (v != i && v != j && v != far) next_far = v;
+      cur = n;
+      far = next_far;
+    }
+    return true;
+  }
+
+  /// t flat in an interface (two neighbours of its label, two of one other mobile label, thinner
+  /// than max_interface_move): t takes the other label and the flips of that label are tried; the
+  /// label is restored if none removes it.
+  std::size_t improve_across_interface(Index t) {
+    const int own = labels_[t];
+    int other = own;
+    int own_count = 0, other_count = 0;
+    std::array<int, 2> own_faces{};
+    for (int f = 0; f < 4; ++f) {
+      const Index n = nbr_[4 * static_cast<std::size_t>(t) + static_cast<std::size_t>(f)];
+      if (n == none) return 0;
+      const int l = labels_[n];
+      if (l == own) {
+        if (own_count < 2) own_faces[static_cast<std::size_t>(own_count)] = f;
+        ++own_count;
+      } else if (other == own || l == other) {
+        other = l;
+        ++other_count;
+      } else {
+        return 0;  // three labels meet at t
+      }
+    }
+    if (own_count != 2 || other_count != 2 || !mobile_(other)) return 0;
+    if (opt_.may_change_sides && !opt_.may_change_sides(tets_[t])) return 0;
+    const Tet& q = tets_[t];
+    // The edge the two faces towards the own label share becomes an interface edge: the other label
+    // must not be around it already, or its surface would meet itself there (non-manifold).
+    Index e[2];
+    for (int v = 0, k = 0; v < 4; ++v)
+      if (v != own_faces[0] && v != own_faces[1]) e[k++] = q[v];
+    if (label_around_edge(t, e[0], e[1], other)) return 0;
+    const auto sub = [](const P3& x, const P3& y) { return P3{x[0] - y[0], x[1] - y[1], x[2] - y[2]}; };
+    const auto cross_norm = [](const P3& x, const P3& y) {
+      return std::hypot(x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]);
+    };
+    const P3 ab = sub(p_[q[1]], p_[q[0]]), ac = sub(p_[q[2]], p_[q[0]]), ad = sub(p_[q[3]], p_[q[0]]);
+    const P3 bc = sub(p_[q[2]], p_[q[1]]), bd = sub(p_[q[3]], p_[q[1]]);
+    const double six_v =
+        std::abs(ab[0] * (ac[1] * ad[2] - ac[2] * ad[1]) - ab[1] * (ac[0] * ad[2] - ac[2] * ad[0]) +
+                 ab[2] * (ac[0] * ad[1] - ac[1] * ad[0]));
+    const double twice_area =
+        std::max({cross_norm(ab, ac), cross_norm(ab, ad), cross_norm(ac, ad), cross_norm(bc, bd)});
+    if (!(twice_area > 0) || six_v / twice_area > opt_.max_interface_move) return 0;  // altitude = 3V/A
+    labels_[t] = other;
+    if (improve(t)) {
+      ++interface_moves_;
+      moved_volume_ += six_v / 6;
+      return 1;
+    }
+    labels_[t] = own;
+    return 0;
+  }
 
   double sine(const Tet& t) const { return min_dihedral_sine(p_[t[0]], p_[t[1]], p_[t[2]], p_[t[3]]); }
 

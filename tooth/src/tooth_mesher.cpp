@@ -939,6 +939,8 @@ void Mesher::improve_quality() {
   for (std::size_t t = 0; t < labels_.size(); ++t) labels[t] = static_cast<int>(labels_[t]);
   FlipOptions fo;
   fo.target_degrees = opt_.flip_target_degrees;
+  fo.max_interface_move = opt_.interface_move_fraction * opt_.points.point_spacing;
+  fo.may_change_sides = [&](const Tet& t) { return !has_face_in_cut(t); };
   rep_.flips = improve_by_flips(
       all_, mesh_.tets, labels, admissible,
       [](int label) { return label != static_cast<int>(Material::outside); }, fo);
@@ -1180,6 +1182,8 @@ nlohmann::json to_json(const ToothMeshReport& r) {
                 {"flips_32", r.flips.flips_32},
                 {"flips_44", r.flips.flips_44},
                 {"edge_removals", r.flips.edge_removals},
+                {"interface_moves", r.flips.interface_moves},
+                {"interface_moved_volume", r.flips.interface_moved_volume},
                 {"rounds", r.flips.rounds},
                 {"below_target_before", r.flips.below_target_before},
                 {"below_target_after", r.flips.below_target_after},
@@ -1242,8 +1246,9 @@ std::string summary_text(const ToothMeshReport& r) {
       return std::asin(std::clamp(sine, 0.0, 1.0)) * 180.0 / 3.141592653589793;
     };
     os << "sliver flips: " << n << " (2-3 " << r.flips.flips_23 << ", 3-2 " << r.flips.flips_32 << ", 4-4 "
-       << r.flips.flips_44 << ", rings of 5-7 " << r.flips.edge_removals
-       << "); tetrahedra with a dihedral angle within the target of 0 or 180 degrees "
+       << r.flips.flips_44 << ", rings of 5-7 " << r.flips.edge_removals << "; " << r.flips.interface_moves
+       << " of them after a flat tetrahedron changed sides, " << r.flips.interface_moved_volume
+       << " mm^3 moved); tetrahedra with a dihedral angle within the target of 0 or 180 degrees "
        << r.flips.below_target_before << " -> " << r.flips.below_target_after << "; worst angle "
        << degrees(r.flips.min_sine_before) << " -> " << degrees(r.flips.min_sine_after) << " degrees\n";
   }

@@ -19,6 +19,9 @@
 ///  - the smallest quality (the least sine of the six dihedral angles: small for angles near 0° and
 ///    near 180° alike) of the new tetrahedra exceeds that of the removed ones by `min_gain`.
 /// Every flip raises the local minimum, so the process ends; the rounds bound it anyway.
+/// With `max_interface_move`, a flat tetrahedron lying in an interface may first take the label of
+/// the other side (its own volume moves, never more than its thickness away from the interface),
+/// so that the flips of that label can remove it; each such move is counted with its volume.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -35,11 +38,21 @@ struct FlipOptions {
   double min_gain = 1e-6;  ///< a flip must raise the local least sine by this much
   std::size_t max_rounds = 8;
   std::size_t max_ring = 7;  ///< edge removal for rings of 3 to this many tetrahedra (at most 7)
+  /// A flat tetrahedron lying in an interface (two faces towards its own label, two towards one
+  /// other mobile label) and thinner than this (mm; its least altitude) may change sides when no
+  /// flip of its own label removes it: it takes the other label and the flips of that label are
+  /// tried; the interface moves by at most the tetrahedron's thickness. 0: never.
+  double max_interface_move = 0.0;
+  /// Which tetrahedra may change sides (the tooth mesher: not those with a face in a cut, whose
+  /// label the slice fixes). Empty: all.
+  std::function<bool(const triangulation::Tet&)> may_change_sides;
 };
 
 struct FlipReport {
   std::size_t flips_23 = 0, flips_32 = 0, flips_44 = 0;
-  std::size_t edge_removals = 0;  ///< edges with rings of 5 to 7 tetrahedra removed
+  std::size_t edge_removals = 0;        ///< edges with rings of 5 to 7 tetrahedra removed
+  std::size_t interface_moves = 0;      ///< flat tetrahedra that changed sides to be flipped away
+  double interface_moved_volume = 0.0;  ///< their total volume (mm³): the material moved
   std::size_t rounds = 0;
   std::size_t below_target_before = 0, below_target_after = 0;
   double min_sine_before = 0.0, min_sine_after = 0.0;

@@ -50,7 +50,12 @@ struct ToothMeshOptions {
   /// (quality_flips.hpp): the mesh then is no longer Delaunay, but keeps every point, the cuts'
   /// faces, the interfaces and the outer surface.
   bool improve = true;
-  double flip_target_degrees = 20.0;  ///< tetrahedra with a dihedral angle below this (or above 180 − it)
+  double flip_target_degrees = 20.0;
+  /// Flips may move an interface across a flat tetrahedron thinner than this fraction of the point
+  /// spacing (FlipOptions::max_interface_move; a quarter of the repair tolerance at the paper's
+  /// spacing); 0: interfaces never move. Larger moves remove more slivers but leave more ruptures
+  /// (tooth/README.md, stage 7).
+  double interface_move_fraction = 0.05;  ///< tetrahedra with a dihedral angle below this (or above 180 − it)
   /// Labels from the slices only, even when a SolidOracle is given.
   bool slice_labels = false;
   std::size_t max_conformity_rounds = 40;
