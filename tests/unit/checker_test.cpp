@@ -371,6 +371,70 @@ TEST_F(RandomMesh, AsymmetricNeighbours) {
   EXPECT_GT(r.counts.asymmetric_neighbours, 0u);
 }
 
+/// The builder's adjacency replaces face matching only when it proves the mesh valid: planted
+/// wrong neighbour entries that stay reciprocal, and a double cover whose adjacency is consistent,
+/// must be caught and give the report face matching gives (CheckOptions::use_adjacency = false).
+TEST_F(RandomMesh, AdjacencyPathGivesTheMatchingReport) {
+  // Two interior pairs, (s1, s2) and (s3, s4), rewired as (s1, s4) and (s3, s2): still reciprocal,
+  // and each new pair's apexes on opposite sides of its first face, but the paired faces differ.
+  const auto apex_side = [&](std::size_t slot) {
+    const Tet& t = o.tets[slot / 4];
+    std::array<Index, 3> f{};
+    for (std::size_t i = 0, k = 0; i < 4; ++i)
+      if (i != slot % 4) f[k++] = t[i];
+    std::sort(f.begin(), f.end());
+    return CGAL::orientation(p3(ps, f[0]), p3(ps, f[1]), p3(ps, f[2]), p3(ps, t[slot % 4]));
+  };
+  std::vector<Index> swapped = o.neighbours;
+  std::size_t s1 = 0;
+  while (swapped[s1] == no_index) ++s1;
+  const Index s2 = swapped[s1];
+  std::size_t s3 = s1 + 1;
+  while (swapped[s3] == no_index || swapped[s3] == s1 || s3 == s2 || swapped[s3] / 4 == s2 / 4 ||
+         s3 / 4 == s2 / 4 || s3 / 4 == s1 / 4 || apex_side(s3) != apex_side(s1))
+    ++s3;
+  const Index s4 = swapped[s3];
+  swapped[s1] = s4, swapped[s4] = static_cast<Index>(s1);
+  swapped[s3] = s2, swapped[s2] = static_cast<Index>(s3);
+  // An interior pair both marked boundary: reciprocal (no entry names another), two faces too many
+  // on the boundary.
+  std::vector<Index> unpaired = o.neighbours;
+  unpaired[unpaired[s1]] = no_index;
+  unpaired[s1] = no_index;
+  // One side of an interior pair marked boundary while the other still names it.
+  std::vector<Index> one_sided = o.neighbours;
+  one_sided[std::max<Index>(static_cast<Index>(s1), o.neighbours[s1])] = no_index;
+  // Two copies of the mesh, each with its own (correct) adjacency: every slot named back by a slot
+  // of the same face, yet every face has four tetrahedra or lies twice on the boundary.
+  std::vector<Tet> doubled = o.tets;
+  doubled.insert(doubled.end(), o.tets.begin(), o.tets.end());
+  std::vector<Index> doubled_nb = o.neighbours;
+  const Index shift = static_cast<Index>(4 * o.tets.size());
+  for (Index x : o.neighbours) doubled_nb.push_back(x == no_index ? no_index : x + shift);
+  struct Case {
+    const char* name;
+    std::vector<Tet> tets;
+    std::vector<Index> nb;
+    Outcome outcome;
+  };
+  const std::vector<Case> cases{{"correct", o.tets, o.neighbours, Outcome::valid_delaunay},
+                                {"swapped pairs", o.tets, swapped, Outcome::invalid},
+                                {"unpaired", o.tets, unpaired, Outcome::invalid},
+                                {"one-sided", o.tets, one_sided, Outcome::invalid},
+                                {"double cover", doubled, doubled_nb, Outcome::invalid}};
+  for (const Case& c : cases) {
+    CheckOptions matching;
+    matching.use_adjacency = false;
+    const CheckReport expected =
+        molar::test_support::check_mesh_one_and_two_threads(ps, c.tets, matching, c.nb);
+    const CheckReport r = molar::test_support::check_mesh_one_and_two_threads(ps, c.tets, {}, c.nb);
+    EXPECT_EQ(r.outcome, c.outcome) << c.name;
+    EXPECT_EQ(to_json(r), to_json(expected)) << c.name;
+  }
+  EXPECT_EQ(check_mesh(ps, o.tets, {}, swapped).counts.asymmetric_neighbours, 4u);
+  EXPECT_EQ(check_mesh(ps, o.tets, {}, unpaired).counts.asymmetric_neighbours, 2u);
+}
+
 TEST(Checker, EmptyMeshIsInvalid) {
   const PointSet ps = random_points(10, 3);
   const CheckReport r = check_mesh(ps, {});

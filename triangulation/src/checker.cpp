@@ -58,7 +58,7 @@ struct Face {
   int parity;
 };
 
-Face face_of(const Tet& t, int f) {
+inline Face face_of(const Tet& t, int f) {
   Index v[3];
   int k = 0;
   for (int i = 0; i < 4; ++i)
@@ -141,6 +141,20 @@ class Checker {
       c_.asymmetric_neighbours = std::max<std::size_t>(1, 4 * tets_.size());
       neighbours_ = {};
     }
+    // The builder's adjacency, when given, replaces face matching if it proves the mesh valid;
+    // anything else is judged again by matching, so the report is the same either way.
+    if (!neighbours_.empty() && options_.use_adjacency && options_.require_convex_hull && !c_.bad_tets &&
+        !c_.flat && !c_.inverted) {
+      const CheckCounts before = c_;
+      if (verify_adjacency()) {
+        check_boundary();
+        check_winding();
+        if (outcome() != Outcome::invalid) return {outcome(), c_};
+      }
+      c_ = before;
+      boundary_.clear();
+      sides_.clear();
+    }
     match_faces();
     if (options_.require_convex_hull) check_boundary();
     check_winding();
@@ -162,6 +176,10 @@ class Checker {
     in_parallel(threads_, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
       CheckCounts& c = local[k];
       for (std::size_t t = begin; t < end; ++t) {
+        // Points are indexed by input id, in no order the tetrahedra follow: prefetch them.
+        if (t + 16 < end)
+          for (Index i : tets_[t + 16])
+            if (i < n) __builtin_prefetch(points_[i], 0, 1);
         const Tet& v = tets_[t];
         bool ok = true;
         for (int i = 0; i < 4 && ok; ++i) {
@@ -209,6 +227,96 @@ class Checker {
       else
         ++c_.missing_points;
     }
+  }
+
+  /// The builder's adjacency in place of face matching: one pass over the face slots, each either
+  /// a boundary face (no_index) or paired with another slot that names it back, whose face has the
+  /// same three vertices and the apex on the other side; each pair's in-sphere test is made by its
+  /// lower slot. Needs every tetrahedron good and positive (run() checks). Returns false at the first
+  /// slot that fails, leaving the counts to face matching.
+  ///
+  /// Why a passing adjacency proves what matching would: the slots are then perfectly matched
+  /// but for the boundary faces, and the paired faces cancel in the boundary of the chain Σ t, so
+  /// the winding number Σ_t [x ∈ t] changes only across boundary faces. When the boundary tests
+  /// (run afterwards) find them a closed, connected, locally convex surface and the sample's
+  /// winding is 1, the winding is 1 inside the surface and 0 outside: the positive tetrahedra
+  /// cover the hull once, so no vertex triple is a face of three tetrahedra (two would overlap at
+  /// it) and matching would have paired the same slots. run() accepts this path only then.
+  bool verify_adjacency() {
+    const std::size_t slots = 4 * tets_.size();
+    std::vector<CheckCounts> local(threads_);
+    std::vector<std::vector<Index>> boundary(threads_);
+    std::vector<std::uint8_t> failed(threads_, 0);
+    // Slots naming a lower slot, and lower slots whose neighbour names them back: every slot that
+    // names a higher one is checked for that, so the two counts are equal exactly when every
+    // upper slot is named back by its lower one too, without reading the upper slots' partners.
+    std::vector<std::size_t> down(threads_, 0), up(threads_, 0);
+    in_parallel(threads_, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+      CheckCounts& c = local[k];
+      std::size_t named_down = 0, named_up = 0;
+      // The pass is bound by memory latency: the partner's entry and tetrahedron are far away in
+      // the arrays and the points are indexed by input id. Prefetch them a few tetrahedra ahead,
+      // the partner's apex (which needs the partner's tetrahedron) nearer.
+      constexpr std::size_t far = 16, near = 6;
+      const auto prefetch = [](const void* p) { __builtin_prefetch(p, 0, 1); };
+      for (std::size_t t = begin; t < end; ++t) {
+        if (t + far < end) {
+          const std::size_t u = t + far;
+          for (int i = 0; i < 4; ++i) prefetch(points_[tets_[u][i]]);
+          for (int f = 0; f < 4; ++f) {
+            const Index o = neighbours_[4 * u + f];
+            if (o != no_index && o > 4 * u + f && o < slots)
+              prefetch(&neighbours_[o]), prefetch(&tets_[o / 4]);
+          }
+        }
+        if (t + near < end) {
+          const std::size_t u = t + near;
+          for (int f = 0; f < 4; ++f) {
+            const Index o = neighbours_[4 * u + f];
+            if (o != no_index && o > 4 * u + f && o < slots) prefetch(points_[tets_[o / 4][o % 4]]);
+          }
+        }
+        for (int f = 0; f < 4; ++f) {
+          const Index slot = static_cast<Index>(4 * t + f), other = neighbours_[slot];
+          if (other == no_index) {
+            ++c.boundary_faces;
+            boundary[k].push_back(slot);
+            continue;
+          }
+          if (other < slot) {
+            ++named_down;  // judged by the lower slot
+            continue;
+          }
+          if (other >= slots || other == slot || neighbours_[other] != slot) {
+            failed[k] = 1;
+            return;
+          }
+          ++named_up;
+          const Face f1 = face_of(tets_[t], f), f2 = face_of(tets_[other / 4], static_cast<int>(other % 4));
+          // Both tetrahedra are positive: parity is the side of each apex; they must differ.
+          if (f1.a != f2.a || f1.b != f2.b || f1.c != f2.c || f1.parity == f2.parity) {
+            failed[k] = 1;
+            return;
+          }
+          ++c.interior_faces;
+          const P3 pa = point(f1.a), pb = point(f1.b), pc = point(f1.c);
+          const P3 apex1 = point(f1.apex), apex2 = point(f2.apex);
+          const CGAL::Oriented_side s = f1.parity > 0
+                                            ? CGAL::side_of_oriented_sphere(pa, pb, pc, apex1, apex2)
+                                            : CGAL::side_of_oriented_sphere(pb, pa, pc, apex1, apex2);
+          if (s == CGAL::ON_POSITIVE_SIDE) ++c.non_delaunay_faces;
+        }
+      }
+      down[k] = named_down;
+      up[k] = named_up;
+    });
+    if (std::find(failed.begin(), failed.end(), 1) != failed.end()) return false;
+    std::size_t named_down = 0, named_up = 0;
+    for (unsigned k = 0; k < threads_; ++k) named_down += down[k], named_up += up[k];
+    if (named_down != named_up) return false;
+    for (const CheckCounts& c : local) add_counts(c_, c);
+    for (const std::vector<Index>& b : boundary) boundary_.insert(boundary_.end(), b.begin(), b.end());
+    return true;
   }
 
   /// Groups the face slots 4t+f of all good tetrahedra by their vertex triple. Vertices are first

@@ -10,7 +10,8 @@
 /// - each face shared by at most two tetrahedra (`overshared_faces`), the two inducing opposite
 ///   orientations (`overlapping` otherwise: both apexes on one side);
 /// - if the builder's adjacency is given: it is symmetric and agrees with the faces
-/// (`asymmetric_neighbours`);
+/// (`asymmetric_neighbours`); for a convex-hull mesh it then replaces face matching whenever it
+/// proves the mesh valid (CheckOptions::use_adjacency), which makes the check a single pass;
 /// - every tetrahedron exactly positively oriented (`flat`, `inverted`);
 /// - when `require_convex_hull`: the boundary faces form a closed surface (`open_boundary_edges`)
 ///   that is connected (`extra_boundary_components`) and locally convex at its edges
@@ -47,6 +48,11 @@ struct CheckOptions {
   /// (std::thread::hardware_concurrency), fewer for small meshes (one per 2^15 tetrahedra). The
   /// report is the same for every thread count.
   unsigned threads = 0;
+  /// With the builder's adjacency (check_mesh's `neighbours`) and `require_convex_hull`: verify the
+  /// adjacency in one pass over the face slots instead of rebuilding it by face matching, and match
+  /// faces only when that pass cannot prove the mesh valid. The report is the same either way
+  /// (checker.cpp, verify_adjacency); false always matches, for tests that compare the two.
+  bool use_adjacency = true;
 };
 
 struct CheckCounts {
