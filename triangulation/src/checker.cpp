@@ -1,22 +1,27 @@
 // The exact checker (checker.hpp). It trusts nothing the builder computed: face adjacency is rebuilt
-// here from the vertex indices, and every sign comes from CGAL's Epick predicates, which are exact
-// (static filter, then interval arithmetic, then exact arithmetic) and already use molar's sign
-// conventions (sign.hpp): orientation > 0 = positively oriented, side_of_oriented_sphere > 0 = inside.
+// here from the vertex indices or the builder's adjacency verified against them, and every sign comes from
+// CGAL's Epick predicates, which are exact (static filter, then interval arithmetic, then exact arithmetic)
+// and already use molar's sign conventions (sign.hpp): orientation > 0 = positively oriented,
+// side_of_oriented_sphere > 0 = inside.
 //
 // Cost, for T tetrahedra on n vertices: one orientation per tetrahedron, one in-sphere per interior
-// face, and face matching by a counting sort on the smallest vertex of each face followed by a small
-// sort per bucket — no hash maps. Extra memory: 20 bytes per face slot (each bucket entry carries
-// what judging its face needs, so the bucket pass reads its entries in sequence), 1 per
-// tetrahedron, about 40 per vertex (a copy of the coordinates in rank order): ≈580 bytes per point
-// for a Delaunay mesh.
+// face, and then either of two ways to pair the faces — no hash maps in either:
+// - the builder's adjacency, when given for a convex-hull mesh: one pass over the face slots checks
+//   that every entry is named back and that the two faces have the same vertices (verify_adjacency);
+//   no extra memory beyond 1 byte per tetrahedron and the boundary list. Used only when it proves
+//   the mesh valid; otherwise, and without an adjacency (`molar check` on a file), face matching:
+// - a counting sort of the tetrahedra into vertex stars by the smallest rank of each face, and a
+//   sort of each star's face entries in a small buffer (match_faces). Extra memory: 8 bytes per
+//   tetrahedron, 1 per tetrahedron for the orientation, about 36 per vertex (ranks, a copy of the
+//   coordinates in rank order): ≈ 100 bytes per point for a Delaunay mesh.
 //
-// Threads (CheckOptions::threads): the tetrahedron pass, the scatter of face slots, the bucket pass
-// (matching, overlap and in-sphere tests) and the winding sample's pass split their input into one
-// contiguous range per thread; each thread keeps its own counts and boundary-face list, added and
-// concatenated in range order afterwards. Buckets are sorted on (face, slot), so the order in which
-// threads scatter slots into a bucket does not matter: every count, and the boundary faces' order,
-// is the same for every thread count. The boundary surface tests stay sequential (the hull has
-// O(n^(2/3)) faces).
+// Threads (CheckOptions::threads): the tetrahedron pass, the adjacency pass, the scatter into
+// stars, the bucket pass (matching, overlap and in-sphere tests) and the winding sample's pass split
+// their input into one contiguous range per thread; each thread keeps its own counts and
+// boundary-face list, added and concatenated in range order afterwards. Buckets are sorted on
+// (face, slot), so the order in which threads scatter tetrahedra into a star does not matter: every
+// count, and the boundary faces' order, is the same for every thread count. The boundary surface tests stay
+// sequential (the hull has O(n^(2/3)) faces).
 #include "molar/triangulation/checker.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -322,13 +327,14 @@ class Checker {
   /// Groups the face slots 4t+f of all good tetrahedra by their vertex triple. Vertices are first
   /// renamed by rank, the order in which they first appear in the tetrahedron array, and their
   /// coordinates copied in that order: builders emit tetrahedra in a spatially coherent order while
-  /// input ids are arbitrary, so in rank space the scatter's writes and the points a bucket's
-  /// predicates read are near each other (on 1M uniform points, looking points up by id cost a cache
-  /// miss per predicate argument, half of the bucket pass). Then a counting sort on the smallest
-  /// rank a of each face into buckets of entries (b, c, slot, apex, neighbour), and a sort of each
-  /// (small) bucket in place; each group is judged at once from its entries alone. Each
-  /// tetrahedron's ranks are sorted once per pass (five compare-exchanges) and its four faces read
-  /// off the sorted order.
+  /// input ids are arbitrary, so in rank space the points a bucket's predicates read are near each
+  /// other (on 1M uniform points, looking points up by id cost a cache miss per predicate argument,
+  /// half of the bucket pass). Then a counting sort of the tetrahedra into vertex stars: each
+  /// tetrahedron is listed under the smallest rank of each of its faces (its two smallest ranks),
+  /// 4 bytes per listing. A bucket's face entries (b, c, slot, apex, neighbour), those with smallest
+  /// rank a, are built from its star's tetrahedra into a small buffer, sorted on (b, c, slot) and
+  /// judged at once: the sorted buckets are the ones a scatter of every face into one array would
+  /// give (the order within a bucket is total), at 8 bytes per tetrahedron instead of 80.
   void match_faces() {
     const std::size_t n = points_.size();
     const bool shared = threads_ > 1;
@@ -377,14 +383,15 @@ class Checker {
       const Tet& v = tets_[t];
       return sorted({rank_[v[0]], rank_[v[1]], rank_[v[2]], rank_[v[3]]});
     };
-    // Bucket sizes: the face without the smallest rank s0 is in bucket s1, the other three in s0.
+    // The star lists: tetrahedron t under its smallest rank s0, which is the smallest rank of three
+    // of its faces, and under s1, the smallest of the fourth (s1, s2, s3). Counting, then filling.
     std::vector<Index> start(m + 1, 0);
     in_parallel(threads_, tets_.size(), [&](unsigned, std::size_t begin, std::size_t end) {
       for (std::size_t t = begin; t < end; ++t) {
         if (orient_[t] == bad) continue;
         const SortedTet st = ranks(t);
+        bump(start[st.v[0]]);
         bump(start[st.v[1]]);
-        for (int i = 0; i < 3; ++i) bump(start[st.v[0]]);
       }
     });
     Index total = 0;
@@ -393,35 +400,22 @@ class Checker {
       start[r] = total;
       total += size;
     }
-    std::vector<Index> fill(start.begin(), start.end() - 1);
-    // Each entry's slot carries, in its top two bits, the side of the face on which the slot's apex
-    // lies (orientation(a, b, c, apex) = orientation(tet) * parity), so the bucket pass need not
-    // look up the tetrahedron's orientation again.
-    std::vector<Entry> entries(total);
-    const bool has_neighbours = !neighbours_.empty();
-    in_parallel(threads_, tets_.size(), [&](unsigned, std::size_t begin, std::size_t end) {
-      for (std::size_t t = begin; t < end; ++t) {
-        const int o = orient_[t];
-        if (o == bad) continue;
-        const SortedTet st = ranks(t);
-        for (int i = 0; i < 4; ++i) {
-          // The face opposite the sorted vertex i: the other three ascending, apex s_i moved to the
-          // end by 3 - i transpositions.
-          Index f[3];
-          for (int j = 0, k = 0; j < 4; ++j)
-            if (j != i) f[k++] = st.v[j];
-          const int side = o * st.parity * ((3 - i) % 2 ? -1 : 1);
-          const Index code = side > 0 ? side_positive : (side < 0 ? side_negative : 0);
-          const Index slot = static_cast<Index>(4 * t + st.pos[i]);
-          entries[bump(fill[f[0]])] = {f[1], f[2], slot | code, st.v[i],
-                                       has_neighbours ? neighbours_[slot] : no_index};
+    std::vector<Index> star(total);
+    {
+      std::vector<Index> fill(start.begin(), start.end() - 1);
+      in_parallel(threads_, tets_.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+        for (std::size_t t = begin; t < end; ++t) {
+          if (orient_[t] == bad) continue;
+          const SortedTet st = ranks(t);
+          star[bump(fill[st.v[0]])] = static_cast<Index>(t);
+          star[bump(fill[st.v[1]])] = static_cast<Index>(t);
         }
-      }
-    });
-    fill = {};
+      });
+    }
 
-    // The buckets split into one run of whole buckets per thread with about as many entries each;
-    // each thread judges its buckets into its own counts and boundary list.
+    // The buckets split into one run of whole buckets per thread with about as many star entries
+    // each; each thread builds each bucket's face entries from the tetrahedra in its star, sorts and
+    // judges them into its own counts and boundary list.
     std::vector<std::size_t> cut(threads_ + 1, m);
     cut[0] = 0;
     for (unsigned k = 1; k < threads_; ++k) {
@@ -432,11 +426,47 @@ class Checker {
     }
     std::vector<CheckCounts> local(threads_);
     std::vector<std::vector<Index>> boundary(threads_);
+    const bool has_neighbours = !neighbours_.empty();
     in_parallel(threads_, threads_, [&](unsigned k, std::size_t, std::size_t) {
       CheckCounts& c = local[k];
+      std::vector<Entry> scratch;
+      const std::size_t last = start[cut[k + 1]];
+      // The star's tetrahedra were made at different times and sit apart in the array: prefetch
+      // them, then their vertices' ranks, a few entries ahead.
+      const auto prefetch = [](const void* p) { __builtin_prefetch(p, 0, 1); };
+      const auto ahead = [&](std::size_t j) {
+        if (j + 32 < last) {
+          const Index t = star[j + 32];
+          prefetch(&tets_[t]), prefetch(&orient_[t]);
+          if (has_neighbours) prefetch(&neighbours_[4 * std::size_t{t}]);
+        }
+        if (j + 12 < last)
+          for (Index v : tets_[star[j + 12]]) prefetch(&rank_[v]);
+      };
       for (std::size_t r = cut[k]; r < cut[k + 1]; ++r) {
-        Entry* const e = entries.data() + start[r];
-        const std::size_t size = start[r + 1] - start[r];
+        scratch.clear();
+        for (std::size_t j = start[r]; j < start[r + 1]; ++j) {
+          ahead(j);
+          const std::size_t t = star[j];
+          const int o = orient_[t];
+          const SortedTet st = ranks(t);
+          // In bucket s0: the faces opposite s1, s2, s3; in bucket s1: the face opposite s0.
+          const int from = st.v[0] == r ? 1 : 0, to = st.v[0] == r ? 4 : 1;
+          for (int i = from; i < to; ++i) {
+            // The face opposite the sorted vertex i: the other three ascending, apex s_i moved to
+            // the end by 3 - i transpositions.
+            Index f[3];
+            for (int j2 = 0, q = 0; j2 < 4; ++j2)
+              if (j2 != i) f[q++] = st.v[j2];
+            const int side = o * st.parity * ((3 - i) % 2 ? -1 : 1);
+            const Index code = side > 0 ? side_positive : (side < 0 ? side_negative : 0);
+            const Index slot = static_cast<Index>(4 * t + st.pos[i]);
+            scratch.push_back(
+                {f[1], f[2], slot | code, st.v[i], has_neighbours ? neighbours_[slot] : no_index});
+          }
+        }
+        Entry* const e = scratch.data();
+        const std::size_t size = scratch.size();
         sort_bucket(e, size);
         for (std::size_t a = 0; a < size;) {
           std::size_t b = a + 1;
