@@ -623,6 +623,8 @@ class Checker {
       i = j;
     }
     c_.extra_boundary_components = components > 1 ? components - 1 : 0;
+    edges = {};  // released before the vertex tests build their own per-vertex lists
+    parent = {};
     check_boundary_vertices();
   }
 
