@@ -1,8 +1,8 @@
 #pragma once
 /// \file checker.hpp
 /// The exact checker. It judges a tetrahedral mesh independently of the code that built it: it
-/// rebuilds face adjacency itself and evaluates every sign with CGAL's exact predicates (Epick),
-/// never with a molar backend.
+/// rebuilds face adjacency itself (or verifies the builder's against the vertex indices, entry by
+/// entry) and evaluates every sign with CGAL's exact predicates (Epick), never with a molar backend.
 ///
 /// Checks (counts per violation kind, see CheckCounts):
 /// - every input point is a vertex or an exact duplicate of one (`missing_points`, `duplicates`);
