@@ -3,6 +3,16 @@ molar_folder_library(experiments DEPS molar::degeneracy molar::tooth)
 # zlib writes the PNG failure maps (failure_map.cpp).
 find_package(ZLIB REQUIRED)
 target_link_libraries(molar_experiments PRIVATE ZLIB::ZLIB)
+# oneTBB (Debian's libtbb-dev) for CGAL's Parallel_tag Delaunay_triangulation_3, the bench's parallel
+# reference (delaunay_bench.cpp; CGAL::TBB_support defines CGAL_LINKED_WITH_TBB). Only the bench uses
+# it: molar's own parallel insertion is std::thread. MOLAR_WITH_TBB=OFF (the clang+libc++ toolchain
+# check: Debian's libtbb is built against libstdc++) leaves the CGAL side sequential.
+option(MOLAR_WITH_TBB "CGAL's Parallel_tag triangulation in molar bench delaunay" ON)
+if(MOLAR_WITH_TBB)
+  find_package(TBB REQUIRED)
+  include(CGAL_TBB_support)
+  target_link_libraries(molar_experiments PRIVATE CGAL::TBB_support)
+endif()
 # toml++ (Debian's libtomlplusplus-dev) parses the grid configs, header-only in grid_config.cpp (so
 # no toml++ ABI is linked: the libc++ toolchain build works too); RapidCheck's headers come with
 # generators.hpp, whose plain-C++ clouds are the configs' `gen:` families.

@@ -1,6 +1,8 @@
 // `molar bench delaunay`: molar against CGAL, same points, same run, alternating.
+#include <algorithm>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "commands.hpp"
 #include "molar/experiments/delaunay_bench.hpp"
@@ -18,6 +20,7 @@ void add_bench_command(CLI::App& app, int& exit_code) {
     int repeat = 3;
     std::string backend = "adaptive", strategy = "symbolic", json;
     std::uint64_t seed = 1;
+    unsigned threads = 0;
   };
   auto a = std::make_shared<Args>();
   CLI::App* d = bench->add_subcommand(
@@ -37,13 +40,23 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   d->add_option("--predicates", a->backend, "molar's backend")->capture_default_str();
   d->add_option("--strategy", a->strategy, "molar's strategy")->capture_default_str();
   d->add_option("--seed", a->seed, "seed of the point families")->capture_default_str();
+  d->add_option(
+       "--threads", a->threads,
+       "threads of both sides; 0 = all cores. molar: parallel only with an exact backend and strategy "
+       "symbolic (others insert sequentially, and the table says 1); CGAL: Parallel_tag with a lock grid "
+       "(TBB) when > 1")
+      ->capture_default_str();
   d->add_option("--json", a->json, "write the rows as JSON");
   d->callback([a, &exit_code] {
     std::vector<experiments::BenchRow> rows;
     nlohmann::json j = nlohmann::json::array();
+    const int threads =
+        static_cast<int>(a->threads ? a->threads : std::max(1u, std::thread::hardware_concurrency()));
     for (const auto& f : a->families) {
-      std::cerr << "bench " << f << " (" << a->points << " points, " << a->repeat << "x each)...\n";
-      rows.push_back(experiments::bench_case({f, a->points}, a->repeat, a->backend, a->strategy, a->seed));
+      std::cerr << "bench " << f << " (" << a->points << " points, " << a->repeat << "x each, " << threads
+                << " threads)...\n";
+      rows.push_back(
+          experiments::bench_case({f, a->points}, a->repeat, a->backend, a->strategy, a->seed, threads));
       j.push_back(experiments::to_json(rows.back()));
     }
     std::cout << experiments::format_table(rows);

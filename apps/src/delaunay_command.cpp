@@ -170,6 +170,14 @@ void add_delaunay_command(CLI::App& app, int& exit_code) {
                   "threads of the exact checker; 0 = all cores (fewer for small meshes); the verdict and "
                   "counts are the same for every count")
       ->capture_default_str();
+  args->run.delaunay.threads = 0;
+  cmd->add_option(
+         "--threads", args->run.delaunay.threads,
+         "insertion threads; 0 = all cores. Parallel only with an exact backend (adaptive, exact, cgal), "
+         "strategy symbolic, --hull infinite and --locate walk, where the Delaunay tetrahedralization is "
+         "unique and the .tets are byte-identical for every count; strategies none, reject, perturb and "
+         "steiner, the box hull and the scan locate insert sequentially whatever N is")
+      ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "print nothing on success");
   cmd->callback([args, &exit_code] { exit_code = run_delaunay(*args); });
   cmd->footer(

@@ -2,6 +2,12 @@
 
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#ifdef CGAL_LINKED_WITH_TBB
+#include <CGAL/Delaunay_triangulation_cell_base_3.h>
+#include <CGAL/Triangulation_data_structure_3.h>
+#include <CGAL/Triangulation_vertex_base_3.h>
+#include <tbb/global_control.h>
+#endif
 #include <unistd.h>
 
 #include <algorithm>
@@ -33,33 +39,59 @@ struct ChildResult {
   std::size_t base_bytes = 0;
   std::size_t tetrahedra = 0;
   std::size_t points = 0;
+  int threads = 1;  ///< threads the build used
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ChildResult, seconds, cpu_seconds, base_bytes, tetrahedra, points)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ChildResult, seconds, cpu_seconds, base_bytes, tetrahedra, points, threads)
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+/// CGAL's range constructor: sequential, or with threads > 1 (and TBB) the Parallel_tag data structure
+/// with its lock grid over the points' bounding box (CGAL's parallel_insertion example), on a TBB
+/// arena of `threads`. Returns the finite cells and the threads used.
+std::pair<std::size_t, int> cgal_build(const std::vector<K::Point_3>& p, int threads) {
+#ifdef CGAL_LINKED_WITH_TBB
+  if (threads > 1) {
+    using Tds =
+        CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_3<K>,
+                                             CGAL::Delaunay_triangulation_cell_base_3<K>, CGAL::Parallel_tag>;
+    using ParallelDt = CGAL::Delaunay_triangulation_3<K, Tds>;
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    const CGAL::Bbox_3 box = CGAL::bbox_3(p.begin(), p.end());
+    ParallelDt::Lock_data_structure locks(box, 50);
+    ParallelDt dt(p.begin(), p.end(), &locks);
+    return {dt.number_of_finite_cells(), threads};
+  }
+#endif
+  (void)threads;
+  CGAL::Delaunay_triangulation_3<K> dt(p.begin(), p.end());
+  return {dt.number_of_finite_cells(), 1};
+}
 
 ChildResult run_child(const BenchCase& c, bool cgal, const std::string& backend, const std::string& strategy,
-                      std::uint64_t seed, std::size_t& peak_bytes) {
+                      std::uint64_t seed, int threads, std::size_t& peak_bytes) {
   const IsolatedRun run = run_isolated(
       [&](std::string& payload) {
         ChildResult r{};
         triangulation::PointSet pts = family(c.family, c.points, seed);
         r.points = pts.size();
         if (cgal) {
-          using K = CGAL::Exact_predicates_inexact_constructions_kernel;
           std::vector<K::Point_3> p;
           p.reserve(pts.size());
           for (std::size_t i = 0; i < pts.size(); ++i) p.emplace_back(pts[i][0], pts[i][1], pts[i][2]);
           triangulation::PointSet().xyz.swap(pts.xyz);
           r.base_bytes = current_rss_bytes();
           const triangulation::Stopwatch clock;
-          CGAL::Delaunay_triangulation_3<K> dt(p.begin(), p.end());
+          const auto [cells, used] = cgal_build(p, threads);
           r.cpu_seconds = clock.cpu_seconds();
           r.seconds = clock.seconds();
-          r.tetrahedra = dt.number_of_finite_cells();
+          r.tetrahedra = cells;
+          r.threads = used;
         } else {
           RunOptions o;  // the pipeline, unchecked: the bench times the build
           o.delaunay.predicates = backend;
           o.delaunay.strategy = strategy;
           o.delaunay.seed = seed;
+          o.delaunay.threads = static_cast<unsigned>(threads);
           o.check = false;
           r.base_bytes = current_rss_bytes();
           const RunRecord rec = run_delaunay(std::move(pts), c.family, o);
@@ -69,6 +101,7 @@ ChildResult run_child(const BenchCase& c, bool cgal, const std::string& backend,
           r.cpu_seconds = rec.seconds.build_cpu;
           r.seconds = rec.seconds.build;
           r.tetrahedra = rec.counts.tetrahedra;
+          r.threads = static_cast<int>(rec.counts.threads);
         }
         payload = nlohmann::json(r).dump();
         return 0;
@@ -95,7 +128,7 @@ double BenchSide::cells_per_second() const {
 }
 
 BenchRow bench_case(const BenchCase& c, int repeat, const std::string& backend, const std::string& strategy,
-                    std::uint64_t seed) {
+                    std::uint64_t seed, int threads) {
   BenchRow row;
   row.c = c;
   for (int k = 0; k < repeat; ++k)
@@ -103,13 +136,14 @@ BenchRow bench_case(const BenchCase& c, int repeat, const std::string& backend, 
       // Alternate which side goes first so drift on a shared machine hits both alike.
       const bool cgal = (side == 0) == (k % 2 == 1);
       std::size_t peak = 0;
-      const ChildResult r = run_child(c, cgal, backend, strategy, seed, peak);
+      const ChildResult r = run_child(c, cgal, backend, strategy, seed, threads, peak);
       BenchSide& s = cgal ? row.cgal : row.molar;
       s.seconds.push_back(r.seconds);
       s.cpu_seconds.push_back(r.cpu_seconds);
       s.peak_bytes = std::max(s.peak_bytes, peak);
       s.base_bytes = r.base_bytes;
       s.tetrahedra = r.tetrahedra;
+      s.threads = r.threads;
       row.points = r.points;
     }
   return row;

@@ -43,6 +43,7 @@ nlohmann::json options_json(const RunOptions& o) {
           {"seed", d.seed},
           {"box_scale", d.box_scale},
           {"walk_step_factor", d.walk_step_factor},
+          {"threads", d.threads},
           {"retries", so.retries},
           {"perturbation", so.perturbation},
           {"strategy_seed", so.seed},
@@ -67,6 +68,7 @@ RunOptions options_from_json(const nlohmann::json& j) {
   d.seed = j.value("seed", d.seed);
   d.box_scale = j.value("box_scale", d.box_scale);
   d.walk_step_factor = j.value("walk_step_factor", d.walk_step_factor);
+  d.threads = j.value("threads", d.threads);
   so.retries = j.value("retries", so.retries);
   so.perturbation = j.value("perturbation", so.perturbation);
   so.seed = j.value("strategy_seed", so.seed);

@@ -97,6 +97,14 @@ struct SymbolicStrategy : triangulation::StrategyBase {
 
   bool accept(const triangulation::CavityView&) const noexcept { return true; }
 
+  /// A parallel worker's counters (watson.hpp): the ties are decided by coordinates alone, so the
+  /// result does not depend on the insertion order and the core may insert in parallel.
+  void merge(const SymbolicStrategy& o) noexcept {
+    sphere_ties += o.sphere_ties;
+    circle_ties += o.circle_ties;
+    unresolved_ties += o.unresolved_ties;
+  }
+
   nlohmann::json stats() const {
     auto j = cure::table_columns(name, {.sphere_ties = sphere_ties, .circle_ties = circle_ties});
     j["unresolved_ties"] = unresolved_ties;

@@ -21,7 +21,7 @@ struct BenchSide {
   std::size_t peak_bytes = 0;       ///< largest peak RSS of the child
   std::size_t base_bytes = 0;       ///< RSS after generating the points, before building
   std::size_t tetrahedra = 0;
-  int threads = 1;  ///< threads of the build (both sides insert sequentially today)
+  int threads = 1;  ///< threads the build used (molar: 1 when its setup is sequential)
   double median() const;
   double cpu_median() const;
   /// Finite tetrahedra built per second of the median build time.
@@ -35,9 +35,10 @@ struct BenchRow {
 };
 
 /// Runs one case `repeat` times per side, alternating molar and CGAL. `molar_backend` and
-/// `molar_strategy` select molar's combination (default adaptive/symbolic, brio order).
+/// `molar_strategy` select molar's combination (default adaptive/symbolic, brio order). `threads`: molar's
+/// `--threads` and CGAL's (Parallel_tag with a lock grid when > 1 and built with TBB).
 BenchRow bench_case(const BenchCase& c, int repeat, const std::string& molar_backend = "adaptive",
-                    const std::string& molar_strategy = "symbolic", std::uint64_t seed = 1);
+                    const std::string& molar_strategy = "symbolic", std::uint64_t seed = 1, int threads = 1);
 
 nlohmann::json to_json(const BenchRow& r);
 /// The table of the closing notes: family, points, molar s, CGAL s, ratio, cpu ratio, bytes/point for

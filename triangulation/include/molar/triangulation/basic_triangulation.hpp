@@ -422,6 +422,9 @@ class BasicTriangulation final : public Triangulation {
     r.stats.inconsistent_cavities = cs.inconsistent_cavities;
     r.stats.refused = cs.refused;
     r.stats.deferred = cs.deferred;
+    r.stats.threads = cs.threads;
+    r.stats.parallel_rounds = cs.parallel_rounds;
+    r.stats.ownership_aborts = cs.ownership_aborts;
     r.stats.steiner_points = steiner_.size();
     r.stats.mesh_bytes = core_.mesh().bytes() + core_.buffer_bytes();
     r.predicate_stats = predicates::to_json(predicate_stats_, B::name, B::stage_names);

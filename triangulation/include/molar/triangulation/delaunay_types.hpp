@@ -49,6 +49,10 @@ struct DelaunayOptions {
   /// Called every `progress_every` insertions with (inserted, total) when set.
   std::function<void(std::size_t, std::size_t)> progress;
   std::size_t progress_every = 1u << 15;
+  /// Insertion threads (watson.hpp, "Parallel insertion"). Used only where the result cannot depend on
+  /// the insertion order: an exact backend, an order-independent strategy (symbolic), the ghost hull
+  /// and the walk; every other setup inserts on one thread. 0 = all cores.
+  unsigned threads = 1;
   StrategyOptions strategy_options;
 };
 
@@ -69,6 +73,9 @@ struct DelaunayStats {
   std::size_t deferred = 0;        ///< points put on the deferred queue
   std::size_t steiner_points = 0;  ///< Steiner points appended by the strategy
   std::size_t box_lost_points = 0;
+  std::size_t threads = 1;           ///< insertion threads actually used (1: a sequential setup)
+  std::size_t parallel_rounds = 0;   ///< rounds of parallel insertion
+  std::size_t ownership_aborts = 0;  ///< parallel attempts rolled back on a foreign tetrahedron (retried)
   double seconds_order = 0;
   double seconds_insert = 0;
   double cpu_seconds_build = 0;  ///< CPU time of ordering + insertion (robust on a busy machine)
@@ -103,6 +110,7 @@ NLOHMANN_JSON_SERIALIZE_ENUM(InsertionOrder, {{InsertionOrder::brio, "brio"},
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(DelaunayStats, points, vertices, duplicates, tetrahedra,
                                                 unresolved, walk_steps, conflict_tests, cavity_tets,
                                                 max_cavity, huge_cavities, inconsistent_cavities, refused,
-                                                deferred, steiner_points, box_lost_points, mesh_bytes)
+                                                deferred, steiner_points, box_lost_points, threads,
+                                                parallel_rounds, ownership_aborts, mesh_bytes)
 
 }  // namespace molar::triangulation

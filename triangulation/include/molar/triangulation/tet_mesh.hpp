@@ -14,6 +14,7 @@
 ///   reserved up front, so no insertion allocates once the mesh has grown.
 /// - `mark(t)`: one 32-bit word per tetrahedron used by the core as a visit stamp (Geogram's
 ///   double use of one field for conflict list and stamp).
+#include <algorithm>
 #include <cassert>
 #include <cstdint>
 #include <vector>
@@ -80,6 +81,25 @@ class TetMesh {
   void release(Index t) {
     v_[t][0] = no_index;
     free_.push_back(t);
+  }
+
+  // Parallel insertion (watson.hpp): between rounds, one thread hands each worker slots of its own —
+  // dead slots appended here and a share of the free list — and takes back what they freed or left.
+  /// Appends `count` dead slots (not on the free list) and returns the first.
+  Index append_dead(std::size_t count) {
+    const Index first = static_cast<Index>(mark_.size());
+    v_.resize(v_.size() + count, Tet{no_index, no_index, no_index, no_index});
+    n_.resize(n_.size() + 4 * count, no_index);
+    mark_.resize(mark_.size() + count, 0);
+    return first;
+  }
+  /// Puts a dead slot (back) on the free list.
+  void add_free(Index t) { free_.push_back(t); }
+  /// Takes up to `count` slots off the free list into `out`.
+  void take_free(std::size_t count, std::vector<Index>& out) {
+    const std::size_t k = std::min(count, free_.size());
+    out.insert(out.end(), free_.end() - static_cast<std::ptrdiff_t>(k), free_.end());
+    free_.resize(free_.size() - k);
   }
 
   /// Bytes held by the arrays (capacity, not size): the mesh's share of peak memory.

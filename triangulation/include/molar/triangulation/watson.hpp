@@ -38,14 +38,18 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
 #include "molar/predicates/coplanar.hpp"
 #include "molar/predicates/sign.hpp"
+#include "molar/predicates/stats.hpp"
 #include "molar/triangulation/delaunay_types.hpp"
 #include "molar/triangulation/strategy.hpp"
 #include "molar/triangulation/tet_mesh.hpp"
@@ -55,6 +59,13 @@ namespace molar::triangulation {
 /// Refusals of one point after which the core gives up whatever the strategy says: termination does
 /// not depend on the strategy being well written.
 inline constexpr std::size_t max_refusals = 64;
+
+/// A strategy whose triangulation does not depend on the insertion order (symbolic): it declares
+/// `merge`, which adds a worker's counters, and each parallel worker ties with its own copy.
+template <class S>
+concept OrderIndependentStrategy = std::default_initializable<S> && requires(S& a, const S& b) {
+  a.merge(b);
+};
 
 template <class B, class S>
 requires DegeneracyStrategy<S, B>
@@ -66,8 +77,27 @@ class Watson {
   /// through `coords.data()` at every access, so a strategy's `recover` may move a point or append
   /// Steiner points (growing the vector) on the refusal path.
   Watson(std::vector<double>& coords, S& strategy, const DelaunayOptions& options)
-      : coords_(coords), strategy_(strategy), options_(options) {
+      : coords_(coords),
+        strategy_(strategy),
+        options_(options),
+        mesh_(own_mesh_),
+        duplicate_of_(own_duplicate_of_),
+        partition_(&partition_storage_) {
     local_key_.fill(no_index);
+  }
+  Watson(const Watson&) = delete;
+  Watson& operator=(const Watson&) = delete;
+
+  /// Whether insert_batch inserts in parallel with these options: an exact backend, an
+  /// order-independent strategy, the ghost hull, the walk, and more than one thread.
+  bool parallel() const noexcept {
+    if constexpr (B::is_exact && OrderIndependentStrategy<S>)
+      return options_.hull == HullMode::infinite && options_.locate == LocateMode::walk && thread_count() > 1;
+    return false;
+  }
+  unsigned thread_count() const noexcept {
+    const unsigned t = options_.threads ? options_.threads : std::thread::hardware_concurrency();
+    return std::clamp(t, 1u, max_threads);
   }
 
   /// Builds the first tetrahedron (and its four ghosts) from `order`; the other points of `order`
@@ -84,7 +114,7 @@ class Watson {
     // point when every point is on the hull (stacked contours: 5.9 + 2). Reserving only address
     // space costs no resident memory, while outgrowing the reservation copies the whole mesh with
     // both copies resident (contours at 7 per point: 437 bytes per point, half of it the copy).
-    mesh_.reserve(8 * order.size() + 64);
+    mesh_.reserve(8 * order.size() + 64 + (parallel() ? 2048 * std::size_t(thread_count()) : 0));
     Index first[4];
     if (!initial_tetrahedron(order, first, rest)) return false;
     build_initial(first);
@@ -106,6 +136,11 @@ class Watson {
     }
     const std::size_t total = progress_total ? progress_total : order.size();
     std::size_t done = total - order.size();
+    std::vector<Index> rest;  // parallel: what the rounds left for this thread
+    if (parallel() && order.size() >= min_parallel_batch) {
+      if (!insert_parallel(order, rest, done, total)) return false;
+      order = rest;
+    }
     for (Index pi : order) {
       if (!insert(pi, hint_)) return false;
       ++done;
@@ -279,7 +314,10 @@ class Watson {
   /// Visibility walk. Returns the tetrahedron containing p (or a ghost whose face p sees), or
   /// no_index when the step bound is exceeded.
   Index walk(const double* p, Index t) {
-    if (const int g = mesh_.ghost_slot(t); g != 4) t = mesh_.neighbour(t, g) >> 2;
+    if (const int g = mesh_.ghost_slot(t); g != 4) {
+      t = mesh_.neighbour(t, g) >> 2;
+      if (worker_ && !owned(t)) return foreign;
+    }
     const double bound = options_.walk_step_factor * (4.0 + std::sqrt(double(mesh_.alive())));
     const std::size_t max_steps = static_cast<std::size_t>(std::min(bound, 4.0e9)) + 16 * mesh_.alive();
     Index previous = no_index;
@@ -293,6 +331,7 @@ class Watson {
         const Index u = mesh_.neighbour(t, f) >> 2;
         if (u == previous) continue;
         if (side(t, f, p) == Sign::negative) {
+          if (worker_ && !owned(u)) return foreign;
           previous = t;
           t = u;
           moved = true;
@@ -312,6 +351,7 @@ class Watson {
     Index start = no_index;
     if (options_.locate == LocateMode::walk) {
       start = walk(p, hint);
+      if (start == foreign) return abort_insertion();
       if (start == no_index) {
         failure_ = "walk did not terminate (step bound exceeded) inserting point " + std::to_string(pi);
         return false;
@@ -331,7 +371,13 @@ class Watson {
 
     // Marks: `base` = tested and not in conflict; base+1+i = the i-th cavity tetrahedron. Older
     // insertions left smaller values, so nothing needs clearing.
-    if (stamp_ > 0xF0000000u) reset_marks();
+    if (stamp_ > 0xF0000000u) {
+      if (worker_) {  // marks are reset between rounds only; leave the rest of the round
+        exhausted_ = true;
+        return abort_insertion();
+      }
+      reset_marks();
+    }
     base_ = stamp_;
     cavity_.clear();
     boundary_.clear();
@@ -363,6 +409,12 @@ class Watson {
       }
       for (int f = 0; f < 4; ++f) {
         const Index u = mesh_.neighbour(c, f) >> 2;
+        // A worker reads a tetrahedron's mark only once its vertices say it is the worker's own (the
+        // outer ones too: the commit writes their neighbour words).
+        if (worker_ && !owned(u)) {
+          stamp_ = base_ + static_cast<std::uint32_t>(cavity_.size()) + 2;
+          return abort_insertion();
+        }
         const std::uint32_t m = mesh_.mark(u);
         if (m > base_) continue;
         if (m != base_ && options_.locate == LocateMode::walk) {
@@ -382,11 +434,19 @@ class Watson {
     stats_.max_cavity = std::max(stats_.max_cavity, cavity_.size());
 
     if (!build_new_tets(pi)) {
+      if (worker_) return abort_insertion();  // the refusal path runs on one thread, after the rounds
       ++stats_.inconsistent_cavities;
       return refuse(pi, true, hint);
     }
-    if (!strategy_.accept(CavityView{pi, std::span<const Index>(new_v_), coords_.data()}))
+    if (!strategy_.accept(CavityView{pi, std::span<const Index>(new_v_), coords_.data()})) {
+      if (worker_) return abort_insertion();
       return refuse(pi, false, hint);
+    }
+    if (worker_ && boundary_.size() > cavity_.size() &&
+        boundary_.size() - cavity_.size() > own_free_.size() + (bump_end_ - bump_)) {
+      exhausted_ = true;  // out of slots of its own: leave the rest of the round
+      return abort_insertion();
+    }
     hint = commit();
     duplicate_of_[pi] = pi;
     ++stats_.vertices;
@@ -635,13 +695,14 @@ class Watson {
   Index commit() {
     const std::size_t nb = boundary_.size(), nc = cavity_.size();
     slot_.resize(nb);
-    for (std::size_t k = 0; k < nb; ++k) slot_[k] = k < nc ? cavity_[k] : mesh_.allocate();
-    for (std::size_t k = nb; k < nc; ++k) mesh_.release(cavity_[k]);
+    for (std::size_t k = 0; k < nb; ++k) slot_[k] = k < nc ? cavity_[k] : allocate();
+    for (std::size_t k = nb; k < nc; ++k) release(cavity_[k]);
     for (std::size_t k = 0; k < nb; ++k) {
       const Index s = slot_[k];
       Index* v = mesh_.vertices(s);
       for (int i = 0; i < 4; ++i) {
-        v[i] = new_v_[4 * k + i];
+        // Other workers read vertex words (owned()): atomic stores, plain moves on x86.
+        __atomic_store_n(&v[i], new_v_[4 * k + i], __ATOMIC_RELAXED);
         const Index l = links_[4 * k + i];
         if (l == outer_link) {
           mesh_.neighbour(s, i) = new_outer_[k];
@@ -654,17 +715,278 @@ class Watson {
     return slot_[nb - 1];
   }
 
+  // ---- parallel insertion ----------------------------------------------------------------------
+  //
+  // After HXT (Marot, Pellerin, Remacle, "One machine, one minute, three billion tetrahedra", 2019):
+  // the points of a batch are inserted in rounds by T workers. A round splits space into T slabs
+  // along one axis at quantiles of the round's points; worker k inserts the points of slab k in
+  // insertion order and may touch (walk through, test, mark, delete, relink) only tetrahedra whose
+  // finite vertices all lie in slab k — the ghost vertex is anyone's. Such a tetrahedron is changed
+  // by worker k alone for the whole round (what it writes has its vertices in slab k), so plain
+  // accesses suffice except for the vertex words, which other workers read to decide ownership
+  // (relaxed atomics). A point whose walk or cavity (outer tetrahedra included: their neighbour words
+  // are written) meets a tetrahedron not its worker's is rolled back — nothing was committed — and
+  // goes to the next round, whose slabs are cut along the next axis. When a round inserts too few,
+  // the rest is inserted sequentially. Each worker is a Watson sharing this one's mesh, coordinates
+  // and duplicate table, with its own buffers, stamp, random walk, statistics, strategy copy and
+  // slots (a share of the free list and a block of dead slots appended before the round).
+  //
+  // With an exact backend and an order-independent strategy the result is the unique (symbolically
+  // perturbed) Delaunay tetrahedralization whatever the schedule; of exact duplicates the one kept
+  // may be a later one when the first was rolled back, which changes no output (names are the
+  // group's smallest input index, basic_triangulation.hpp).
+
+  static constexpr unsigned max_threads = 64;
+  static constexpr std::size_t min_parallel_batch = 1024;
+  static constexpr Index foreign = no_index - 2;  ///< walk: met a tetrahedron not the worker's
+
+  struct Partition {
+    int axis = 0;
+    unsigned cuts = 0;
+    std::array<double, max_threads> bound{};  ///< slab k: bound[k-1] <= x[axis] < bound[k]
+  };
+
+  /// A worker: shares `parent`'s mesh, coordinates and duplicate table.
+  Watson(Watson& parent, S& strategy, unsigned owner)
+      : coords_(parent.coords_),
+        strategy_(strategy),
+        options_(parent.options_),
+        mesh_(parent.mesh_),
+        duplicate_of_(parent.duplicate_of_),
+        started_(true),
+        worker_(true),
+        owner_(owner),
+        partition_(&parent.partition_storage_) {
+    local_key_.fill(no_index);
+    rng_ = 0x9E3779B9u ^ (0x85EBCA6Bu * (owner + 1));
+  }
+
+  unsigned slab_of(Index v) const noexcept {
+    const double x = pt(v)[partition_->axis];
+    unsigned k = 0;
+    while (k < partition_->cuts && x >= partition_->bound[k]) ++k;
+    return k;
+  }
+
+  /// Whether every finite vertex of t is in this worker's slab (a dead slot is no one's).
+  bool owned(Index t) noexcept {
+    for (int i = 0; i < 4; ++i) {
+      const Index v = __atomic_load_n(&mesh_.vertex(t, i), __ATOMIC_RELAXED);
+      if (v == infinite_vertex) continue;
+      if (v == no_index || slab_of(v) != owner_) return false;
+    }
+    return true;
+  }
+
+  bool abort_insertion() noexcept {
+    aborted_ = true;
+    ++stats_.ownership_aborts;
+    return true;
+  }
+
+  Index allocate() {
+    if (!worker_) return mesh_.allocate();
+    if (!own_free_.empty()) {
+      const Index t = own_free_.back();
+      own_free_.pop_back();
+      return t;
+    }
+    return bump_++;
+  }
+  void release(Index t) {
+    if (!worker_) return mesh_.release(t);
+    __atomic_store_n(&mesh_.vertex(t, 0), no_index, __ATOMIC_RELAXED);
+    own_free_.push_back(t);
+  }
+
+  /// A tetrahedron of worker k's near p (the walk from the last hint, then a breadth-first search
+  /// for one whose vertices are all in slab k), or no_index.
+  Index owned_start(Watson& w, const double* p) {
+    Index t = walk(p, hint_);
+    if (t == no_index) return no_index;
+    std::vector<Index> queue{t};
+    std::unordered_map<Index, char> seen{{t, 1}};
+    for (std::size_t i = 0; i < queue.size() && i < 4096; ++i) {
+      const Index c = queue[i];
+      if (w.owned(c)) return c;
+      for (int f = 0; f < 4; ++f) {
+        const Index u = mesh_.neighbour(c, f) >> 2;
+        if (seen.emplace(u, 1).second) queue.push_back(u);
+      }
+    }
+    return no_index;
+  }
+
+  /// Inserts `order` in parallel rounds; what is left for one thread is returned in `rest`.
+  bool insert_parallel(std::span<const Index> order, std::vector<Index>& rest, std::size_t& done,
+                       std::size_t total) {
+    if constexpr (!(B::is_exact && OrderIndependentStrategy<S>)) {
+      rest.assign(order.begin(), order.end());
+      (void)done, (void)total;
+      return true;
+    } else {
+      const unsigned T = thread_count();
+      stats_.threads = std::max<std::size_t>(stats_.threads, T);
+      // A first sequential share, so that the mesh is fine enough for cavities to stay inside slabs.
+      const std::size_t first = std::clamp<std::size_t>(order.size() / 100, 256, 65536);
+      for (std::size_t i = 0; i < first && i < order.size(); ++i) {
+        if (!insert(order[i], hint_)) return false;
+        ++done;
+      }
+      std::size_t next = std::min(first, order.size());  // order[next..] not yet handed to a round
+      std::vector<Index> pending;  // the round's points: those carried over, then the next slice of order
+      if (!deferred_.empty()) {    // a refusal: the deferred rounds need one thread
+        rest.assign(order.begin() + std::ptrdiff_t(next), order.end());
+        return true;
+      }
+      std::vector<S> strategies(T);
+      std::vector<std::unique_ptr<Watson>> workers;
+      for (unsigned k = 0; k < T; ++k)
+        workers.push_back(std::unique_ptr<Watson>(new Watson(*this, strategies[k], k)));
+      std::vector<std::vector<Index>> lists(T), carried(T);
+      std::vector<predicates::PredicateStats> counts(T);
+      std::vector<std::string> failures(T);
+      std::vector<double> x;
+      for (std::size_t round = 0; round < 64; ++round) {
+        // A round inserts what the last one carried over and as many new points as the mesh has
+        // vertices (the BRIO rounds' doubling): a point rolled back near a slab boundary is retried
+        // before the finer points around it, so the boundary regions do not stay coarse.
+        const std::size_t slice =
+            std::min(order.size() - next, std::max<std::size_t>(stats_.vertices, min_parallel_batch));
+        pending.insert(pending.end(), order.begin() + std::ptrdiff_t(next),
+                       order.begin() + std::ptrdiff_t(next + slice));
+        next += slice;
+        if (pending.size() < min_parallel_batch && next == order.size()) break;
+        if (stamp_ > 0x80000000u) reset_marks();
+        // Slabs at quantiles of the round's points along the round's axis (x, y, z in turn: a point
+        // rolled back near one round's boundary is inside a slab in the next).
+        partition_storage_.axis = static_cast<int>(round % 3);
+        partition_storage_.cuts = T - 1;
+        x.resize(pending.size());
+        for (std::size_t i = 0; i < pending.size(); ++i) x[i] = pt(pending[i])[partition_storage_.axis];
+        for (unsigned k = 0; k + 1 < T; ++k) {
+          const std::size_t q =
+              std::min(pending.size() - 1, std::size_t((double(k) + 1) / double(T) * double(pending.size())));
+          std::nth_element(x.begin(), x.begin() + std::ptrdiff_t(q), x.end());
+          partition_storage_.bound[k] = x[q];
+        }
+        std::sort(partition_storage_.bound.begin(),
+                  partition_storage_.bound.begin() + partition_storage_.cuts);
+        for (auto& l : lists) l.clear();
+        for (Index pi : pending) lists[workers[0]->slab_of(pi)].push_back(pi);
+        // Hints, slots and stamps, handed out on this thread.
+        std::vector<Index> hints(T, no_index);
+        for (unsigned k = 0; k < T; ++k) {
+          Watson& w = *workers[k];
+          w.stamp_ = stamp_;
+          w.aborted_ = w.exhausted_ = false;
+          w.own_free_.clear();
+          if (lists[k].empty()) continue;
+          hints[k] = owned_start(w, pt(lists[k].front()));
+          const std::size_t need = 8 * lists[k].size() + 1024;
+          mesh_.take_free(need, w.own_free_);
+          const std::size_t more = need - std::min(need, w.own_free_.size());
+          w.bump_ = mesh_.append_dead(more);
+          w.bump_end_ = w.bump_ + static_cast<Index>(more);
+        }
+        const std::size_t before = pending.size();
+        auto work = [&](unsigned k) {
+          Watson& w = *workers[k];
+          const predicates::StatsScope<B> scope;
+          carried[k].clear();
+          Index hint = hints[k];
+          for (Index pi : lists[k]) {
+            if (hint == no_index || w.exhausted_) {
+              carried[k].push_back(pi);
+              continue;
+            }
+            w.aborted_ = false;
+            if (!w.insert(pi, hint)) {
+              failures[k] = w.failure_;
+              break;
+            }
+            if (w.aborted_) carried[k].push_back(pi);
+          }
+          counts[k] = scope.counts();
+          w.hint_ = hint;
+        };
+        {
+          std::vector<std::thread> threads;
+          for (unsigned k = 1; k < T; ++k) threads.emplace_back(work, k);
+          work(0);
+          for (auto& t : threads) t.join();
+        }
+        ++stats_.parallel_rounds;
+        pending.clear();
+        for (unsigned k = 0; k < T; ++k) {
+          Watson& w = *workers[k];
+          if (!failures[k].empty()) {
+            failure_ = failures[k];
+            return false;
+          }
+          B::stats() += counts[k];  // the workers' predicate calls count in this thread's run
+          stamp_ = std::max(stamp_, w.stamp_);
+          for (Index t : w.own_free_) mesh_.add_free(t);
+          w.own_free_.clear();
+          for (Index t = w.bump_; t < w.bump_end_; ++t) mesh_.add_free(t);
+          w.bump_ = w.bump_end_ = 0;
+          if (hints[k] != no_index && !mesh_.is_dead(w.hint_)) hint_ = w.hint_;
+          pending.insert(pending.end(), carried[k].begin(), carried[k].end());
+        }
+        std::sort(pending.begin(), pending.end());  // insertion order
+        done += before - pending.size();
+        if (options_.progress) options_.progress(done, total);
+        stats_.vertices += before - pending.size();  // provisional (merge_stats counts the workers' own)
+        vertices_provisional_ += before - pending.size();
+        // Fewer than a quarter went in: finish on one thread.
+        if (next == order.size() && pending.size() * 4 > before * 3) break;
+      }
+      stats_.vertices -= vertices_provisional_;
+      vertices_provisional_ = 0;
+      pending.insert(pending.end(), order.begin() + std::ptrdiff_t(next), order.end());
+      for (unsigned k = 0; k < T; ++k) {
+        merge_stats(workers[k]->stats_);
+        strategy_.merge(strategies[k]);
+      }
+      rest = std::move(pending);
+      return true;
+    }
+  }
+
+  void merge_stats(const DelaunayStats& w) {
+    stats_.vertices += w.vertices;
+    stats_.duplicates += w.duplicates;
+    stats_.walk_steps += w.walk_steps;
+    stats_.conflict_tests += w.conflict_tests;
+    stats_.cavity_tets += w.cavity_tets;
+    stats_.max_cavity = std::max(stats_.max_cavity, w.max_cavity);
+    stats_.huge_cavities += w.huge_cavities;
+    stats_.ownership_aborts += w.ownership_aborts;
+  }
+
   std::vector<double>& coords_;
   S& strategy_;
   const DelaunayOptions& options_;
-  TetMesh mesh_;
-  std::vector<Index> duplicate_of_;
+  TetMesh own_mesh_;                     ///< a worker's is unused: it shares the parent's
+  std::vector<Index> own_duplicate_of_;  ///< ditto
+  TetMesh& mesh_;
+  std::vector<Index>& duplicate_of_;
   std::vector<Index> unresolved_;
   // Refusal path only: points waiting for the next deferred round, and refusals per point.
   std::vector<Index> deferred_;
   std::unordered_map<Index, std::size_t> refusals_;
   std::vector<std::uint8_t> appended_;  ///< per vertex id: 1 for a Steiner point of the strategy
   bool started_ = false;
+  // Parallel insertion: worker state (a sequential core has worker_ false and never reads the rest).
+  bool worker_ = false;
+  unsigned owner_ = 0;
+  const Partition* partition_ = nullptr;
+  Partition partition_storage_;
+  bool aborted_ = false;    ///< the last insert was rolled back (foreign tetrahedron, no slots, refusal)
+  bool exhausted_ = false;  ///< the worker ran out of slots or stamps: the rest of its round is carried
+  std::vector<Index> own_free_;
+  Index bump_ = 0, bump_end_ = 0;  ///< the worker's block of dead slots
+  std::size_t vertices_provisional_ = 0;
   Index hint_ = 0;
   std::string failure_;
   bool degenerate_input_ = false;

@@ -1,0 +1,138 @@
+// Parallel insertion (watson.hpp, "parallel insertion"): with `symbolic` and an exact backend the
+// Delaunay tetrahedralization is unique, so the canonical .tets (and the duplicate table) of a run on
+// 2 or 4 threads must be those of the one-thread run, on every family, the degenerate ones included.
+// Every case also checks that the run really went parallel (threads used, rounds, rollbacks): a
+// silently sequential run, or one that never rolled a point back (the ownership rule switched off),
+// fails.
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "molar/degeneracy/registry.hpp"
+#include "molar/experiments/families.hpp"
+#include "molar/io/io.hpp"
+#include "molar/triangulation/checker.hpp"
+
+namespace {
+
+using namespace molar;
+using triangulation::DelaunayOptions;
+using triangulation::DelaunayResult;
+using triangulation::PointSet;
+
+DelaunayResult build(const PointSet& points, const std::string& backend, unsigned threads,
+                     const std::string& strategy = "symbolic") {
+  DelaunayOptions o;
+  o.predicates = backend;
+  o.strategy = strategy;
+  o.threads = threads;
+  return degeneracy::triangulate(points, o);
+}
+
+struct Case {
+  std::string name;
+  PointSet points;
+};
+
+std::vector<Case> cases() {
+  namespace xp = experiments;
+  std::vector<Case> c;
+  // (lattice-sphere: n is the squared radius; 10001 has 1920 integer points, 6000 none.)
+  for (const auto& f : xp::family_table)
+    c.push_back({f.name, xp::family(f.name, std::string(f.name) == "lattice-sphere" ? 10001 : 6000, 11)});
+  c.push_back({"lattice-sphere-big", xp::lattice_sphere(50625)});  // 2550 exactly cospherical points
+  c.push_back({"uniform-20k", xp::uniform_cube(20000, 5)});
+  c.push_back({"grid-translated", xp::translated(xp::grid(14), 0x1p30, -0x1p31, 0x1p29)});
+  c.push_back({"rings-varied", xp::integer_rings(150, 0, true)});
+  c.push_back({"duplicates", xp::with_duplicates(xp::grid(13), 3)});
+  c.push_back({"uniform-duplicates", xp::with_duplicates(xp::uniform_cube(4000, 2), 2)});
+  return c;
+}
+
+/// The parallel run of `points` equals the sequential one; returns the parallel run's rollbacks.
+std::size_t expect_same_as_sequential(const PointSet& points, const std::string& backend, unsigned threads,
+                                      const std::string& what) {
+  const DelaunayResult one = build(points, backend, 1);
+  const DelaunayResult many = build(points, backend, threads);
+  EXPECT_EQ(one.stats.threads, 1u) << what;
+  EXPECT_EQ(many.outcome, one.outcome) << what << ": " << many.failure;
+  EXPECT_TRUE(io::canonical_tets(many.tets) == io::canonical_tets(one.tets))
+      << what << ": " << threads << " threads built another mesh (" << many.tets.size() << " against "
+      << one.tets.size() << " tetrahedra)";
+  EXPECT_EQ(many.duplicate_of, one.duplicate_of) << what;
+  EXPECT_EQ(many.stats.vertices, one.stats.vertices) << what;
+  EXPECT_EQ(many.stats.duplicates, one.stats.duplicates) << what;
+  if (points.size() >= 2000) {  // large enough for the parallel rounds (min_parallel_batch + the first share)
+    EXPECT_EQ(many.stats.threads, threads) << what;
+    EXPECT_GT(many.stats.parallel_rounds, 0u) << what;
+  }
+  return many.stats.ownership_aborts;
+}
+
+TEST(ParallelInsertion, IdenticalToOneThreadOnEveryFamily) {
+  for (const Case& c : cases()) {
+    for (const std::string backend : {"adaptive", "cgal"}) {
+      for (unsigned threads : {2u, 4u}) {
+        const std::string what = c.name + " " + backend + " x" + std::to_string(threads);
+        const std::size_t aborts = expect_same_as_sequential(c.points, backend, threads, what);
+        // Slab boundaries always cut some cavities: a run that never rolled back did not check ownership.
+        if (c.points.size() >= 5000) {
+          EXPECT_GT(aborts, 0u) << what;
+        }
+      }
+    }
+  }
+}
+
+TEST(ParallelInsertion, IdenticalWithTheGmpBackend) {
+  namespace xp = experiments;
+  for (const Case& c : {Case{"grid", xp::grid(12)}, Case{"uniform", xp::uniform_cube(2000, 9)},
+                        Case{"rings", xp::family("rings", 2000, 1)}})
+    expect_same_as_sequential(c.points, "exact", 2, c.name + " exact");
+}
+
+TEST(ParallelInsertion, TheParallelMeshPassesTheExactChecker) {
+  const PointSet points = experiments::grid(16);
+  const DelaunayResult r = build(points, "adaptive", 2);
+  ASSERT_GT(r.stats.parallel_rounds, 0u);
+  const auto check = triangulation::check_mesh(points, r.tets, {}, r.neighbours);
+  EXPECT_EQ(check.outcome, triangulation::Outcome::valid_delaunay);
+}
+
+TEST(ParallelInsertion, OrderDependentSetupsStaySequential) {
+  const PointSet points = experiments::uniform_cube(5000, 3);
+  for (const std::string strategy : {"none", "reject", "perturb", "steiner"})
+    EXPECT_EQ(build(points, "adaptive", 2, strategy).stats.threads, 1u) << strategy;
+  EXPECT_EQ(build(points, "floating", 2).stats.threads, 1u) << "floating is not exact";
+  DelaunayOptions o;
+  o.threads = 2;
+  o.hull = triangulation::HullMode::box;
+  EXPECT_EQ(degeneracy::triangulate(points, o).stats.threads, 1u) << "box";
+  o.hull = triangulation::HullMode::infinite;
+  EXPECT_EQ(degeneracy::triangulate(points, o).stats.threads, 2u) << "the default setup goes parallel";
+}
+
+/// Adversarial cospherical inputs: random subsets of a small integer cube (every unit cell and many
+/// larger spheres cospherical), with exact duplicates, on 2 to 4 threads.
+RC_GTEST_PROP(ParallelInsertion, CosphericalSubsetsMatchOneThread, ()) {
+  const int k = *rc::gen::inRange(12, 18);
+  const int n = *rc::gen::inRange(1500, 3000);
+  const auto cells = *rc::gen::container<std::vector<int>>(std::size_t(n), rc::gen::inRange(0, k * k * k));
+  const unsigned threads = *rc::gen::inRange(2u, 5u);
+  PointSet points;  // a tetrahedron first, so that no subset is all coplanar
+  points.push_back(0, 0, 0);
+  points.push_back(k, 0, 0);
+  points.push_back(0, k, 0);
+  points.push_back(0, 0, k);
+  for (int c : cells) points.push_back(c % k, (c / k) % k, c / (k * k));
+  const DelaunayResult one = build(points, "adaptive", 1);
+  const DelaunayResult many = build(points, "adaptive", threads);
+  RC_ASSERT(many.outcome == one.outcome);
+  RC_ASSERT(io::canonical_tets(many.tets) == io::canonical_tets(one.tets));
+  RC_ASSERT(many.duplicate_of == one.duplicate_of);
+  RC_ASSERT(many.stats.threads == std::size_t(threads));
+}
+
+}  // namespace
