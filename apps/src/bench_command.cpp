@@ -26,7 +26,8 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   CLI::App* d = bench->add_subcommand(
       "delaunay",
       "Build time (ordering + insertion) and peak memory of molar and of CGAL's Delaunay_triangulation_3 "
-      "(Epick, range insertion) on the same points; every run in its own child process");
+      "(Epick, range insertion; with --threads > 1 its Parallel_tag version with a lock grid, on TBB) on the "
+      "same points; every run in its own child process");
   d->add_option("--families", a->families,
                 "comma-separated point families (molar delaunay --help lists them)")
       ->delimiter(',')

@@ -33,7 +33,8 @@ std::vector<std::string> words(const std::string& line) {
 TEST_F(BenchCli, DelaunayTableAndJson) {
   const fs::path json = dir_ / "bench.json";
   const CliRun r =
-      run("bench delaunay --points 2000 --repeat 1 --families uniform --seed 1 --json " + json.string());
+      run("bench delaunay --points 2000 --repeat 1 --families uniform --seed 1 --threads 1 --json " +
+          json.string());
   ASSERT_EQ(r.code, 0) << r.text();
 
   // The table: a header with the twelve columns, then one row for the one family.
@@ -97,6 +98,35 @@ TEST_F(BenchCli, DelaunayTableAndJson) {
       molar::test_support::cgal_delaunay(molar::experiments::family("uniform", 2000, 1)).size();
   EXPECT_EQ(x["molar"]["tetrahedra"].get<std::size_t>(), expected);
   EXPECT_EQ(x["cgal"]["tetrahedra"].get<std::size_t>(), expected);
+}
+
+/// --threads 2: molar inserts in parallel (adaptive/symbolic) and CGAL runs its Parallel_tag
+/// triangulation; both report 2 threads and build the one Delaunay triangulation of the points.
+TEST_F(BenchCli, TwoThreadsOnBothSides) {
+  const fs::path json = dir_ / "bench.json";
+  const CliRun r =
+      run("bench delaunay --points 3000 --repeat 1 --families uniform --seed 2 --threads 2 --json " +
+          json.string());
+  ASSERT_EQ(r.code, 0) << r.text();
+  std::istringstream out(r.out);
+  std::vector<std::vector<std::string>> lines;
+  for (std::string l; std::getline(out, l);)
+    if (!l.empty()) lines.push_back(words(l));
+  ASSERT_EQ(lines.size(), 2u) << r.out;
+  ASSERT_EQ(lines[1].size(), 12u) << r.out;
+  EXPECT_EQ(lines[1][11], "2/2") << r.out;
+  const auto j = nlohmann::json::parse(std::ifstream(json));
+  const auto expected =
+      molar::test_support::cgal_delaunay(molar::experiments::family("uniform", 3000, 2)).size();
+  for (const char* side : {"molar", "cgal"}) {
+    EXPECT_EQ(j[0][side]["threads"], 2) << side;
+    EXPECT_EQ(j[0][side]["tetrahedra"].get<std::size_t>(), expected) << side;
+  }
+  // A sequential setup says so.
+  const CliRun seq =
+      run("bench delaunay --points 3000 --repeat 1 --families uniform --threads 2 --strategy none");
+  ASSERT_EQ(seq.code, 0) << seq.text();
+  EXPECT_NE(seq.out.find("1/2"), std::string::npos) << seq.out;
 }
 
 TEST_F(BenchCli, BadOptionsExitTwo) {

@@ -56,6 +56,30 @@ TEST_F(DelaunayCli, DefaultInputIsValidDelaunayWithStats) {
   EXPECT_EQ(c.code, 0) << c.text();
 }
 
+/// --threads: with symbolic and an exact backend the .tets of 2 threads are byte-identical to one
+/// thread's, on a cospherical family too; --help says which setups stay sequential.
+TEST_F(DelaunayCli, TwoThreadsWriteTheOneThreadFile) {
+  for (const std::string family : {"uniform", "grid", "rings", "contours"}) {
+    std::string files[2];
+    for (int t = 1; t <= 2; ++t) {
+      files[t - 1] = path(family + std::to_string(t) + ".tets");
+      const std::string stats = path(family + std::to_string(t) + ".json");
+      const CliRun r = run("delaunay --random-points 4000 --family " + family + " --seed 5 --threads " +
+                           std::to_string(t) + " --quiet -o " + files[t - 1] + " --stats " + stats);
+      ASSERT_EQ(r.code, 0) << family << r.text();
+      const auto j = nlohmann::json::parse(std::ifstream(stats));
+      EXPECT_EQ(j["threads"], t) << family;
+      EXPECT_EQ(j["outcome"], "valid-delaunay") << family;
+    }
+    const std::string one = molar::test_support::slurp(files[0]);
+    EXPECT_FALSE(one.empty()) << family;
+    EXPECT_TRUE(one == molar::test_support::slurp(files[1])) << family << ": --threads 2 wrote another file";
+  }
+  const CliRun help = run("delaunay --help");
+  EXPECT_NE(help.out.find("--threads"), std::string::npos);
+  EXPECT_NE(help.out.find("insert sequentially"), std::string::npos) << help.out;
+}
+
 TEST_F(DelaunayCli, EveryExactBackendGivesTheSameFile) {
   std::string first;
   for (const char* b : {"adaptive", "exact", "cgal"}) {
