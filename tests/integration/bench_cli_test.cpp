@@ -30,6 +30,15 @@ std::vector<std::string> words(const std::string& line) {
   return w;
 }
 
+/// The bench's table: the words of each non-empty line of its standard output.
+std::vector<std::vector<std::string>> table_rows(const std::string& out) {
+  std::istringstream in(out);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) rows.push_back(words(l));
+  return rows;
+}
+
 TEST_F(BenchCli, DelaunayTableAndJson) {
   const fs::path json = dir_ / "bench.json";
   const CliRun r =
@@ -38,10 +47,7 @@ TEST_F(BenchCli, DelaunayTableAndJson) {
   ASSERT_EQ(r.code, 0) << r.text();
 
   // The table: a header with the twelve columns, then one row for the one family.
-  std::istringstream out(r.out);
-  std::vector<std::vector<std::string>> lines;
-  for (std::string l; std::getline(out, l);)
-    if (!l.empty()) lines.push_back(words(l));
+  const std::vector<std::vector<std::string>> lines = table_rows(r.out);
   ASSERT_EQ(lines.size(), 2u) << r.out;
   const std::vector<std::string> header = {"family", "points", "molar", "s",    "CGAL",   "s",    "ratio",
                                            "cpu",    "ratio",  "molar", "B/pt", "CGAL",   "B/pt", "mem",
@@ -108,10 +114,7 @@ TEST_F(BenchCli, TwoThreadsOnBothSides) {
       run("bench delaunay --points 3000 --repeat 1 --families uniform --seed 2 --threads 2 --json " +
           json.string());
   ASSERT_EQ(r.code, 0) << r.text();
-  std::istringstream out(r.out);
-  std::vector<std::vector<std::string>> lines;
-  for (std::string l; std::getline(out, l);)
-    if (!l.empty()) lines.push_back(words(l));
+  const std::vector<std::vector<std::string>> lines = table_rows(r.out);
   ASSERT_EQ(lines.size(), 2u) << r.out;
   ASSERT_EQ(lines[1].size(), 12u) << r.out;
   EXPECT_EQ(lines[1][11], "2/2") << r.out;

@@ -18,17 +18,21 @@ using triangulation::Index;
 using triangulation::Tet;
 using P3 = std::array<double, 3>;
 
+namespace {
+P3 sub(const P3& x, const P3& y) noexcept { return P3{x[0] - y[0], x[1] - y[1], x[2] - y[2]}; }
+P3 cross(const P3& x, const P3& y) noexcept {
+  return P3{x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]};
+}
+double norm(const P3& x) noexcept { return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
+double dot(const P3& x, const P3& y) noexcept { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; }
+}  // namespace
+
 double min_dihedral_sine(const P3& a, const P3& b, const P3& c, const P3& d) noexcept {
   // sin θ_e = 6V·|e| / (|n_f|·|n_g|)·(1/1) with n = twice-area normals of the two faces at edge e
   // and 6V = |det[b−a, c−a, d−a]|: (3V|e|)/(2 A_f A_g) written with |n| = 2A.
-  const auto sub = [](const P3& x, const P3& y) { return P3{x[0] - y[0], x[1] - y[1], x[2] - y[2]}; };
-  const auto cross = [](const P3& x, const P3& y) {
-    return P3{x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]};
-  };
-  const auto norm = [](const P3& x) { return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); };
   const P3 ab = sub(b, a), ac = sub(c, a), ad = sub(d, a), bc = sub(c, b), bd = sub(d, b), cd = sub(d, c);
   const P3 n_abc = cross(ab, ac);
-  const double six_v = std::abs(n_abc[0] * ad[0] + n_abc[1] * ad[1] + n_abc[2] * ad[2]);
+  const double six_v = std::abs(dot(n_abc, ad));
   // Face norms: opposite d (abc), opposite c (abd), opposite b (acd), opposite a (bcd).
   const double fd = norm(n_abc), fc = norm(cross(ab, ad)), fb = norm(cross(ac, ad)), fa = norm(cross(bc, bd));
   // Edge (x, y) joins the faces opposite the two other vertices.
@@ -197,17 +201,11 @@ class Flipper {
     for (int v = 0, k = 0; v < 4; ++v)
       if (v != own_faces[0] && v != own_faces[1]) e[k++] = q[v];
     if (label_around_edge(t, e[0], e[1], other)) return 0;
-    const auto sub = [](const P3& x, const P3& y) { return P3{x[0] - y[0], x[1] - y[1], x[2] - y[2]}; };
-    const auto cross_norm = [](const P3& x, const P3& y) {
-      return std::hypot(x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]);
-    };
     const P3 ab = sub(p_[q[1]], p_[q[0]]), ac = sub(p_[q[2]], p_[q[0]]), ad = sub(p_[q[3]], p_[q[0]]);
     const P3 bc = sub(p_[q[2]], p_[q[1]]), bd = sub(p_[q[3]], p_[q[1]]);
-    const double six_v =
-        std::abs(ab[0] * (ac[1] * ad[2] - ac[2] * ad[1]) - ab[1] * (ac[0] * ad[2] - ac[2] * ad[0]) +
-                 ab[2] * (ac[0] * ad[1] - ac[1] * ad[0]));
+    const double six_v = std::abs(dot(cross(ab, ac), ad));
     const double twice_area =
-        std::max({cross_norm(ab, ac), cross_norm(ab, ad), cross_norm(ac, ad), cross_norm(bc, bd)});
+        std::max({norm(cross(ab, ac)), norm(cross(ab, ad)), norm(cross(ac, ad)), norm(cross(bc, bd))});
     if (!(twice_area > 0) || six_v / twice_area > opt_.max_interface_move) return 0;  // altitude = 3V/A
     labels_[t] = other;
     if (improve(t)) {
