@@ -35,6 +35,7 @@ struct MeshArgs {
   double point_spacing = 0.25;
   double tolerance = 0.05;
   std::string interior = "auto";
+  std::string layers = "none";
   std::string repair = "on";
   std::string flips = "on";
   double flip_target = 20.0;
@@ -71,7 +72,9 @@ each, cut first with the options of `molar slices from-stl` (--spacing, --axis o
 cut into 12 slices 1 mm apart (the published method's set-up). Stages (tooth/README.md, "The tooth mesh"):
   1 points     the contours' B-spline points (--point-spacing) and, with --interior auto, a grid on
                each cut inside the tooth, as fine as the cuts are apart, kept half a spacing off the
-               contours;
+               contours; with --layers, planes of points between the cuts: on each, the labelling
+               fields' zero sets (the cuts' contour points moved onto them) a point spacing apart,
+               and on the middle one the interior grid;
   2 delaunay   the chosen --predicates x --strategy (default adaptive/symbolic);
   3 conformity every tetrahedron between two adjacent cuts (a point on the crossed cut kills each
                one that spans a cut) and every contour segment a mesh edge (encroached segments
@@ -131,6 +134,12 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
   sub->add_option("--interior", a->interior, "interior points on each cut: auto or none")
       ->check(CLI::IsMember({"auto", "none"}))
       ->capture_default_str();
+  sub->add_option("--layers", a->layers,
+                  "points between the cuts: none (the published method), auto (layers about one point "
+                  "spacing apart) or a number of layers per slab; each layer gets the material "
+                  "boundaries' points and its middle one an interior grid")
+      ->check(CLI::IsMember({"none", "auto"}) | CLI::Range(0, 64))
+      ->capture_default_str();
   sub->add_option("--repair", a->repair, "interface repair: on or off")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
@@ -176,9 +185,7 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
       const std::filesystem::path path(o);
       if (!tooth::is_fem_extension(path) && path.extension() != ".tets")
         throw UsageError("mesh: " + o + ": unknown mesh extension (.vtu .msh .inp .mesh .node .tets)");
-      outputs.emplace_back(o);
-      if (path.extension() == ".node")
-        outputs.emplace_back(std::filesystem::path(o).replace_extension(".ele"));
+      outputs.emplace_back(o);  // a .node's .ele is among its companions (io::companion_files)
     }
     if (!a->stats.empty()) outputs.emplace_back(a->stats);
     io::require_distinct_files(inputs, outputs);
@@ -211,6 +218,7 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
     o.points.point_spacing = a->point_spacing;
     o.points.fit.tolerance = a->tolerance;
     o.interior_spacing = a->interior == "auto" ? -1.0 : 0.0;
+    o.layers = a->layers == "auto" ? -1 : a->layers == "none" ? 0 : std::stoi(a->layers);
     o.repair = a->repair == "on";
     o.improve = a->flips == "on";
     o.flip_target_degrees = a->flip_target;
@@ -250,11 +258,12 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
       j["quality"] = tooth::to_json(quality);
       j["seconds"]["check"] = check_seconds;
       j["seconds"]["quality"] = quality_seconds;
-      j["options"] = {{"materials", a->materials}, {"predicates", a->predicates},
-                      {"strategy", a->strategy},   {"point_spacing", a->point_spacing},
-                      {"tolerance", a->tolerance}, {"interior", a->interior},
-                      {"repair", a->repair},       {"labels", a->labels},
-                      {"flips", a->flips},         {"flip_target", a->flip_target}};
+      j["options"] = {{"materials", a->materials},    {"predicates", a->predicates},
+                      {"strategy", a->strategy},      {"point_spacing", a->point_spacing},
+                      {"tolerance", a->tolerance},    {"interior", a->interior},
+                      {"layers", a->layers},          {"repair", a->repair},
+                      {"labels", a->labels},          {"flips", a->flips},
+                      {"flip_target", a->flip_target}};
       j["provenance"] = experiments::current_provenance_json();  // papers/ names it in its captions
       io::write_atomically(a->stats, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
     }

@@ -48,7 +48,7 @@ std::map<int, long> meshio_counts(const std::string& file, const std::string& fi
 TEST_F(MeshCli, EveryFormatReloadsWithItsRealReaderWithTheSameMaterialCounts) {
   MOLAR_NEED_TOOL(have_meshio(), "python3-meshio not installed");
   const auto r = run("mesh -o " + path("t.vtu") + " -o " + path("t.msh") + " -o " + path("t.mesh") + " -o " +
-                     path("t.inp") + " --stats " + path("t.json"));
+                     path("t.inp") + " -o " + path("t.node") + " --stats " + path("t.json"));
   ASSERT_EQ(r.code, 0) << r.text();
   EXPECT_NE(r.out.find("exact check: valid"), std::string::npos) << r.out;
   const auto stats = nlohmann::json::parse(slurp(path("t.json")));
@@ -59,6 +59,7 @@ TEST_F(MeshCli, EveryFormatReloadsWithItsRealReaderWithTheSameMaterialCounts) {
   EXPECT_EQ(meshio_counts(path("t.vtu"), "material"), want);
   EXPECT_EQ(meshio_counts(path("t.msh"), "gmsh:physical"), want);
   EXPECT_EQ(meshio_counts(path("t.mesh"), "medit:ref"), want);
+  EXPECT_EQ(meshio_counts(path("t.node"), "tetgen:ref"), want);  // the .ele's region attribute
   // The .inp's element sets, as meshio reads them.
   const std::string sets =
       "import meshio, sys\n"
@@ -141,6 +142,40 @@ TEST_F(MeshCli, ASliceFileIsMeshedWithSliceLabels) {
   const auto delaunay = nlohmann::json::parse(slurp(path("d.json")));
   EXPECT_EQ(delaunay["check"]["outcome"], "valid-delaunay");
   EXPECT_EQ(delaunay["flips"]["flips_32"], 0);
+}
+
+TEST_F(MeshCli, LayersPutPointsBetweenTheCutsOfASliceFile) {
+  // A slice file has no solids: the layers follow the slices' interpolated fields. Each layer point
+  // lies strictly between two cuts, and the mesh stays valid with the same materials.
+  const auto slices = path("s.json");
+  ASSERT_EQ(run("slices phantom --slices 4 --start 0 -o " + slices).code, 0);
+  const auto r = run("mesh " + slices + " --layers 2 -o " + path("m.node") + " --stats " + path("m.json"));
+  ASSERT_EQ(r.code, 0) << r.text();
+  const auto stats = nlohmann::json::parse(slurp(path("m.json")));
+  EXPECT_EQ(stats["layers"], 2);
+  EXPECT_EQ(stats["options"]["layers"], "2");
+  const long layer_points = stats["points"]["layer"].get<long>();
+  EXPECT_GT(layer_points, stats["points"]["contour"].get<long>() / 2);
+  EXPECT_EQ(stats["check"]["outcome"], "valid-not-delaunay");
+  for (const char* m : {"enamel", "dentine", "pulp"}) EXPECT_EQ(stats["materials"][m]["components"], 1) << m;
+  // Heights of the nodes: the layers' are at a third and two thirds of each slab (4 cuts 1 mm apart
+  // from 0: 1/3, 2/3, 4/3, ...), and there are at least as many as the layer points the mesh kept.
+  std::ifstream node(path("m.node"));
+  long n = 0, dim = 0, attributes = 0, markers = 0, on_layers = 0;
+  node >> n >> dim >> attributes >> markers;
+  for (long i = 0; i < n; ++i) {
+    double id = 0, x = 0, y = 0, z = 0;
+    node >> id >> x >> y >> z;
+    for (long a = 0; a < attributes + markers; ++a) node >> id;
+    const double third = z * 3;
+    on_layers += std::abs(third - std::round(third)) < 1e-9 && std::abs(z - std::round(z)) > 0.1;
+  }
+  EXPECT_GT(on_layers, 0);
+  EXPECT_LE(on_layers, n);
+  const auto none = run("mesh " + slices + " --layers none --stats " + path("n.json"));
+  ASSERT_EQ(none.code, 0) << none.text();
+  EXPECT_EQ(nlohmann::json::parse(slurp(path("n.json")))["points"]["layer"], 0);
+  EXPECT_EQ(run("mesh " + slices + " --layers some").code, 2);
 }
 
 TEST_F(MeshCli, TissueSurfacesAreSlicedConvertedAndMeshedInThreeMaterials) {

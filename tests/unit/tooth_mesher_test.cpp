@@ -9,11 +9,13 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <set>
 
 #include "molar/io/error.hpp"
 #include "molar/tooth/phantom.hpp"
 #include "molar/tooth/points.hpp"
+#include "molar/tooth/quality_flips.hpp"
 #include "molar/triangulation/checker.hpp"
 
 namespace molar::tooth {
@@ -39,16 +41,25 @@ const std::shared_ptr<const MolarPhantom>& phantom_ptr() {
 
 const MolarPhantom& phantom() { return *phantom_ptr(); }
 
-/// The phantom at the paper's 12 cuts, labelled by the solids (default) or by the slices.
-const Meshed& phantom_mesh(bool slice_labels) {
-  static std::map<bool, Meshed> cache;
-  auto it = cache.find(slice_labels);
+/// How the phantom is meshed: labelled by the solids (default) or by the slices; points on the cuts
+/// only (the published method) or also on layers between them (`--layers auto`).
+struct Setup {
+  bool slice_labels = false;
+  bool layers = false;
+  auto operator<=>(const Setup&) const = default;
+};
+
+/// The phantom at the paper's 12 cuts.
+const Meshed& phantom_mesh(Setup setup) {
+  static std::map<Setup, Meshed> cache;
+  auto it = cache.find(setup);
   if (it != cache.end()) return it->second;
   Meshed m;
   m.set = phantom_slices(phantom(), phantom_heights());
-  m.options.slice_labels = slice_labels;
+  m.options.slice_labels = setup.slice_labels;
+  m.options.layers = setup.layers ? -1 : 0;
   m.mesh = mesh_slices(m.set, m.options, m.report, phantom_solids(phantom_ptr()), "phantom");
-  return cache.emplace(slice_labels, std::move(m)).first->second;
+  return cache.emplace(setup, std::move(m)).first->second;
 }
 
 Vec3 point(const MaterialMesh& m, Index v) {
@@ -60,7 +71,7 @@ double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) {
   return std::abs(ux * vy - uy * vx) / 2;
 }
 
-class PhantomMesh : public ::testing::TestWithParam<bool> {};
+class PhantomMesh : public ::testing::TestWithParam<Setup> {};
 
 TEST_P(PhantomMesh, IsValidAndPositivelyOrientedByTheExactChecker) {
   const auto& m = phantom_mesh(GetParam());
@@ -189,7 +200,7 @@ TEST_P(PhantomMesh, MaterialVolumesMatchTheSolidsBetweenTheFirstAndLastCut) {
   // rule cannot see a horn that ends between two cuts (the trapezoid rule over the slices' pulp
   // areas is itself 16 % short of the solid's pulp), the solids can, down to the interface repair's
   // tolerance.
-  const std::array<double, 4> tolerance{0, 0.03, 0.02, GetParam() ? 0.20 : 0.10};
+  const std::array<double, 4> tolerance{0, 0.03, 0.02, GetParam().slice_labels ? 0.20 : 0.10};
   for (int i = 1; i < 4; ++i) {
     const double v = m.report.volume_per_material[static_cast<std::size_t>(i)];
     EXPECT_NEAR(v / solid[static_cast<std::size_t>(i)], 1.0, tolerance[static_cast<std::size_t>(i)])
@@ -240,15 +251,49 @@ TEST_P(PhantomMesh, ReportsTheRepairItDidAndLeft) {
   // three-material phantom), not what the rounds did not reach.
   EXPECT_LE(r.ruptures_left_at_min_edge, r.ruptures_left);
   EXPECT_GE(2 * r.ruptures_left_at_min_edge, r.ruptures_left);
-  if (!GetParam()) {
+  if (!GetParam().slice_labels) {
     EXPECT_GT(r.labelled_by_solid, 0u);
     EXPECT_GT(r.slice_vs_solid_disagreements, 0u);
     EXPECT_LT(r.slice_vs_solid_disagreements, r.labelled_by_solid);
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Labels, PhantomMesh, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "BySlices" : "BySolids"; });
+INSTANTIATE_TEST_SUITE_P(Labels, PhantomMesh,
+                         ::testing::Values(Setup{false, false}, Setup{true, false}, Setup{false, true},
+                                           Setup{true, true}),
+                         [](const auto& info) {
+                           return std::string(info.param.slice_labels ? "BySlices" : "BySolids") +
+                                  (info.param.layers ? "WithLayers" : "");
+                         });
+
+// Points between the cuts are what the slivers lacked: with layers about a point spacing apart
+// fewer than a third as many tetrahedra have a dihedral angle below 5 degrees (1532 -> 230 on the
+// phantom), in a mesh about twice as large, and the worst angle is larger. Without the layers'
+// points (planted: add_layers returning early) both comparisons fail.
+TEST(ToothMesh, LayersBetweenTheCutsLeaveFewerSlivers) {
+  for (const bool slice_labels : {false, true}) {
+    const auto& plain = phantom_mesh({slice_labels, false});
+    const auto& layered = phantom_mesh({slice_labels, true});
+    EXPECT_EQ(plain.report.layers, 0u);
+    EXPECT_EQ(layered.report.layers, 3u);  // 1 mm cuts, 0.25 mm spacing
+    EXPECT_GT(layered.report.layer_points, plain.report.contour_points);
+    const auto below_5 = [](const Meshed& m) {
+      std::size_t n = 0;
+      for (std::size_t t = 0; t < m.mesh.mesh.tets.size(); ++t) {
+        const Tet& q = m.mesh.mesh.tets[t];
+        const double s = min_dihedral_sine(point(m.mesh, q[0]), point(m.mesh, q[1]), point(m.mesh, q[2]),
+                                           point(m.mesh, q[3]));
+        n += s < std::sin(5.0 * std::numbers::pi / 180);
+      }
+      return n;
+    };
+    const std::size_t a = below_5(plain), b = below_5(layered);
+    RecordProperty(slice_labels ? "below_5_by_slices" : "below_5_by_solids",
+                   std::to_string(a) + " -> " + std::to_string(b));
+    EXPECT_LT(3 * b, a);
+    EXPECT_GT(layered.report.flips.min_sine_after, plain.report.flips.min_sine_after);
+  }
+}
 
 TEST(ToothMesh, IsDeterministic) {
   const SliceSet set = phantom_slices(phantom(), phantom_heights(4, 1.0, 0.0));
@@ -263,7 +308,7 @@ TEST(ToothMesh, IsDeterministic) {
 }
 
 TEST(ToothMesh, EnamelOnlyIsOneSolidWithTheToothsVolume) {
-  const auto& three = phantom_mesh(true);
+  const auto& three = phantom_mesh({.slice_labels = true});
   ToothMeshOptions o;
   o.enamel_only = true;
   o.slice_labels = true;

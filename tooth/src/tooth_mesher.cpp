@@ -99,6 +99,8 @@ class Mesher {
   }
   void make_points();
   void add_scaffold(const std::vector<std::vector<Contour>>& contours);
+  void add_layers(const std::vector<std::vector<Contour>>& contours);
+  double grid_spacing() const;
   void insert(const std::vector<Vec3>& pts, const std::vector<std::int32_t>& cuts);
   /// The current mesh: tets (names), neighbours, and positions of every name (strategy Steiner
   /// points appended to the vertex table as they appear).
@@ -212,6 +214,7 @@ void Mesher::make_points() {
   }
   fields_ = std::make_unique<SliceFields>(contours, heights_);
   add_scaffold(contours);
+  add_layers(contours);
   // Trapezoid-rule volumes over the regions' areas (enamel = tooth − dentine, dentine = dentine − pulp).
   std::vector<std::array<double, 4>> areas(contours.size());
   for (std::size_t s = 0; s < contours.size(); ++s) {
@@ -241,11 +244,18 @@ void Mesher::make_points() {
       if (c.boundary == Boundary::enamel || (!has_enamel && c.boundary == Boundary::dentine))
         region[0] += signed_a;
     }
-    areas[s] = {0.0, region[0] - region[1], region[1] - region[2], region[2]};
+    areas[s] = opt_.enamel_only
+                   ? std::array<double, 4>{0.0, region[0], 0.0, 0.0}
+                   : std::array<double, 4>{0.0, region[0] - region[1], region[1] - region[2], region[2]};
   }
   for (std::size_t s = 0; s + 1 < contours.size(); ++s)
     for (int m = 1; m < 4; ++m)
       rep_.trapezoid_volume[m] += (areas[s][m] + areas[s + 1][m]) / 2 * (heights_[s + 1] - heights_[s]);
+}
+
+double Mesher::grid_spacing() const {
+  const double slab = (heights_.back() - heights_.front()) / static_cast<double>(heights_.size() - 1);
+  return opt_.interior_spacing > 0 ? opt_.interior_spacing : slab;
 }
 
 void Mesher::add_scaffold(const std::vector<std::vector<Contour>>& contours) {
@@ -254,8 +264,7 @@ void Mesher::add_scaffold(const std::vector<std::vector<Contour>>& contours) {
   // over the rectangle, whose side faces join adjacent cuts only; without it the convex hull's faces
   // join far-apart cuts, and a hull face can never be removed by inserting points inside the hull.
   // (The published method's bounding box plays the same part for Watson's algorithm.)
-  const double slab = (heights_.back() - heights_.front()) / static_cast<double>(heights_.size() - 1);
-  const double g = opt_.interior_spacing > 0 ? opt_.interior_spacing : slab;
+  const double g = grid_spacing();
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
   for (const auto& slice : contours)
     for (const auto& c : slice)
@@ -306,6 +315,122 @@ void Mesher::add_scaffold(const std::vector<std::vector<Contour>>& contours) {
         else
           ++rep_.scaffold_points;
       }
+  }
+}
+
+void Mesher::add_layers(const std::vector<std::vector<Contour>>& contours) {
+  // Points between the cuts. With points on the cuts only, every tetrahedron between two cuts joins
+  // points a point spacing apart on one cut to points a whole slab away on the next, and where a
+  // material wall runs straight across a slab, four such points are nearly coplanar: most of the
+  // slivers the flips cannot remove are of that kind (tooth/README.md, "Known limits"). Layers at
+  // about one point spacing give the walls points in between. On each layer, the zero set of each
+  // labelling field (the same field that labels the tetrahedra: the solids where there are some, else
+  // the slices' interpolation) is found by moving the contour points of the two cuts around it onto
+  // it along the field's gradient (Newton steps, forward differences), then thinned to one point per
+  // 0.75 spacing. A contour point whose region ends inside the slab (a canal that closes, a root
+  // tip) finds no zero within a slab thickness and adds nothing.
+  const double s = opt_.points.point_spacing;
+  std::size_t layers = 0;
+  if (opt_.layers > 0) {
+    layers = static_cast<std::size_t>(opt_.layers);
+  } else if (opt_.layers < 0) {
+    const double slab = (heights_.back() - heights_.front()) / static_cast<double>(heights_.size() - 1);
+    layers = static_cast<std::size_t>(std::max(0.0, std::round(slab / s) - 1.0));
+  }
+  rep_.layers = layers;
+  if (layers == 0) return;
+  const double keep = 0.75 * s, step = 1e-3 * s;
+  const double g = grid_spacing();
+  const auto region_of = [](Boundary b) {
+    return b == Boundary::enamel ? 0 : b == Boundary::dentine ? 1 : 2;
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::array<double, 2>>> taken;
+  const auto cell_key = [&](double x, double y) {
+    const auto i = static_cast<std::int64_t>(std::floor(x / keep));
+    const auto j = static_cast<std::int64_t>(std::floor(y / keep));
+    return (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) ^
+           (static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4Full);
+  };
+  const auto free_at = [&](double x, double y) {
+    const auto i = static_cast<std::int64_t>(std::floor(x / keep));
+    const auto j = static_cast<std::int64_t>(std::floor(y / keep));
+    for (std::int64_t di = -1; di <= 1; ++di)
+      for (std::int64_t dj = -1; dj <= 1; ++dj) {
+        const auto it = taken.find((static_cast<std::uint64_t>(i + di) * 0x9E3779B97F4A7C15ull) ^
+                                   (static_cast<std::uint64_t>(j + dj) * 0xC2B2AE3D27D4EB4Full));
+        if (it == taken.end()) continue;
+        for (const auto& q : it->second)
+          if ((q[0] - x) * (q[0] - x) + (q[1] - y) * (q[1] - y) < keep * keep) return false;
+      }
+    return true;
+  };
+  for (std::size_t k = 0; k + 1 < heights_.size(); ++k) {
+    const double h0 = heights_[k], thickness = heights_[k + 1] - h0;
+    for (std::size_t j = 1; j <= layers; ++j) {
+      const double h = h0 + thickness * static_cast<double>(j) / static_cast<double>(layers + 1);
+      taken.clear();
+      // The nearer cut's contours first: on a layer near cut k the zero set is nearly cut k's.
+      const std::array<std::size_t, 2> from =
+          2 * j <= layers + 1 ? std::array<std::size_t, 2>{k, k + 1} : std::array<std::size_t, 2>{k + 1, k};
+      for (const std::size_t c : from)
+        for (const auto& contour : contours[c]) {
+          const int r = region_of(contour.boundary);
+          for (const auto& seed : contour.points) {
+            double x = seed[0], y = seed[1];
+            bool found = false;
+            for (int it = 0; it < 12; ++it) {
+              const double f = sample({x, y, h}, -1)[r];
+              if (!std::isfinite(f)) break;
+              if (std::abs(f) < 1e-4 * s) {
+                found = true;
+                break;
+              }
+              const double gx = (sample({x + step, y, h}, -1)[r] - f) / step;
+              const double gy = (sample({x, y + step, h}, -1)[r] - f) / step;
+              const double g2 = gx * gx + gy * gy;
+              if (!(g2 > 1e-12)) break;
+              x -= f * gx / g2;
+              y -= f * gy / g2;
+              if ((x - seed[0]) * (x - seed[0]) + (y - seed[1]) * (y - seed[1]) > thickness * thickness)
+                break;
+            }
+            if (!found || !free_at(x, y)) continue;
+            taken[cell_key(x, y)].push_back({x, y});
+            v_.add({x, y, h}, -1, false);
+            ++rep_.layer_points;
+          }
+        }
+      if (j != (layers + 1) / 2 || opt_.interior_spacing == 0.0) continue;
+      // The middle layer's interior grid, a quarter spacing off both cuts' grids (which are
+      // staggered by half a spacing from each other), half a spacing off every zero set. (A grid on
+      // every layer, alternately staggered, was tried: 30 % more tetrahedra and no fewer slivers.)
+      // In the enamel-only mesh the junction's and the pulp's zero sets are kept too: they are no
+      // interfaces there but fill the solid between the cuts (without them, 908 tetrahedra below 5
+      // degrees instead of 192).
+      const double shift = g / 4;
+      double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+      for (const std::size_t c : from)
+        for (const auto& contour : contours[c])
+          for (const auto& p : contour.points) {
+            x0 = std::min(x0, p[0]);
+            y0 = std::min(y0, p[1]);
+            x1 = std::max(x1, p[0]);
+            y1 = std::max(y1, p[1]);
+          }
+      if (!(x0 <= x1)) continue;
+      for (auto i = static_cast<long long>(std::ceil((x0 - shift) / g));
+           shift + static_cast<double>(i) * g <= x1; ++i)
+        for (auto jj = static_cast<long long>(std::ceil((y0 - shift) / g));
+             shift + static_cast<double>(jj) * g <= y1; ++jj) {
+          const double x = shift + static_cast<double>(i) * g, y = shift + static_cast<double>(jj) * g;
+          const auto phi = sample({x, y, h}, -1);
+          if (!(phi[0] < 0) || std::abs(phi[0]) < g / 2 || std::abs(phi[1]) < g / 2 ||
+              std::abs(phi[2]) < g / 2)
+            continue;
+          v_.add({x, y, h}, -1, false);
+          ++rep_.layer_interior_points;
+        }
+    }
   }
 }
 
@@ -1155,10 +1280,16 @@ MaterialMesh Mesher::run() {
 nlohmann::json to_json(const ToothMeshReport& r) {
   nlohmann::json j;
   j["slices"] = r.slices;
-  j["points"] = {{"contour", r.contour_points},   {"interior", r.interior_points},
-                 {"scaffold", r.scaffold_points}, {"frame", r.frame_points},
-                 {"slab", r.slab_points},         {"segment", r.segment_points},
-                 {"repair", r.repair_points}};
+  j["points"] = {{"contour", r.contour_points},
+                 {"interior", r.interior_points},
+                 {"scaffold", r.scaffold_points},
+                 {"frame", r.frame_points},
+                 {"slab", r.slab_points},
+                 {"segment", r.segment_points},
+                 {"repair", r.repair_points},
+                 {"layer", r.layer_points},
+                 {"layer_interior", r.layer_interior_points}};
+  j["layers"] = r.layers;
   j["conformity"] = {{"rounds", r.conformity_rounds},
                      {"spanning_left", r.spanning_left},
                      {"missing_segments_left", r.missing_segments_left}};
@@ -1217,7 +1348,11 @@ std::string summary_text(const ToothMeshReport& r) {
   }
   os << "\npoints: " << r.contour_points << " on contours, " << r.interior_points << " interior, "
      << r.scaffold_points + r.frame_points << " scaffold outside the tooth, " << r.slab_points << " slab, "
-     << r.segment_points << " segment, " << r.repair_points << " repair\n";
+     << r.segment_points << " segment, " << r.repair_points << " repair";
+  if (r.layers)
+    os << "; between the cuts " << r.layers << " layers per slab: " << r.layer_points << " on boundaries, "
+       << r.layer_interior_points << " interior";
+  os << "\n";
   os << "volume (mm^3, mesh / trapezoid rule):";
   for (Material m : tissues) {
     const auto i = static_cast<std::size_t>(m);

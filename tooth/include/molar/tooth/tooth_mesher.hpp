@@ -45,6 +45,12 @@ struct ToothMeshOptions {
   /// rectangle around the contours sampled at this spacing (or the mean distance between cuts) on
   /// every cut, is always added.
   double interior_spacing = -1.0;
+  /// Layers of points between adjacent cuts (tooth/README.md, "Points between the cuts"): each
+  /// slab gets this many planes at equal heights, and on each the zero sets of the labelling fields
+  /// (the two cuts' contour points moved onto them), a point every point spacing; the middle layer
+  /// also gets the interior grid. 0: none (the published method: points on the cuts only). Negative:
+  /// auto, as many as make the layers about one point spacing apart (slab thickness / spacing − 1).
+  int layers = 0;
   bool repair = true;
   /// Sliver removal by 2-3, 3-2 and 4-4 flips inside each material after the repair
   /// (quality_flips.hpp): the mesh then is no longer Delaunay, but keeps every point, the cuts'
@@ -78,12 +84,15 @@ struct ToothMeshOptions {
 struct ToothMeshReport {
   std::size_t slices = 0;
   std::size_t contour_points = 0;
-  std::size_t interior_points = 0;  ///< grid points on the cuts inside the tooth
-  std::size_t scaffold_points = 0;  ///< grid points on the cuts outside the tooth (carved away)
-  std::size_t frame_points = 0;     ///< the rectangle around the contours on every cut
-  std::size_t slab_points = 0;      ///< inserted on cuts to kill tetrahedra spanning a cut
-  std::size_t segment_points = 0;   ///< midpoints of encroached contour segments
-  std::size_t repair_points = 0;    ///< interface zero crossings and midpoints
+  std::size_t interior_points = 0;        ///< grid points on the cuts inside the tooth
+  std::size_t scaffold_points = 0;        ///< grid points on the cuts outside the tooth (carved away)
+  std::size_t frame_points = 0;           ///< the rectangle around the contours on every cut
+  std::size_t layers = 0;                 ///< layers of points per slab (ToothMeshOptions::layers resolved)
+  std::size_t layer_points = 0;           ///< on the material boundaries between the cuts (layers)
+  std::size_t layer_interior_points = 0;  ///< grid points inside the tooth on the middle layer
+  std::size_t slab_points = 0;            ///< inserted on cuts to kill tetrahedra spanning a cut
+  std::size_t segment_points = 0;         ///< midpoints of encroached contour segments
+  std::size_t repair_points = 0;          ///< interface zero crossings and midpoints
   std::size_t conformity_rounds = 0;
   std::size_t spanning_left = 0;  ///< tetrahedra still spanning a cut (0 unless the bound hit)
   std::size_t missing_segments_left = 0;
