@@ -57,10 +57,12 @@ class Record:
         p = d["points"]
         self.steiner = p.get("slab", 0) + p.get("segment", 0) + p.get("repair", 0)
         self.quality = {q["name"]: q for q in d["quality"]["materials"]}
+        # Points between the cuts (molar mesh --layers); records before the option have none.
+        self.layers = str(d["options"].get("layers", "none"))
 
     def label(self):
         what = "enamel only" if self.kind == "enamel" else "three materials"
-        return f"{self.source}, {what}"
+        return f"{self.source}, {what}" + ("" if self.layers == "none" else f", --layers {self.layers}")
 
 
 def table_counts(records):
@@ -145,41 +147,51 @@ def table_mesh3(records, m3, m3_name):
     if not phantom:
         return None, []
     m3_total = m3["quality"]["total"]["tets"]
-    r = min(phantom, key=lambda r: abs(r.total - m3_total))
+    # One molar column per point set-up (points on the cuts only; with layers between them): of each,
+    # the record whose tetrahedra come closest to Mesh_3's.
+    cols = []
+    for layered in (False, True):
+        rs = [r for r in phantom if (r.layers != "none") == layered]
+        if rs:
+            cols.append(min(rs, key=lambda r: abs(r.total - m3_total)))
     q3 = {q["name"]: q for q in m3["quality"]["materials"]}
     rows = []
 
-    def add(measure, a, b, digits=0):
-        rows.append([measure, num(a, digits), num(b, digits)])
+    def add(measure, values, b, digits=0):
+        rows.append([measure] + [num(a, digits) for a in values] + [num(b, digits)])
 
     for m in MATERIALS:
-        add(f"tets, {m}", r.tets[m], q3.get(m, {}).get("tets"))
-    add("tets, total", r.total, m3_total)
+        add(f"tets, {m}", [r.tets[m] for r in cols], q3.get(m, {}).get("tets"))
+    add("tets, total", [r.total for r in cols], m3_total)
     for m in MATERIALS:
-        a, b = r.quality.get(m, {}), q3.get(m, {})
-        add(f"min dihedral, {m} (°)", a.get("min_dihedral"), b.get("min_dihedral"), 2)
-        add(f"max dihedral, {m} (°)", a.get("max_dihedral"), b.get("max_dihedral"), 2)
+        qs, b = [r.quality.get(m, {}) for r in cols], q3.get(m, {})
+        add(f"min dihedral, {m} (°)", [a.get("min_dihedral") for a in qs], b.get("min_dihedral"), 2)
+        add(f"max dihedral, {m} (°)", [a.get("max_dihedral") for a in qs], b.get("max_dihedral"), 2)
         for p in ("p5", "p50", "p95"):
-            add(f"radius ratio {p}, {m}", a.get(f"radius_ratio_{p}"), b.get(f"radius_ratio_{p}"), 3)
-        add(f"tets < 5° / > 175°, {m}", f"{num(a.get('below_5'))} / {num(a.get('above_175'))}",
-            f"{num(b.get('below_5'))} / {num(b.get('above_175'))}")
+            add(f"radius ratio {p}, {m}", [a.get(f"radius_ratio_{p}") for a in qs], b.get(f"radius_ratio_{p}"), 3)
+        rows.append([f"tets < 5° / > 175°, {m}"] + [f"{num(a.get('below_5'))} / {num(a.get('above_175'))}" for a in qs] +
+                    [f"{num(b.get('below_5'))} / {num(b.get('above_175'))}"])
     for m in MATERIALS:
-        v, t, v3 = r.d["materials"][m]["volume"], r.d["materials"][m]["trapezoid_volume"], m3["volumes"].get(m)
-        rows.append([f"volume, {m} (mm³)", num(v, 2), num(v3, 2)])
-        rows.append([f"  Δ against the slices' trapezoid volume {num(t, 2)} mm³", pct(v, t), pct(v3, t)])
-        rows.append([f"  Δ molar against Mesh_3", pct(v, v3), ""])
-    add("time (s)", r.d["seconds"]["total"], m3["seconds"], 2)
+        v3 = m3["volumes"].get(m)
+        vs = [r.d["materials"][m]["volume"] for r in cols]
+        t = cols[0].d["materials"][m]["trapezoid_volume"]
+        rows.append([f"volume, {m} (mm³)"] + [num(v, 2) for v in vs] + [num(v3, 2)])
+        rows.append([f"  Δ against the slices' trapezoid volume {num(t, 2)} mm³"] + [pct(v, t) for v in vs] + [pct(v3, t)])
+        rows.append(["  Δ molar against Mesh_3"] + [pct(v, v3) for v in vs] + [""])
+    add("time (s)", [r.d["seconds"]["total"] for r in cols], m3["seconds"], 2)
     crit = m3.get("criteria", {})
-    notes = [f"molar: {r.name} ({r.label()}, point spacing {num(r.spacing, 2)} mm: of the three-material phantom "
-             f"records, the one whose tetrahedra come closest to Mesh_3's). Mesh_3: {m3_name} "
+    names = "; ".join(f"{r.name} ({r.label()}, point spacing {num(r.spacing, 2)} mm)" for r in cols)
+    notes = [f"molar: {names}; of the three-material phantom records of each point set-up, the one whose "
+             f"tetrahedra come closest to Mesh_3's. Mesh_3: {m3_name} "
              f"({m3.get('mesher', 'CGAL Mesh_3')}, facet size {crit.get('facet_size')} mm, cell size "
              f"{crit.get('cell_size')} mm, facet distance {crit.get('facet_distance')} mm).",
              "molar meshes the tooth between its first and last cut and the trapezoid rule integrates the "
              "slices over the same range; Mesh_3 meshes the phantom's whole solids (the roots below the lowest "
              "cut, the cusp tips above the highest), so its dentine and pulp exceed the sliced volume by "
              "construction. Time: molar's total run time, Mesh_3's make_mesh_3 wall time."]
-    return Table("molar against CGAL Mesh_3 on the phantom", ["measure", "molar", "CGAL Mesh_3"], rows,
-                 align="lrr", notes=notes), []
+    heads = ["molar" if r.layers == "none" else f"molar --layers {r.layers}" for r in cols]
+    return Table("molar against CGAL Mesh_3 on the phantom", ["measure"] + heads + ["CGAL Mesh_3"], rows,
+                 align="l" + "r" * (len(cols) + 1), notes=notes), []
 
 
 def is_mesh3(d):

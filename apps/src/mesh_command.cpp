@@ -42,6 +42,7 @@ struct MeshArgs {
   std::string labels = "auto";
   int phantom_slices = 12;
   double phantom_spacing = 1.0;
+  std::optional<double> phantom_start;
   std::vector<std::string> outputs;
   std::string stats;
   std::string element = "C3D4";
@@ -163,6 +164,10 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
   sub->add_option("--phantom-spacing", a->phantom_spacing, "phantom: distance between cuts (mm)")
       ->check(finite_positive)
       ->capture_default_str();
+  sub->add_option("--phantom-start", a->phantom_start,
+                  "phantom: height of the first cut (mm above the CEJ; default: the cuts centred as "
+                  "the paper's, -4.5 for 12 cuts 1 mm apart)")
+      ->check(CLI::Number);
   sub->add_option("-o,--output", a->outputs, "mesh files to write (.vtu .msh .inp .mesh .node .tets)");
   sub->add_option("--element", a->element, ".inp element: C3D4 or C3D10 (straight-sided mid-edge nodes)")
       ->check(CLI::IsMember({"C3D4", "C3D10"}))
@@ -195,7 +200,7 @@ void add_mesh_command(CLI::App& app, int& exit_code) {
     std::string file = a->inputs.empty() ? std::string("phantom") : a->inputs.front();
     if (a->inputs.empty()) {
       file = "phantom";
-      const auto heights = tooth::phantom_heights(a->phantom_slices, a->phantom_spacing);
+      const auto heights = tooth::phantom_heights(a->phantom_slices, a->phantom_spacing, a->phantom_start);
       if (stderr_is_terminal()) std::cerr << "cutting the phantom at " << heights.size() << " heights...\n";
       auto phantom = std::make_shared<const tooth::MolarPhantom>();
       set = tooth::phantom_slices(*phantom, heights);

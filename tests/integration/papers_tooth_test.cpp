@@ -97,6 +97,32 @@ TEST(PapersTooth, Table2AndFiguresComeFromMolarsRecords) {
   EXPECT_NE(md.find("Closest to the paper's counts"), std::string::npos) << md;
   EXPECT_NE(tex.find("\\toprule"), std::string::npos) << tex;
 
+  // Beside Mesh_3: one molar column per point set-up (on the cuts; with layers between them). The
+  // Mesh_3 document is the three-material record's own quality under another name, so that only the
+  // layout is under test here (mesh3_phantom_test runs the real Mesh_3 program).
+  r = run_shell(quote(MOLAR_BINARY) + " mesh --point-spacing 2 --layers 1 --stats " +
+                quote(dir / "layers.json"));
+  ASSERT_EQ(r.status, 0) << r.out;
+  r = run_shell(
+      "/usr/bin/python3 -c \"import json,sys; d=json.load(open(sys.argv[1])); "
+      "json.dump({'mesher': 'CGAL Mesh_3 (test)', 'seconds': 1.5, 'criteria': {}, 'quality': d['quality'], "
+      "'volumes': {m: d['materials'][m]['volume'] for m in d['materials']}}, open(sys.argv[2], 'w'))\" " +
+      quote(dir / "three.json") + " " + quote(dir / "mesh3.json"));
+  ASSERT_EQ(r.status, 0) << r.out;
+  r = run_shell("/usr/bin/python3 " + quote(papers + "tooth_table.py") + " " + quote(dir / "three.json") +
+                " " + quote(dir / "layers.json") + " --mesh3 " + quote(dir / "mesh3.json") + " -o " +
+                quote(dir / "m3"));
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string m3 = slurp(dir / "m3" / "table2.md");
+  EXPECT_NE(m3.find("| measure | molar | molar --layers 1 | CGAL Mesh_3 |"), std::string::npos) << m3;
+  const long three_total = total_tets(dir / "three.json"), layers_total = total_tets(dir / "layers.json");
+  EXPECT_GT(layers_total, three_total);
+  EXPECT_NE(m3.find("| tets, total | " + grouped(three_total) + " | " + grouped(layers_total) + " | " +
+                    grouped(three_total) + " |"),
+            std::string::npos)
+      << m3;
+  EXPECT_NE(row_of(m3, "phantom, three materials, --layers 1", "layers.json"), "") << m3;
+
   // A file that is not a record is refused, not tabulated.
   r = run_shell("/usr/bin/python3 " + quote(papers + "tooth_table.py") + " " + quote(dir / "slices.json") +
                 " -o " + quote(dir / "bad"));
