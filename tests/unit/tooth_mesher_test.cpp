@@ -307,6 +307,55 @@ TEST(ToothMesh, IsDeterministic) {
   EXPECT_EQ(a.mesh.points.xyz, b.mesh.points.xyz);
 }
 
+// Pieces of a material apart from the rest are joined through tetrahedra between the cuts. A pulp
+// contour that one cut has and its neighbours lack (a canal cut once, 0.3 mm beside the main one)
+// is a piece made of tetrahedra with a face in that cut, which the island rule may not relabel:
+// the bridge joins it to the main pulp through tetrahedra without a face in a cut, and the volume
+// it moves is small and reported. Without bridges (max_bridge_tetrahedra 0) the piece stays apart.
+TEST(ToothMesh, PiecesOfAMaterialAreJoinedThroughTetrahedraBetweenTheCuts) {
+  SliceSet set = phantom_mesh({.slice_labels = true}).set;
+  Slice& cut = set.slices[4];  // through the pulp chamber's canals
+  const Contour* canal = nullptr;
+  for (const auto& c : cut.contours)
+    if (c.boundary == Boundary::pulp) canal = &c;
+  ASSERT_NE(canal, nullptr);
+  Point2 east = canal->points.front();
+  for (const auto& p : canal->points)
+    if (p[0] > east[0]) east = p;
+  Contour island{Boundary::pulp, {}};
+  for (int i = 0; i <= 24; ++i) {
+    const double a = 2 * std::numbers::pi * (i % 24) / 24;
+    island.points.push_back({east[0] + 0.45 + 0.15 * std::cos(a), east[1] + 0.15 * std::sin(a)});
+  }
+  cut.contours.push_back(island);
+  const auto run = [&](std::size_t bridge) {
+    Meshed m;
+    m.options.slice_labels = true;
+    m.options.max_bridge_tetrahedra = bridge;
+    m.mesh = mesh_slices(set, m.options, m.report);
+    return m;
+  };
+  const Meshed apart = run(0), joined = run(4);
+  const auto pulp = static_cast<std::size_t>(Material::pulp);
+  RecordProperty("pulp_pieces", std::to_string(apart.report.components_per_material[pulp]) + " -> " +
+                                    std::to_string(joined.report.components_per_material[pulp]) +
+                                    ", bridge " + std::to_string(joined.report.bridge_tetrahedra) +
+                                    " tetrahedra, " + std::to_string(joined.report.bridge_volume) + " mm3");
+  ASSERT_GT(apart.report.components_per_material[pulp], 1u) << "the extra canal should be a piece of its own";
+  EXPECT_EQ(apart.report.bridged_pieces, 0u);
+  EXPECT_EQ(joined.report.components_per_material[pulp], 1u);
+  EXPECT_GT(joined.report.bridged_pieces, 0u);
+  EXPECT_EQ(joined.report.unbridged_pieces, 0u);
+  EXPECT_GT(joined.report.bridge_tetrahedra, 0u);
+  EXPECT_LE(joined.report.bridge_tetrahedra, 4 * joined.report.bridged_pieces);
+  EXPECT_GT(joined.report.bridge_volume, 0.0);
+  EXPECT_LT(joined.report.bridge_volume, 0.01 * joined.report.volume_per_material[pulp]);
+  triangulation::CheckOptions co;
+  co.require_convex_hull = false;
+  const auto check = triangulation::check_mesh(joined.mesh.mesh.points, joined.mesh.mesh.tets, co);
+  EXPECT_NE(check.outcome, triangulation::Outcome::invalid);
+}
+
 TEST(ToothMesh, EnamelOnlyIsOneSolidWithTheToothsVolume) {
   const auto& three = phantom_mesh({.slice_labels = true});
   ToothMeshOptions o;

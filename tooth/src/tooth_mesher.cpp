@@ -127,6 +127,7 @@ class Mesher {
   Material slice_rule_label(std::size_t t) const;
   void label();
   void absorb_islands();
+  void bridge_pieces();
   void relabel_nonmanifold();
   void improve_quality();
   std::unordered_map<std::uint64_t, int> surface_edges(Material m) const;
@@ -749,6 +750,122 @@ void Mesher::absorb_islands() {
   }
 }
 
+void Mesher::bridge_pieces() {
+  // Thin tissue between cuts (the enamel near the CEJ, cut after cut 0.1 mm apart) can fall apart
+  // into pieces: the tetrahedra with a face in a cut take the slice's label and keep it, while the
+  // tetrahedra between the cuts, larger than the tissue is thick, take the neighbour's. A piece that
+  // the island rule may not absorb (it has faces in a cut) is joined instead: a breadth-first search
+  // from it through tetrahedra without a face in a cut, at most max_bridge_tetrahedra deep, stops at
+  // the first tetrahedron that touches another piece of the material, and the path takes the
+  // material. Pieces are taken smallest first; pieces joined are merged (union-find), so a piece
+  // already joined to the largest is not bridged again.
+  if (opt_.max_bridge_tetrahedra == 0) return;
+  const std::size_t n = mesh_.tets.size();
+  std::vector<Index> comp(n, no_index);
+  std::vector<double> comp_volume;
+  std::vector<Index> first;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (comp[s] != no_index || labels_[s] == Material::outside) continue;
+    const auto id = static_cast<Index>(comp_volume.size());
+    comp_volume.push_back(0);
+    first.push_back(static_cast<Index>(s));
+    std::vector<Index> stack{static_cast<Index>(s)};
+    comp[s] = id;
+    while (!stack.empty()) {
+      const Index t = stack.back();
+      stack.pop_back();
+      const Tet& q = mesh_.tets[t];
+      comp_volume[id] += tet_volume(pos(q[0]), pos(q[1]), pos(q[2]), pos(q[3]));
+      for (int f = 0; f < 4; ++f) {
+        const Index nb = mesh_.neighbours[4 * t + f];
+        if (nb == no_index) continue;
+        const Index u = nb / 4;
+        if (comp[u] == no_index && labels_[u] == labels_[t]) {
+          comp[u] = id;
+          stack.push_back(u);
+        }
+      }
+    }
+  }
+  std::vector<Index> parent(comp_volume.size());
+  for (std::size_t c = 0; c < parent.size(); ++c) parent[c] = static_cast<Index>(c);
+  const auto find = [&](Index c) {
+    while (parent[c] != c) c = parent[c] = parent[parent[c]];
+    return c;
+  };
+  std::array<std::size_t, 4> pieces{};
+  for (Index f : first) ++pieces[static_cast<std::size_t>(labels_[f])];
+  std::vector<Index> order(comp_volume.size());
+  for (std::size_t c = 0; c < order.size(); ++c) order[c] = static_cast<Index>(c);
+  std::sort(order.begin(), order.end(), [&](Index a, Index b) {
+    return comp_volume[a] != comp_volume[b] ? comp_volume[a] < comp_volume[b] : a < b;
+  });
+  std::array<double, 4> largest{};
+  for (std::size_t c = 0; c < comp_volume.size(); ++c) {
+    const auto m = static_cast<std::size_t>(labels_[first[c]]);
+    largest[m] = std::max(largest[m], comp_volume[c]);
+  }
+  std::unordered_map<Index, Index> from;  // search tree: tetrahedron -> the one it was reached from
+  for (const Index c : order) {
+    const Material m = labels_[first[c]];
+    if (pieces[static_cast<std::size_t>(m)] < 2 || comp_volume[c] >= largest[static_cast<std::size_t>(m)])
+      continue;
+    // The piece's tetrahedra (its component as labelled before any bridge), the search's sources.
+    std::vector<Index> frontier;
+    std::vector<Index> stack{first[c]};
+    std::unordered_map<Index, bool> in_piece{{first[c], true}};
+    while (!stack.empty()) {
+      const Index t = stack.back();
+      stack.pop_back();
+      frontier.push_back(t);
+      for (int f = 0; f < 4; ++f) {
+        const Index nb = mesh_.neighbours[4 * t + f];
+        if (nb != no_index && comp[nb / 4] == c && in_piece.emplace(nb / 4, true).second)
+          stack.push_back(nb / 4);
+      }
+    }
+    from.clear();
+    for (Index t : frontier) from.emplace(t, no_index);
+    Index reached = no_index, via = no_index;
+    for (std::size_t depth = 0; depth <= opt_.max_bridge_tetrahedra && reached == no_index; ++depth) {
+      std::vector<Index> next;
+      for (const Index t : frontier) {
+        for (int f = 0; f < 4 && reached == no_index; ++f) {
+          const Index nb = mesh_.neighbours[4 * t + f];
+          if (nb == no_index) continue;
+          const Index u = nb / 4;
+          if (labels_[u] == m && comp[u] != no_index && find(comp[u]) != find(c)) {
+            reached = u;
+            via = t;
+          } else if (depth < opt_.max_bridge_tetrahedra && labels_[u] != m &&
+                     !has_face_in_cut(mesh_.tets[u]) && from.emplace(u, t).second) {
+            next.push_back(u);
+          }
+        }
+        if (reached != no_index) break;
+      }
+      frontier = std::move(next);
+    }
+    if (reached == no_index) continue;
+    for (Index t = via; t != no_index && labels_[t] != m; t = from[t]) {
+      const Tet& q = mesh_.tets[t];
+      rep_.bridge_volume += tet_volume(pos(q[0]), pos(q[1]), pos(q[2]), pos(q[3]));
+      labels_[t] = m;
+      comp[t] = c;
+      ++rep_.bridge_tetrahedra;
+    }
+    parent[find(c)] = find(comp[reached]);
+    ++rep_.bridged_pieces;
+  }
+  // Pieces left apart: per material, the groups of joined pieces beyond the first.
+  std::array<std::size_t, 4> groups{};
+  for (std::size_t c = 0; c < parent.size(); ++c)
+    if (find(static_cast<Index>(c)) == c) ++groups[static_cast<std::size_t>(labels_[first[c]])];
+  rep_.unbridged_pieces = 0;
+  for (std::size_t m = 1; m < 4; ++m)
+    if (groups[m] > 1) rep_.unbridged_pieces += groups[m] - 1;
+}
+
 bool Mesher::isolated(const Vec3& p, const std::vector<Vec3>& pending) {
   // Every vertex so far in a hash grid of min_edge cells (updated lazily): a repair point within
   // min_edge of any vertex — an earlier round's point at almost the same zero crossing — is refused.
@@ -1256,6 +1373,7 @@ MaterialMesh Mesher::run() {
   // Islands last: absorbing them during repair would relabel tetrahedra against the field, which the
   // next round would then count as ruptures.
   absorb_islands();
+  bridge_pieces();
   if (opt_.repair) relabel_nonmanifold();
   if (opt_.improve) {
     progress("sliver flips");
@@ -1296,7 +1414,11 @@ nlohmann::json to_json(const ToothMeshReport& r) {
   j["delaunay_tetrahedra"] = r.delaunay_tetrahedra;
   j["carving"] = {{"outside", r.carved_outside},
                   {"fragments", r.carved_fragments},
-                  {"relabelled_islands", r.relabelled_islands}};
+                  {"relabelled_islands", r.relabelled_islands},
+                  {"bridged_pieces", r.bridged_pieces},
+                  {"bridge_tetrahedra", r.bridge_tetrahedra},
+                  {"bridge_volume", r.bridge_volume},
+                  {"unbridged_pieces", r.unbridged_pieces}};
   j["repair"] = {{"rounds", r.repair_rounds},
                  {"ruptures_found", r.ruptures_found},
                  {"ruptures_left", r.ruptures_left},
@@ -1364,6 +1486,10 @@ std::string summary_text(const ToothMeshReport& r) {
     const auto i = static_cast<std::size_t>(m);
     if (r.tets_per_material[i]) os << " " << material_name(m) << " " << r.components_per_material[i];
   }
+  if (r.bridged_pieces || r.unbridged_pieces)
+    os << " (" << r.bridged_pieces << " pieces joined through " << r.bridge_tetrahedra << " tetrahedra, "
+       << r.bridge_volume << " mm^3; " << r.unbridged_pieces << " beyond the bridge bound)";
+
   os << "\nrepair: " << r.ruptures_found << " ruptures and " << r.nonmanifold_found
      << " non-manifold edges found, " << r.repair_points << " points in " << r.repair_rounds << " rounds, "
      << r.relabelled_nonmanifold << " tetrahedra relabelled at non-manifold edges, " << r.ruptures_left

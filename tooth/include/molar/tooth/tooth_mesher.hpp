@@ -75,6 +75,9 @@ struct ToothMeshOptions {
   /// this fraction of the tooth's volume are removed (pieces) or take their neighbours' material
   /// (islands).
   double min_fragment_fraction = 1e-3;
+  /// A piece of a material apart from the rest of it is joined to another piece through at most
+  /// this many tetrahedra without a face in a cut, which take its material (0: never).
+  std::size_t max_bridge_tetrahedra = 4;
   /// Refuse to insert more points than this in total (conformity and repair together).
   std::size_t max_points = 20'000'000;
   std::function<void(const std::string& stage)> progress;
@@ -100,6 +103,10 @@ struct ToothMeshReport {
   std::size_t carved_outside = 0;
   std::size_t carved_fragments = 0;    ///< tetrahedra of detached pieces removed
   std::size_t relabelled_islands = 0;  ///< tetrahedra of small material islands relabelled
+  std::size_t bridged_pieces = 0;      ///< pieces of a material joined to another piece of it
+  std::size_t bridge_tetrahedra = 0;   ///< tetrahedra relabelled to join them
+  double bridge_volume = 0.0;          ///< their volume (mm³): material moved against the field
+  std::size_t unbridged_pieces = 0;    ///< pieces no bridge within the bound reached
   std::size_t ruptures_found = 0;      ///< in the first repair round
   std::size_t ruptures_left = 0;       ///< after the last
   /// Of ruptures_left, those whose repair point would come within the shortest-edge bound
