@@ -86,7 +86,9 @@ cut into 12 slices 1 mm apart (the published method's set-up). Stages (tooth/REA
                surfaces, by CGAL's Side_of_triangle_mesh and AABB distances), corrected to agree
                with the slices on every cut (--labels slices forces the slice rule);
   5 carving    the outside removed; detached pieces and islands of a material below 0.1 % of the
-               tooth's volume removed or absorbed by their surroundings;
+               tooth's volume removed or absorbed by their surroundings; a piece left apart (its
+               tetrahedra in a cut keep the slice's label) joined to another piece of its material
+               through at most 4 tetrahedra between the cuts, which take that material;
   6 repair     tetrahedra whose label disagrees with the field at an edge midpoint or face centroid by
                more than 0.05 mm, and material surfaces with non-manifold edges, repaired by inserting
                the zero crossing (or midpoint) of the longest offending edge, at most 8 rounds, no
