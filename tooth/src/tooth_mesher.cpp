@@ -126,6 +126,17 @@ class Mesher {
   }
   Material slice_rule_label(std::size_t t) const;
   void label();
+  /// Face-connected components of equal label (the outside's included), with their members,
+  /// volumes, whether they touch the hull, and per label the largest volume.
+  struct Components {
+    std::vector<Index> of;  ///< component of each tetrahedron
+    std::vector<std::vector<Index>> members;
+    std::vector<double> volume;
+    std::vector<bool> touches_hull;
+    std::array<double, 4> largest{};
+    Material label(std::size_t c, const std::vector<Material>& labels) const { return labels[members[c][0]]; }
+  };
+  Components components() const;
   void absorb_islands();
   void bridge_pieces();
   void relabel_nonmanifold();
@@ -676,56 +687,63 @@ void Mesher::label() {
   }
 }
 
-void Mesher::absorb_islands() {
-  // Face-connected components of equal label; a component of less than min_fragment_fraction of the
-  // tooth's volume that is not its material's largest takes the label its boundary faces meet most
-  // (a tissue piece surrounded by the outside is thereby carved). The outside's components that
-  // touch the hull are never islands.
+Mesher::Components Mesher::components() const {
   const std::size_t n = mesh_.tets.size();
-  std::vector<double> vol(n);
-  tooth_volume_ = 0;
-  for (std::size_t t = 0; t < n; ++t) {
-    const Tet& q = mesh_.tets[t];
-    vol[t] = tet_volume(pos(q[0]), pos(q[1]), pos(q[2]), pos(q[3]));
-    if (labels_[t] != Material::outside) tooth_volume_ += vol[t];
-  }
-  const double threshold = opt_.min_fragment_fraction * tooth_volume_;
-  std::vector<Index> comp(n, no_index);
-  std::vector<std::vector<Index>> members;
-  std::vector<double> comp_volume;
-  std::vector<bool> touches_hull;
+  Components k;
+  k.of.assign(n, no_index);
   for (std::size_t s = 0; s < n; ++s) {
-    if (comp[s] != no_index) continue;
-    const Index id = static_cast<Index>(members.size());
-    members.emplace_back();
-    comp_volume.push_back(0);
-    touches_hull.push_back(false);
+    if (k.of[s] != no_index) continue;
+    const auto id = static_cast<Index>(k.members.size());
+    k.members.emplace_back();
+    k.volume.push_back(0);
+    k.touches_hull.push_back(false);
     std::vector<Index> stack{static_cast<Index>(s)};
-    comp[s] = id;
+    k.of[s] = id;
     while (!stack.empty()) {
       const Index t = stack.back();
       stack.pop_back();
-      members[id].push_back(t);
-      comp_volume[id] += vol[t];
+      k.members[id].push_back(t);
+      const Tet& q = mesh_.tets[t];
+      k.volume[id] += tet_volume(pos(q[0]), pos(q[1]), pos(q[2]), pos(q[3]));
       for (int f = 0; f < 4; ++f) {
         const Index nb = mesh_.neighbours[4 * t + f];
         if (nb == no_index) {
-          touches_hull[id] = true;
+          k.touches_hull[id] = true;
           continue;
         }
         const Index u = nb / 4;
-        if (comp[u] == no_index && labels_[u] == labels_[t]) {
-          comp[u] = id;
+        if (k.of[u] == no_index && labels_[u] == labels_[t]) {
+          k.of[u] = id;
           stack.push_back(u);
         }
       }
     }
   }
-  std::array<double, 4> largest{};
-  for (std::size_t c = 0; c < members.size(); ++c) {
-    const int m = static_cast<int>(labels_[members[c][0]]);
-    largest[m] = std::max(largest[m], comp_volume[c]);
+  for (std::size_t c = 0; c < k.members.size(); ++c) {
+    const auto m = static_cast<std::size_t>(k.label(c, labels_));
+    k.largest[m] = std::max(k.largest[m], k.volume[c]);
   }
+  return k;
+}
+
+void Mesher::absorb_islands() {
+  // Face-connected components of equal label; a component of less than min_fragment_fraction of the
+  // tooth's volume that is not its material's largest takes the label its boundary faces meet most
+  // (a tissue piece surrounded by the outside is thereby carved). The outside's components that
+  // touch the hull are never islands.
+  const Components k = components();
+  tooth_volume_ = 0;
+  for (std::size_t t = 0; t < mesh_.tets.size(); ++t) {
+    const Tet& q = mesh_.tets[t];
+    if (labels_[t] != Material::outside)
+      tooth_volume_ += tet_volume(pos(q[0]), pos(q[1]), pos(q[2]), pos(q[3]));
+  }
+  const double threshold = opt_.min_fragment_fraction * tooth_volume_;
+  const auto& comp = k.of;
+  const auto& members = k.members;
+  const auto& comp_volume = k.volume;
+  const auto& touches_hull = k.touches_hull;
+  const auto& largest = k.largest;
   for (std::size_t c = 0; c < members.size(); ++c) {
     const Material m = labels_[members[c][0]];
     if (comp_volume[c] >= threshold || comp_volume[c] >= largest[static_cast<int>(m)]) continue;
@@ -760,70 +778,28 @@ void Mesher::bridge_pieces() {
   // material. Pieces are taken smallest first; pieces joined are merged (union-find), so a piece
   // already joined to the largest is not bridged again.
   if (opt_.max_bridge_tetrahedra == 0) return;
-  const std::size_t n = mesh_.tets.size();
-  std::vector<Index> comp(n, no_index);
-  std::vector<double> comp_volume;
-  std::vector<Index> first;
-  for (std::size_t s = 0; s < n; ++s) {
-    if (comp[s] != no_index || labels_[s] == Material::outside) continue;
-    const auto id = static_cast<Index>(comp_volume.size());
-    comp_volume.push_back(0);
-    first.push_back(static_cast<Index>(s));
-    std::vector<Index> stack{static_cast<Index>(s)};
-    comp[s] = id;
-    while (!stack.empty()) {
-      const Index t = stack.back();
-      stack.pop_back();
-      const Tet& q = mesh_.tets[t];
-      comp_volume[id] += tet_volume(pos(q[0]), pos(q[1]), pos(q[2]), pos(q[3]));
-      for (int f = 0; f < 4; ++f) {
-        const Index nb = mesh_.neighbours[4 * t + f];
-        if (nb == no_index) continue;
-        const Index u = nb / 4;
-        if (comp[u] == no_index && labels_[u] == labels_[t]) {
-          comp[u] = id;
-          stack.push_back(u);
-        }
-      }
-    }
-  }
-  std::vector<Index> parent(comp_volume.size());
+  Components k = components();
+  auto& comp = k.of;
+  std::vector<Material> was(k.members.size());  // each piece's label before any bridge relabels
+  for (std::size_t c = 0; c < was.size(); ++c) was[c] = k.label(c, labels_);
+  std::vector<Index> parent(k.members.size());
   for (std::size_t c = 0; c < parent.size(); ++c) parent[c] = static_cast<Index>(c);
   const auto find = [&](Index c) {
     while (parent[c] != c) c = parent[c] = parent[parent[c]];
     return c;
   };
   std::array<std::size_t, 4> pieces{};
-  for (Index f : first) ++pieces[static_cast<std::size_t>(labels_[f])];
-  std::vector<Index> order(comp_volume.size());
+  for (std::size_t c = 0; c < k.members.size(); ++c) ++pieces[static_cast<std::size_t>(was[c])];
+  std::vector<Index> order(k.members.size());
   for (std::size_t c = 0; c < order.size(); ++c) order[c] = static_cast<Index>(c);
-  std::sort(order.begin(), order.end(), [&](Index a, Index b) {
-    return comp_volume[a] != comp_volume[b] ? comp_volume[a] < comp_volume[b] : a < b;
-  });
-  std::array<double, 4> largest{};
-  for (std::size_t c = 0; c < comp_volume.size(); ++c) {
-    const auto m = static_cast<std::size_t>(labels_[first[c]]);
-    largest[m] = std::max(largest[m], comp_volume[c]);
-  }
+  std::sort(order.begin(), order.end(),
+            [&](Index a, Index b) { return k.volume[a] != k.volume[b] ? k.volume[a] < k.volume[b] : a < b; });
   std::unordered_map<Index, Index> from;  // search tree: tetrahedron -> the one it was reached from
   for (const Index c : order) {
-    const Material m = labels_[first[c]];
-    if (pieces[static_cast<std::size_t>(m)] < 2 || comp_volume[c] >= largest[static_cast<std::size_t>(m)])
-      continue;
-    // The piece's tetrahedra (its component as labelled before any bridge), the search's sources.
-    std::vector<Index> frontier;
-    std::vector<Index> stack{first[c]};
-    std::unordered_map<Index, bool> in_piece{{first[c], true}};
-    while (!stack.empty()) {
-      const Index t = stack.back();
-      stack.pop_back();
-      frontier.push_back(t);
-      for (int f = 0; f < 4; ++f) {
-        const Index nb = mesh_.neighbours[4 * t + f];
-        if (nb != no_index && comp[nb / 4] == c && in_piece.emplace(nb / 4, true).second)
-          stack.push_back(nb / 4);
-      }
-    }
+    const Material m = was[c];
+    const auto mi = static_cast<std::size_t>(m);
+    if (m == Material::outside || pieces[mi] < 2 || k.volume[c] >= k.largest[mi]) continue;
+    std::vector<Index> frontier = k.members[c];  // the search's sources
     from.clear();
     for (Index t : frontier) from.emplace(t, no_index);
     Index reached = no_index, via = no_index;
@@ -860,7 +836,7 @@ void Mesher::bridge_pieces() {
   // Pieces left apart: per material, the groups of joined pieces beyond the first.
   std::array<std::size_t, 4> groups{};
   for (std::size_t c = 0; c < parent.size(); ++c)
-    if (find(static_cast<Index>(c)) == c) ++groups[static_cast<std::size_t>(labels_[first[c]])];
+    if (find(static_cast<Index>(c)) == c) ++groups[static_cast<std::size_t>(was[c])];
   rep_.unbridged_pieces = 0;
   for (std::size_t m = 1; m < 4; ++m)
     if (groups[m] > 1) rep_.unbridged_pieces += groups[m] - 1;
