@@ -14,6 +14,7 @@
 #include "molar/experiments/run.hpp"
 #include "molar/io/io.hpp"
 #include "molar/triangulation/clock.hpp"
+#include "molar/triangulation/thread_policy.hpp"
 
 namespace molar::apps {
 namespace {
@@ -29,6 +30,7 @@ struct DelaunayArgs {
   std::string stats_file;
   bool quiet = false;
   bool no_check = false;
+  bool threads_given = false;  ///< --threads on the command line; else thread_policy.hpp decides
   experiments::RunOptions run;
 };
 
@@ -76,6 +78,12 @@ int run_delaunay(DelaunayArgs& a) {
     points = read_points(a.input, &report);
     for (const std::string& w : report.warnings()) std::cerr << "molar delaunay: warning: " << w << '\n';
     source = a.input;
+  }
+  // Without --threads: one thread where the parallel insertion would be slower (thread_policy.hpp).
+  if (!a.threads_given) {
+    const ThreadChoice choice = choose_insertion_threads(points);
+    a.run.delaunay.threads = choice.threads;
+    if (!a.quiet && isatty(STDERR_FILENO)) std::cerr << "molar delaunay: " << choice.reason << '\n';
   }
   const double t_read = clock.seconds();
   experiments::RunRecord r = experiments::run_delaunay(std::move(points), source, a.run);
@@ -171,15 +179,25 @@ void add_delaunay_command(CLI::App& app, int& exit_code) {
                   "counts are the same for every count")
       ->capture_default_str();
   args->run.delaunay.threads = 0;
-  cmd->add_option(
-         "--threads", args->run.delaunay.threads,
-         "insertion threads; 0 = all cores. Parallel only with an exact backend (adaptive, exact, cgal), "
-         "strategy symbolic, --hull infinite and --locate walk, where the Delaunay tetrahedralization is "
-         "unique and the .tets are byte-identical for every count; strategies none, reject, perturb and "
-         "steiner, the box hull and the scan locate insert sequentially whatever N is")
-      ->capture_default_str();
+  CLI::Option* threads = cmd->add_option(
+      "--threads", args->run.delaunay.threads,
+      "insertion threads; 0 = all cores. Parallel only with an exact backend (adaptive, exact, cgal), "
+      "strategy symbolic, --hull infinite and --locate walk, where the Delaunay tetrahedralization is "
+      "unique and the .tets are byte-identical for every count; strategies none, reject, perturb and "
+      "steiner, the box hull and the scan locate insert sequentially whatever N is. Not given: all "
+      "cores, except 1 thread where the slabs of the parallel insertion would make it slower than one "
+      "thread: when half or more of a 4096-point sample of the input are extreme points of its convex "
+      "hull (points on a convex surface, whose tetrahedra cross the interior and so the slab cuts), or "
+      "when the mean point spacing (bounding-box volume / points)^(1/3) is a tenth or more of the "
+      "thinnest slab (the box's shortest side / cores: a thin column). Measured at 1M points, 2 threads "
+      "against 1: uniform 1.40x and grid 1.59x (all cores), sphere 0.86x, rings 0.78x, contours 1.10x "
+      "(1 thread)");
+  threads->default_str("chosen from the input");
   cmd->add_flag("--quiet", args->quiet, "print nothing on success");
-  cmd->callback([args, &exit_code] { exit_code = run_delaunay(*args); });
+  cmd->callback([args, threads, &exit_code] {
+    args->threads_given = threads->count() > 0;
+    exit_code = run_delaunay(*args);
+  });
   cmd->footer(
       "Exit codes: 0 valid Delaunay, 1 the check failed (invalid, not Delaunay, failed, crashed, timeout), 2 "
       "bad "

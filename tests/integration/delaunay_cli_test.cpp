@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 
 #include "box_oracle.hpp"
 #include "cli.hpp"
@@ -78,6 +79,26 @@ TEST_F(DelaunayCli, TwoThreadsWriteTheOneThreadFile) {
   const CliRun help = run("delaunay --help");
   EXPECT_NE(help.out.find("--threads"), std::string::npos);
   EXPECT_NE(help.out.find("insert sequentially"), std::string::npos) << help.out;
+}
+
+/// Without --threads the policy (thread_policy.hpp) decides: a sphere (every point on the hull) inserts
+/// on one thread, uniform points on every core; --threads N is N whatever the input.
+TEST_F(DelaunayCli, WithoutThreadsTheInputDecides) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  for (const std::string family : {"sphere", "uniform"}) {
+    for (const std::string given : {"", " --threads 2"}) {
+      const std::string stats = path(family + "policy.json");
+      const CliRun r =
+          run("delaunay --random-points 20000 --family " + family + given + " --quiet --stats " + stats);
+      ASSERT_EQ(r.code, 0) << family << r.text();
+      const auto j = nlohmann::json::parse(std::ifstream(stats));
+      const unsigned expected = !given.empty() ? 2u : family == "sphere" ? 1u : cores;
+      EXPECT_EQ(j["options"]["threads"], expected) << family << given;
+      EXPECT_EQ(j["threads"], expected) << family << given;
+    }
+  }
+  const CliRun help = run("delaunay --help");
+  EXPECT_NE(help.out.find("convex hull"), std::string::npos) << help.out;
 }
 
 TEST_F(DelaunayCli, EveryExactBackendGivesTheSameFile) {
