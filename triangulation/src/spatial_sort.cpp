@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <thread>
 
 #include "molar/triangulation/bounding_box.hpp"
 #include "molar/triangulation/random.hpp"
@@ -34,22 +35,59 @@ std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z
   for (std::uint32_t Q = M; Q > 1; Q >>= 1)
     if (X[2] & Q) t ^= Q - 1;
   for (int i = 0; i < 3; ++i) X[i] ^= t;
-  std::uint64_t key = 0;
-  for (int b = bits - 1; b >= 0; --b)
-    for (int i = 0; i < 3; ++i) key = (key << 1) | ((X[i] >> b) & 1u);
-  return key;
+  // Interleave: bit b of X[0], X[1], X[2] goes to bit 3b+2, 3b+1, 3b of the key (the bit-by-bit
+  // loop's result, by spreading each coordinate's bits three apart with masks).
+  const auto spread = [](std::uint64_t v) {
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffull;
+    v = (v | v << 16) & 0x1f0000ff0000ffull;
+    v = (v | v << 8) & 0x100f00f00f00f00full;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ull;
+    v = (v | v << 2) & 0x1249249249249249ull;
+    return v;
+  };
+  return spread(X[0]) << 2 | spread(X[1]) << 1 | spread(X[2]);
 }
 
 namespace {
+
+/// The smallest block worth a thread: starting one costs about as much as keying 2^15 points.
+constexpr std::size_t min_block = std::size_t(1) << 15;
+
+/// Runs body(k, begin, end) for `parts` contiguous blocks of [0, n) on `parts` threads (block 0 on
+/// this one). Every step below writes only its own block, so the result is that of one thread.
+template <class Body>
+void in_blocks(unsigned parts, std::size_t n, const Body& body) {
+  parts = static_cast<unsigned>(std::clamp<std::size_t>(n / min_block, 1, std::max(1u, parts)));
+  if (parts <= 1) {
+    body(0u, std::size_t{0}, n);
+    return;
+  }
+  std::vector<std::thread> threads;
+  for (unsigned k = 1; k < parts; ++k)
+    threads.emplace_back([&, k] { body(k, n * k / parts, n * (k + 1) / parts); });
+  body(0u, std::size_t{0}, n / parts);
+  for (auto& t : threads) t.join();
+}
 
 /// Hilbert keys on one grid over the bounding box of `indices`, packed with the index into one
 /// 64-bit word (key in the high bits) so that sorting words sorts along the curve. The grid has
 /// as many bits per axis as the index leaves room for (≥ 2^13 cells per axis up to 2^25 points).
 class HilbertKeys {
  public:
-  HilbertKeys(const PointSet& points, std::span<const Index> indices) : points_(points) {
+  HilbertKeys(const PointSet& points, std::span<const Index> indices, unsigned threads = 1)
+      : points_(points) {
+    // Per-block boxes joined: a minimum and a maximum are the same in any order.
+    std::vector<BoundingBox> boxes(std::max(1u, threads));
+    in_blocks(threads, indices.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+      for (std::size_t j = begin; j < end; ++j) boxes[k].add(points[indices[j]]);
+    });
     BoundingBox box;
-    for (Index i : indices) box.add(points[i]);
+    for (const BoundingBox& b : boxes)
+      if (!b.empty()) {
+        box.add(b.lo);
+        box.add(b.hi);
+      }
     for (int k = 0; k < 3; ++k) lo_[k] = box.lo[k];
     extent_ = box.largest_side();
     index_bits_ = 1;
@@ -68,6 +106,7 @@ class HilbertKeys {
       c[k] = static_cast<std::uint32_t>(std::clamp((p[k] - lo_[k]) * scale_, 0.0, max_));
     return (hilbert_index_3d(c[0], c[1], c[2], bits_) << index_bits_) | i;
   }
+  void prefetch(Index i) const noexcept { __builtin_prefetch(points_[i]); }
   Index index(std::uint64_t w) const noexcept {
     return static_cast<Index>(w & ((std::uint64_t(1) << index_bits_) - 1));
   }
@@ -78,33 +117,80 @@ class HilbertKeys {
   int index_bits_ = 1, bits_ = 21;
 };
 
-void sort_range(const HilbertKeys& keys, std::span<Index> indices, std::vector<std::uint64_t>& words) {
+/// Sorts words[0, n) on `threads` threads: blocks sorted concurrently, then merged pairwise (each
+/// level's merges concurrently) through `buffer`. The keys are distinct (the index is in the low
+/// bits), so the sorted sequence, hence the order, is the same for every thread count.
+void parallel_sort(std::uint64_t* words, std::size_t n, unsigned threads,
+                   std::vector<std::uint64_t>& buffer) {
+  const unsigned parts =
+      static_cast<unsigned>(std::clamp<std::size_t>(n / min_block, 1, std::max(1u, threads)));
+  if (parts <= 1) {
+    std::sort(words, words + n);
+    return;
+  }
+  std::vector<std::size_t> cut(parts + 1);
+  for (unsigned k = 0; k <= parts; ++k) cut[k] = n * k / parts;
+  in_blocks(parts, n,
+            [&](unsigned k, std::size_t, std::size_t) { std::sort(words + cut[k], words + cut[k + 1]); });
+  buffer.resize(n);
+  std::uint64_t* from = words;
+  std::uint64_t* to = buffer.data();
+  for (std::size_t width = 1; width < parts; width *= 2) {
+    const std::size_t pairs = (parts + 2 * width - 1) / (2 * width);
+    std::vector<std::thread> merges;
+    auto merge = [&](std::size_t p) {
+      const std::size_t a = cut[std::min<std::size_t>(2 * p * width, parts)];
+      const std::size_t m = cut[std::min<std::size_t>((2 * p + 1) * width, parts)];
+      const std::size_t b = cut[std::min<std::size_t>((2 * p + 2) * width, parts)];
+      std::merge(from + a, from + m, from + m, from + b, to + a);
+    };
+    for (std::size_t p = 1; p < pairs; ++p) merges.emplace_back(merge, p);
+    merge(0);
+    for (auto& t : merges) t.join();
+    std::swap(from, to);
+  }
+  if (from != words) std::copy(from, from + n, words);
+}
+
+void sort_range(const HilbertKeys& keys, std::span<Index> indices, std::vector<std::uint64_t>& words,
+                std::vector<std::uint64_t>& buffer, unsigned threads = 1) {
   words.resize(indices.size());
-  for (std::size_t j = 0; j < indices.size(); ++j) words[j] = keys.word(indices[j]);
-  std::sort(words.begin(), words.end());
-  for (std::size_t j = 0; j < indices.size(); ++j) indices[j] = keys.index(words[j]);
+  in_blocks(threads, indices.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+    // The indices are shuffled: prefetch the point a few steps ahead (a cache miss per point).
+    constexpr std::size_t ahead = 16;
+    for (std::size_t j = begin; j < end; ++j) {
+      if (j + ahead < end) keys.prefetch(indices[j + ahead]);
+      words[j] = keys.word(indices[j]);
+    }
+  });
+  parallel_sort(words.data(), words.size(), threads, buffer);
+  in_blocks(threads, indices.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+    for (std::size_t j = begin; j < end; ++j) indices[j] = keys.index(words[j]);
+  });
 }
 
 }  // namespace
 
-void hilbert_sort(const PointSet& points, std::span<Index> indices) {
+void hilbert_sort(const PointSet& points, std::span<Index> indices, unsigned threads) {
   if (indices.size() < 2) return;
-  const HilbertKeys keys(points, indices);
-  std::vector<std::uint64_t> words;
-  sort_range(keys, indices, words);
+  const HilbertKeys keys(points, indices, threads);
+  std::vector<std::uint64_t> words, buffer;
+  sort_range(keys, indices, words, buffer, threads);
 }
 
-std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order, std::uint64_t seed) {
+std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order, std::uint64_t seed,
+                                   unsigned threads) {
   std::vector<Index> idx(points.size());
   std::iota(idx.begin(), idx.end(), Index{0});
-  order_indices(points, idx, order, seed);
+  order_indices(points, idx, order, seed, threads);
   return idx;
 }
 
-void order_indices(const PointSet& points, std::span<Index> idx, InsertionOrder order, std::uint64_t seed) {
+void order_indices(const PointSet& points, std::span<Index> idx, InsertionOrder order, std::uint64_t seed,
+                   unsigned threads) {
   if (order == InsertionOrder::input) return;
   if (order == InsertionOrder::hilbert) {
-    hilbert_sort(points, idx);
+    hilbert_sort(points, idx, threads);
     return;
   }
   // splitmix64 + Fisher–Yates rather than std::shuffle, whose permutation differs between standard
@@ -114,13 +200,13 @@ void order_indices(const PointSet& points, std::span<Index> idx, InsertionOrder 
   // Rounds from the end: the last round is the larger half of what remains, as in CGAL's
   // multiscale sort with ratio 1/2; the first round (below the threshold) is sorted too. All rounds
   // share one grid over the whole bounding box.
-  const HilbertKeys keys(points, idx);
-  std::vector<std::uint64_t> words;
+  const HilbertKeys keys(points, idx, threads);
+  std::vector<std::uint64_t> words, buffer;
   constexpr std::size_t threshold = 64;
   std::size_t end = idx.size();
   while (end > 0) {
     const std::size_t begin = end > threshold ? end / 2 : 0;
-    sort_range(keys, idx.subspan(begin, end - begin), words);
+    sort_range(keys, idx.subspan(begin, end - begin), words, buffer, threads);
     end = begin;
   }
 }

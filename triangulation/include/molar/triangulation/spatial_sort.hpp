@@ -21,15 +21,20 @@ enum class InsertionOrder { brio, hilbert, input };
 /// 3·bits-bit Hilbert index of a point whose coordinates are already scaled to [0, 2^bits), bits ≤ 21.
 std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z, int bits = 21) noexcept;
 
+/// `threads` below: the keys, the sorts and the bounding box run on that many threads (blocks of at
+/// least 2^15 points each; the shuffle stays on one). The keys are distinct, so the order is the same
+/// permutation for every thread count.
+
 /// Sorts `indices` (into `points`) along the Hilbert curve of their common bounding box.
-void hilbert_sort(const PointSet& points, std::span<Index> indices);
+void hilbert_sort(const PointSet& points, std::span<Index> indices, unsigned threads = 1);
 
 /// The insertion order of all points for `order`; `seed` drives the shuffle of `brio`.
-std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order, std::uint64_t seed);
+std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order, std::uint64_t seed,
+                                   unsigned threads = 1);
 
 /// Reorders `indices` (into `points`) in place for `order`: the insertion order of a batch of points
 /// added to an existing triangulation.
-void order_indices(const PointSet& points, std::span<Index> indices, InsertionOrder order,
-                   std::uint64_t seed);
+void order_indices(const PointSet& points, std::span<Index> indices, InsertionOrder order, std::uint64_t seed,
+                   unsigned threads = 1);
 
 }  // namespace molar::triangulation
