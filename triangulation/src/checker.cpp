@@ -20,8 +20,11 @@
 // their input into one contiguous range per thread; each thread keeps its own counts and
 // boundary-face list, added and concatenated in range order afterwards. Buckets are sorted on
 // (face, slot), so the order in which threads scatter tetrahedra into a star does not matter: every
-// count, and the boundary faces' order, is the same for every thread count. The boundary surface tests stay
-// sequential (the hull has O(n^(2/3)) faces).
+// count, and the boundary faces' order, is the same for every thread count. The boundary surface's
+// edge tests (edges bucketed by their smaller vertex, each bucket sorted, judged on ranges that split
+// between edges) and vertex tests (ranges of vertices) run on the threads too: a hull has O(n^(2/3))
+// faces for points filling a volume but up to 2n on a sphere or stacked contours, where they were the
+// larger half of the check. Only the component count (union-find) stays on one thread.
 #include "molar/triangulation/checker.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -584,23 +587,62 @@ class Checker {
     // The boundary faces' vertices and inner sides once: the edge and vertex tests revisit each
     // face many times, and looking its tetrahedron up each time cost more than the predicates.
     sides_.resize(boundary_.size());
-    for (std::size_t i = 0; i < boundary_.size(); ++i) {
-      const Index slot = boundary_[i];
-      const Face f = face_of(tets_[slot / 4], static_cast<int>(slot % 4));
-      sides_[i] = {f.a, f.b, f.c, orient_[slot / 4] * f.parity};
-    }
-    std::vector<Edge> edges;
-    edges.reserve(3 * boundary_.size());
-    for (std::size_t i = 0; i < boundary_.size(); ++i) {
-      const Side& f = sides_[i];
+    in_parallel(threads_, boundary_.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        const Index slot = boundary_[i];
+        const Face f = face_of(tets_[slot / 4], static_cast<int>(slot % 4));
+        sides_[i] = {f.a, f.b, f.c, orient_[slot / 4] * f.parity};
+      }
+    });
+    // The edges (u, v), u < v, of every face, bucketed by u (a counting sort: the faces' vertices
+    // are ascending, so u is a or b), each bucket then sorted on (v, face): the order a sort of all
+    // edges on (key, face) gives, whatever the threads, in linear time but for the buckets' sorts.
+    const std::size_t n = points_.size();
+    std::vector<Index> first(n + 1, 0);
+    for (const Side& f : sides_) first[f.a + 1] += 2, ++first[f.b + 1];
+    for (std::size_t v = 0; v < n; ++v) first[v + 1] += first[v];
+    std::vector<Edge> edges(3 * sides_.size());
+    {
+      std::vector<Index> fill(first.begin(), first.end() - 1);
       const auto key = [](Index u, Index v) { return (static_cast<std::uint64_t>(u) << 32) | v; };
-      const auto fi = static_cast<Index>(i);
-      edges.push_back({key(f.a, f.b), fi, f.c});
-      edges.push_back({key(f.a, f.c), fi, f.b});
-      edges.push_back({key(f.b, f.c), fi, f.a});
+      for (std::size_t i = 0; i < sides_.size(); ++i) {
+        const Side& f = sides_[i];
+        const auto fi = static_cast<Index>(i);
+        edges[fill[f.a]++] = {key(f.a, f.b), fi, f.c};
+        edges[fill[f.a]++] = {key(f.a, f.c), fi, f.b};
+        edges[fill[f.b]++] = {key(f.b, f.c), fi, f.a};
+      }
     }
-    std::sort(edges.begin(), edges.end(),
-              [](const Edge& x, const Edge& y) { return x.key != y.key ? x.key < y.key : x.face < y.face; });
+    const auto before = [](const Edge& x, const Edge& y) {
+      return x.key != y.key ? x.key < y.key : x.face < y.face;
+    };
+    in_parallel(threads_, n, [&](unsigned, std::size_t begin, std::size_t end) {
+      for (std::size_t v = begin; v < end; ++v)
+        std::sort(edges.begin() + first[v], edges.begin() + first[v + 1], before);
+    });
+    first = {};
+    // The edge tests on ranges that start and end between groups of equal keys.
+    std::vector<CheckCounts> local(threads_);
+    in_parallel(threads_, edges.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+      const auto group_start = [&](std::size_t i) {
+        while (i > 0 && i < edges.size() && edges[i].key == edges[i - 1].key) ++i;
+        return i;
+      };
+      CheckCounts& c = local[k];
+      for (std::size_t i = group_start(begin), stop = group_start(end); i < stop;) {
+        std::size_t j = i + 1;
+        while (j < edges.size() && edges[j].key == edges[i].key) ++j;
+        if (j - i != 2)
+          ++c.open_boundary_edges;
+        else if (!convex_across(edges[i], edges[i + 1]))
+          ++c.nonconvex_boundary_edges;
+        i = j;
+      }
+    });
+    for (const CheckCounts& c : local) {
+      c_.open_boundary_edges += c.open_boundary_edges;
+      c_.nonconvex_boundary_edges += c.nonconvex_boundary_edges;
+    }
     // Union-find over boundary faces joined by shared edges, for the component count.
     std::vector<Index> parent(boundary_.size());
     for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<Index>(i);
@@ -612,10 +654,6 @@ class Checker {
     for (std::size_t i = 0; i < edges.size();) {
       std::size_t j = i + 1;
       while (j < edges.size() && edges[j].key == edges[i].key) ++j;
-      if (j - i != 2)
-        ++c_.open_boundary_edges;
-      else if (!convex_across(edges[i], edges[i + 1]))
-        ++c_.nonconvex_boundary_edges;
       for (std::size_t k = i + 1; k < j; ++k) {
         const Index x = find(edges[i].face), y = find(edges[k].face);
         if (x != y) parent[x] = y, --components;
@@ -648,35 +686,40 @@ class Checker {
     std::vector<Index> faces(first[n]), fill(first.begin(), first.end() - 1);
     for (std::size_t i = 0; i < side.size(); ++i)
       for (Index v : {side[i].a, side[i].b, side[i].c}) faces[fill[v]++] = static_cast<Index>(i);
-    std::vector<Index> around;
-    for (std::size_t v = 0; v < n; ++v) {
-      if (first[v] == first[v + 1]) continue;
-      around.clear();
-      for (Index k = first[v]; k < first[v + 1]; ++k)
-        for (Index w : {side[faces[k]].a, side[faces[k]].b, side[faces[k]].c})
-          if (w != v) around.push_back(w);
-      std::sort(around.begin(), around.end());
-      around.erase(std::unique(around.begin(), around.end()), around.end());
-      bool convex = true, flat = true;
-      for (Index k = first[v]; k < first[v + 1] && convex; ++k) {
-        const Side& f = side[faces[k]];
-        if (f.inner == 0) continue;  // flat tetrahedron, counted already
-        const P3 pa = point(f.a), pb = point(f.b), pc = point(f.c);
-        for (Index w : around) {
-          if (w == f.a || w == f.b || w == f.c) continue;
-          const int s = sign_of(CGAL::orientation(pa, pb, pc, point(w)));
-          if (s != 0) flat = false;
-          if (s == -f.inner) {
-            convex = false;
-            break;
+    // Each vertex judged alone, on contiguous ranges of vertices (the counts are added).
+    std::vector<std::size_t> nonconvex(threads_, 0);
+    in_parallel(threads_, n, [&](unsigned part, std::size_t begin, std::size_t end) {
+      std::vector<Index> around;
+      for (std::size_t v = begin; v < end; ++v) {
+        if (first[v] == first[v + 1]) continue;
+        around.clear();
+        for (Index k = first[v]; k < first[v + 1]; ++k)
+          for (Index w : {side[faces[k]].a, side[faces[k]].b, side[faces[k]].c})
+            if (w != v) around.push_back(w);
+        std::sort(around.begin(), around.end());
+        around.erase(std::unique(around.begin(), around.end()), around.end());
+        bool convex = true, flat = true;
+        for (Index k = first[v]; k < first[v + 1] && convex; ++k) {
+          const Side& f = side[faces[k]];
+          if (f.inner == 0) continue;  // flat tetrahedron, counted already
+          const P3 pa = point(f.a), pb = point(f.b), pc = point(f.c);
+          for (Index w : around) {
+            if (w == f.a || w == f.b || w == f.c) continue;
+            const int s = sign_of(CGAL::orientation(pa, pb, pc, point(w)));
+            if (s != 0) flat = false;
+            if (s == -f.inner) {
+              convex = false;
+              break;
+            }
           }
         }
+        if (convex && flat)
+          convex =
+              flat_turns(static_cast<Index>(v), {faces.data() + first[v], faces.data() + first[v + 1]}) == 1;
+        if (!convex) ++nonconvex[part];
       }
-      if (convex && flat)
-        convex =
-            flat_turns(static_cast<Index>(v), {faces.data() + first[v], faces.data() + first[v + 1]}) == 1;
-      if (!convex) ++c_.nonconvex_boundary_vertices;
-    }
+    });
+    for (std::size_t c : nonconvex) c_.nonconvex_boundary_vertices += c;
   }
 
   /// How many times the boundary faces `at` (all containing v, all in one plane) turn around the
