@@ -577,3 +577,50 @@ TEST_F(RandomMesh, ReportIsTheSameForEveryThreadCount) {
     }
   }
 }
+
+// The boundary surface's passes on threads (edges bucketed and judged on ranges, vertices on ranges):
+// a hull-heavy mesh (1500 points on a sphere, 300 inside) with hull tetrahedra removed all over it, so
+// that open, reflex and non-convex vertex counts fall into every thread's range; the report is the one
+// of one thread for every count, with and without the builder's adjacency.
+TEST(Checker, BoundaryPassesGiveTheSameReportOnEveryThreadCount) {
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> unit(-0.5, 0.5);
+  PointSet ps;
+  for (int i = 0; i < 1500; ++i) {
+    const double x = normal(rng), y = normal(rng), z = normal(rng), l = std::sqrt(x * x + y * y + z * z);
+    ps.push_back(x / l, y / l, z / l);
+  }
+  for (int i = 0; i < 300; ++i) ps.push_back(unit(rng), unit(rng), unit(rng));
+  const Oracle o = oracle(ps);
+  std::vector<std::vector<Tet>> meshes{o.tets};
+  std::vector<Tet> dented;
+  for (std::size_t t = 0; t < o.tets.size(); ++t) {
+    int hull_faces = 0;
+    for (int f = 0; f < 4; ++f) hull_faces += o.neighbours[4 * t + f] == no_index;
+    if (!(hull_faces > 0 && t % 37 == 0)) dented.push_back(o.tets[t]);
+  }
+  meshes.push_back(dented);
+  std::vector<Tet> bowtie = o.tets;  // a second copy of some hull tetrahedra: overshared, open edges
+  for (std::size_t t = 0; t < o.tets.size(); t += 101) bowtie.push_back(o.tets[t]);
+  meshes.push_back(bowtie);
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const std::vector<Tet>& tets = meshes[m];
+    const std::vector<Index> nb = m == 0 ? o.neighbours : std::vector<Index>{};
+    CheckOptions one;
+    one.threads = 1;
+    const CheckReport first = check_mesh(ps, tets, one, nb);
+    if (m == 0) EXPECT_EQ(first.outcome, Outcome::valid_delaunay);
+    if (m == 1) {
+      EXPECT_GT(first.counts.nonconvex_boundary_edges, 10u);
+      EXPECT_GT(first.counts.nonconvex_boundary_vertices, 10u);
+    }
+    if (m == 2) EXPECT_GT(first.counts.open_boundary_edges, 0u);
+    for (unsigned threads : {2u, 3u, 5u, 16u}) {
+      CheckOptions many;
+      many.threads = threads;
+      EXPECT_EQ(to_json(check_mesh(ps, tets, many, nb)), to_json(first))
+          << "mesh " << m << ", " << threads << " threads";
+    }
+  }
+}
