@@ -24,7 +24,8 @@
 // edge tests (edges bucketed by their smaller vertex, each bucket sorted, judged on ranges that split
 // between edges) and vertex tests (ranges of vertices) run on the threads too: a hull has O(n^(2/3))
 // faces for points filling a volume but up to 2n on a sphere or stacked contours, where they were the
-// larger half of the check. Only the component count (union-find) stays on one thread.
+// larger half of the check; so does their union-find (linking by compare-and-swap). Only the
+// counting sort's scatter of the edges stays on one thread.
 #include "molar/triangulation/checker.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -643,23 +644,49 @@ class Checker {
       c_.open_boundary_edges += c.open_boundary_edges;
       c_.nonconvex_boundary_edges += c.nonconvex_boundary_edges;
     }
-    // Union-find over boundary faces joined by shared edges, for the component count.
+    // Union-find over boundary faces joined by shared edges, for the component count, on the threads
+    // (the same ranges): a root is linked below a smaller root by compare-and-swap, paths are halved
+    // by compare-and-swap, so whatever the interleaving the final partition, hence the count of roots,
+    // is the connectivity of the faces.
     std::vector<Index> parent(boundary_.size());
     for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<Index>(i);
     const auto find = [&parent](Index x) {
-      while (parent[x] != x) x = parent[x] = parent[parent[x]];
-      return x;
-    };
-    std::size_t components = boundary_.size();
-    for (std::size_t i = 0; i < edges.size();) {
-      std::size_t j = i + 1;
-      while (j < edges.size() && edges[j].key == edges[i].key) ++j;
-      for (std::size_t k = i + 1; k < j; ++k) {
-        const Index x = find(edges[i].face), y = find(edges[k].face);
-        if (x != y) parent[x] = y, --components;
+      for (;;) {
+        Index p = __atomic_load_n(&parent[x], __ATOMIC_RELAXED);
+        if (p == x) return x;
+        const Index g = __atomic_load_n(&parent[p], __ATOMIC_RELAXED);
+        if (g != p) __atomic_compare_exchange_n(&parent[x], &p, g, false, __ATOMIC_RELAXED, __ATOMIC_RELAXED);
+        x = g;
       }
-      i = j;
-    }
+    };
+    const auto unite = [&](Index x, Index y) {
+      for (;;) {
+        x = find(x), y = find(y);
+        if (x == y) return;
+        if (x < y) std::swap(x, y);
+        Index expected = x;  // x is still a root: link it below the smaller root y
+        if (__atomic_compare_exchange_n(&parent[x], &expected, y, false, __ATOMIC_ACQ_REL, __ATOMIC_RELAXED))
+          return;
+      }
+    };
+    in_parallel(threads_, edges.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+      const auto group_start = [&](std::size_t i) {
+        while (i > 0 && i < edges.size() && edges[i].key == edges[i - 1].key) ++i;
+        return i;
+      };
+      for (std::size_t i = group_start(begin), stop = group_start(end); i < stop;) {
+        std::size_t j = i + 1;
+        while (j < edges.size() && edges[j].key == edges[i].key) ++j;
+        for (std::size_t k = i + 1; k < j; ++k) unite(edges[i].face, edges[k].face);
+        i = j;
+      }
+    });
+    std::vector<std::size_t> roots(threads_, 0);
+    in_parallel(threads_, parent.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) roots[k] += parent[i] == i;
+    });
+    std::size_t components = 0;
+    for (std::size_t r : roots) components += r;
     c_.extra_boundary_components = components > 1 ? components - 1 : 0;
     edges = {};  // released before the vertex tests build their own per-vertex lists
     parent = {};
