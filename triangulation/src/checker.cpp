@@ -109,6 +109,24 @@ void in_parallel(unsigned parts, std::size_t n, const Body& body) {
     if (e) std::rethrow_exception(e);
 }
 
+/// Runs body(c, begin, end) for the `chunks` contiguous ranges that split [0, n) evenly, claimed by
+/// `threads` threads in turn (an atomic counter): for passes whose cost per element varies along
+/// the array (the exact in-sphere fallbacks of a sphere's faces crowd into some ranges). The body
+/// keeps its state per chunk, so what it produces is the same whichever thread ran a chunk.
+template <class Body>
+void in_chunks(unsigned threads, unsigned chunks, std::size_t n, const Body& body) {
+  const auto bound = [&](unsigned c) { return n * c / chunks; };
+  if (threads <= 1) {
+    for (unsigned c = 0; c < chunks; ++c) body(c, bound(c), bound(c + 1));
+    return;
+  }
+  std::atomic<unsigned> next{0};
+  in_parallel(threads, threads, [&](unsigned, std::size_t, std::size_t) {
+    for (unsigned c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
+      body(c, bound(c), bound(c + 1));
+  });
+}
+
 /// All cores, but no more threads than blocks of 2^15 tetrahedra: starting a thread costs about
 /// what checking a few thousand tetrahedra does, and the property tests check many tiny meshes.
 unsigned default_threads(std::size_t tets) {
@@ -253,14 +271,15 @@ class Checker {
   /// it) and matching would have paired the same slots. run() accepts this path only then.
   bool verify_adjacency() {
     const std::size_t slots = 4 * tets_.size();
-    std::vector<CheckCounts> local(threads_);
-    std::vector<std::vector<Index>> boundary(threads_);
-    std::vector<std::uint8_t> failed(threads_, 0);
+    const unsigned chunks = this->chunks();
+    std::vector<CheckCounts> local(chunks);
+    std::vector<std::vector<Index>> boundary(chunks);
+    std::vector<std::uint8_t> failed(chunks, 0);
     // Slots naming a lower slot, and lower slots whose neighbour names them back: every slot that
     // names a higher one is checked for that, so the two counts are equal exactly when every
     // upper slot is named back by its lower one too, without reading the upper slots' partners.
-    std::vector<std::size_t> down(threads_, 0), up(threads_, 0);
-    in_parallel(threads_, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+    std::vector<std::size_t> down(chunks, 0), up(chunks, 0);
+    in_chunks(threads_, chunks, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
       CheckCounts& c = local[k];
       std::size_t named_down = 0, named_up = 0;
       // The pass is bound by memory latency: the partner's entry and tetrahedron are far away in
@@ -321,7 +340,7 @@ class Checker {
     });
     if (std::find(failed.begin(), failed.end(), 1) != failed.end()) return false;
     std::size_t named_down = 0, named_up = 0;
-    for (unsigned k = 0; k < threads_; ++k) named_down += down[k], named_up += up[k];
+    for (unsigned k = 0; k < chunks; ++k) named_down += down[k], named_up += up[k];
     if (named_down != named_up) return false;
     for (const CheckCounts& c : local) add_counts(c_, c);
     for (const std::vector<Index>& b : boundary) boundary_.insert(boundary_.end(), b.begin(), b.end());
@@ -623,8 +642,8 @@ class Checker {
     });
     first = {};
     // The edge tests on ranges that start and end between groups of equal keys.
-    std::vector<CheckCounts> local(threads_);
-    in_parallel(threads_, edges.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+    std::vector<CheckCounts> local(chunks());
+    in_chunks(threads_, chunks(), edges.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
       const auto group_start = [&](std::size_t i) {
         while (i > 0 && i < edges.size() && edges[i].key == edges[i - 1].key) ++i;
         return i;
@@ -714,8 +733,8 @@ class Checker {
     for (std::size_t i = 0; i < side.size(); ++i)
       for (Index v : {side[i].a, side[i].b, side[i].c}) faces[fill[v]++] = static_cast<Index>(i);
     // Each vertex judged alone, on contiguous ranges of vertices (the counts are added).
-    std::vector<std::size_t> nonconvex(threads_, 0);
-    in_parallel(threads_, n, [&](unsigned part, std::size_t begin, std::size_t end) {
+    std::vector<std::size_t> nonconvex(chunks(), 0);
+    in_chunks(threads_, chunks(), n, [&](unsigned part, std::size_t begin, std::size_t end) {
       std::vector<Index> around;
       for (std::size_t v = begin; v < end; ++v) {
         if (first[v] == first[v + 1]) continue;
@@ -941,6 +960,9 @@ class Checker {
     }
     return on_boundary ? 2 : o;
   }
+
+  /// Chunks of the passes scheduled by in_chunks: 8 per thread, 1 alone.
+  unsigned chunks() const noexcept { return threads_ > 1 ? 8 * threads_ : 1; }
 
   Outcome outcome() const {
     const bool invalid = c_.missing_points || c_.bad_tets || c_.flat || c_.inverted || c_.overshared_faces ||
