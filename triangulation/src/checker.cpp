@@ -20,8 +20,12 @@
 // their input into one contiguous range per thread; each thread keeps its own counts and
 // boundary-face list, added and concatenated in range order afterwards. Buckets are sorted on
 // (face, slot), so the order in which threads scatter tetrahedra into a star does not matter: every
-// count, and the boundary faces' order, is the same for every thread count. The boundary surface tests stay
-// sequential (the hull has O(n^(2/3)) faces).
+// count, and the boundary faces' order, is the same for every thread count. The boundary surface's
+// edge tests (edges bucketed by their smaller vertex, each bucket sorted, judged on ranges that split
+// between edges) and vertex tests (ranges of vertices) run on the threads too: a hull has O(n^(2/3))
+// faces for points filling a volume but up to 2n on a sphere or stacked contours, where they were the
+// larger half of the check; so does their union-find (linking by compare-and-swap). Only the
+// counting sort's scatter of the edges stays on one thread.
 #include "molar/triangulation/checker.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -103,6 +107,24 @@ void in_parallel(unsigned parts, std::size_t n, const Body& body) {
   for (std::thread& t : pool) t.join();
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
+}
+
+/// Runs body(c, begin, end) for the `chunks` contiguous ranges that split [0, n) evenly, claimed by
+/// `threads` threads in turn (an atomic counter): for passes whose cost per element varies along
+/// the array (the exact in-sphere fallbacks of a sphere's faces crowd into some ranges). The body
+/// keeps its state per chunk, so what it produces is the same whichever thread ran a chunk.
+template <class Body>
+void in_chunks(unsigned threads, unsigned chunks, std::size_t n, const Body& body) {
+  const auto bound = [&](unsigned c) { return n * c / chunks; };
+  if (threads <= 1) {
+    for (unsigned c = 0; c < chunks; ++c) body(c, bound(c), bound(c + 1));
+    return;
+  }
+  std::atomic<unsigned> next{0};
+  in_parallel(threads, threads, [&](unsigned, std::size_t, std::size_t) {
+    for (unsigned c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
+      body(c, bound(c), bound(c + 1));
+  });
 }
 
 /// All cores, but no more threads than blocks of 2^15 tetrahedra: starting a thread costs about
@@ -249,14 +271,15 @@ class Checker {
   /// it) and matching would have paired the same slots. run() accepts this path only then.
   bool verify_adjacency() {
     const std::size_t slots = 4 * tets_.size();
-    std::vector<CheckCounts> local(threads_);
-    std::vector<std::vector<Index>> boundary(threads_);
-    std::vector<std::uint8_t> failed(threads_, 0);
+    const unsigned chunks = this->chunks();
+    std::vector<CheckCounts> local(chunks);
+    std::vector<std::vector<Index>> boundary(chunks);
+    std::vector<std::uint8_t> failed(chunks, 0);
     // Slots naming a lower slot, and lower slots whose neighbour names them back: every slot that
     // names a higher one is checked for that, so the two counts are equal exactly when every
     // upper slot is named back by its lower one too, without reading the upper slots' partners.
-    std::vector<std::size_t> down(threads_, 0), up(threads_, 0);
-    in_parallel(threads_, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+    std::vector<std::size_t> down(chunks, 0), up(chunks, 0);
+    in_chunks(threads_, chunks, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
       CheckCounts& c = local[k];
       std::size_t named_down = 0, named_up = 0;
       // The pass is bound by memory latency: the partner's entry and tetrahedron are far away in
@@ -317,7 +340,7 @@ class Checker {
     });
     if (std::find(failed.begin(), failed.end(), 1) != failed.end()) return false;
     std::size_t named_down = 0, named_up = 0;
-    for (unsigned k = 0; k < threads_; ++k) named_down += down[k], named_up += up[k];
+    for (unsigned k = 0; k < chunks; ++k) named_down += down[k], named_up += up[k];
     if (named_down != named_up) return false;
     for (const CheckCounts& c : local) add_counts(c_, c);
     for (const std::vector<Index>& b : boundary) boundary_.insert(boundary_.end(), b.begin(), b.end());
@@ -584,44 +607,105 @@ class Checker {
     // The boundary faces' vertices and inner sides once: the edge and vertex tests revisit each
     // face many times, and looking its tetrahedron up each time cost more than the predicates.
     sides_.resize(boundary_.size());
-    for (std::size_t i = 0; i < boundary_.size(); ++i) {
-      const Index slot = boundary_[i];
-      const Face f = face_of(tets_[slot / 4], static_cast<int>(slot % 4));
-      sides_[i] = {f.a, f.b, f.c, orient_[slot / 4] * f.parity};
-    }
-    std::vector<Edge> edges;
-    edges.reserve(3 * boundary_.size());
-    for (std::size_t i = 0; i < boundary_.size(); ++i) {
-      const Side& f = sides_[i];
+    in_parallel(threads_, boundary_.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        const Index slot = boundary_[i];
+        const Face f = face_of(tets_[slot / 4], static_cast<int>(slot % 4));
+        sides_[i] = {f.a, f.b, f.c, orient_[slot / 4] * f.parity};
+      }
+    });
+    // The edges (u, v), u < v, of every face, bucketed by u (a counting sort: the faces' vertices
+    // are ascending, so u is a or b), each bucket then sorted on (v, face): the order a sort of all
+    // edges on (key, face) gives, whatever the threads, in linear time but for the buckets' sorts.
+    const std::size_t n = points_.size();
+    std::vector<Index> first(n + 1, 0);
+    for (const Side& f : sides_) first[f.a + 1] += 2, ++first[f.b + 1];
+    for (std::size_t v = 0; v < n; ++v) first[v + 1] += first[v];
+    std::vector<Edge> edges(3 * sides_.size());
+    {
+      std::vector<Index> fill(first.begin(), first.end() - 1);
       const auto key = [](Index u, Index v) { return (static_cast<std::uint64_t>(u) << 32) | v; };
-      const auto fi = static_cast<Index>(i);
-      edges.push_back({key(f.a, f.b), fi, f.c});
-      edges.push_back({key(f.a, f.c), fi, f.b});
-      edges.push_back({key(f.b, f.c), fi, f.a});
+      for (std::size_t i = 0; i < sides_.size(); ++i) {
+        const Side& f = sides_[i];
+        const auto fi = static_cast<Index>(i);
+        edges[fill[f.a]++] = {key(f.a, f.b), fi, f.c};
+        edges[fill[f.a]++] = {key(f.a, f.c), fi, f.b};
+        edges[fill[f.b]++] = {key(f.b, f.c), fi, f.a};
+      }
     }
-    std::sort(edges.begin(), edges.end(),
-              [](const Edge& x, const Edge& y) { return x.key != y.key ? x.key < y.key : x.face < y.face; });
-    // Union-find over boundary faces joined by shared edges, for the component count.
+    const auto before = [](const Edge& x, const Edge& y) {
+      return x.key != y.key ? x.key < y.key : x.face < y.face;
+    };
+    in_parallel(threads_, n, [&](unsigned, std::size_t begin, std::size_t end) {
+      for (std::size_t v = begin; v < end; ++v)
+        std::sort(edges.begin() + first[v], edges.begin() + first[v + 1], before);
+    });
+    first = {};
+    // The edge tests on ranges that start and end between groups of equal keys.
+    std::vector<CheckCounts> local(chunks());
+    in_chunks(threads_, chunks(), edges.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+      const auto group_start = [&](std::size_t i) {
+        while (i > 0 && i < edges.size() && edges[i].key == edges[i - 1].key) ++i;
+        return i;
+      };
+      CheckCounts& c = local[k];
+      for (std::size_t i = group_start(begin), stop = group_start(end); i < stop;) {
+        std::size_t j = i + 1;
+        while (j < edges.size() && edges[j].key == edges[i].key) ++j;
+        if (j - i != 2)
+          ++c.open_boundary_edges;
+        else if (!convex_across(edges[i], edges[i + 1]))
+          ++c.nonconvex_boundary_edges;
+        i = j;
+      }
+    });
+    for (const CheckCounts& c : local) {
+      c_.open_boundary_edges += c.open_boundary_edges;
+      c_.nonconvex_boundary_edges += c.nonconvex_boundary_edges;
+    }
+    // Union-find over boundary faces joined by shared edges, for the component count, on the threads
+    // (the same ranges): a root is linked below a smaller root by compare-and-swap, paths are halved
+    // by compare-and-swap, so whatever the interleaving the final partition, hence the count of roots,
+    // is the connectivity of the faces.
     std::vector<Index> parent(boundary_.size());
     for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<Index>(i);
     const auto find = [&parent](Index x) {
-      while (parent[x] != x) x = parent[x] = parent[parent[x]];
-      return x;
-    };
-    std::size_t components = boundary_.size();
-    for (std::size_t i = 0; i < edges.size();) {
-      std::size_t j = i + 1;
-      while (j < edges.size() && edges[j].key == edges[i].key) ++j;
-      if (j - i != 2)
-        ++c_.open_boundary_edges;
-      else if (!convex_across(edges[i], edges[i + 1]))
-        ++c_.nonconvex_boundary_edges;
-      for (std::size_t k = i + 1; k < j; ++k) {
-        const Index x = find(edges[i].face), y = find(edges[k].face);
-        if (x != y) parent[x] = y, --components;
+      for (;;) {
+        Index p = __atomic_load_n(&parent[x], __ATOMIC_RELAXED);
+        if (p == x) return x;
+        const Index g = __atomic_load_n(&parent[p], __ATOMIC_RELAXED);
+        if (g != p) __atomic_compare_exchange_n(&parent[x], &p, g, false, __ATOMIC_RELAXED, __ATOMIC_RELAXED);
+        x = g;
       }
-      i = j;
-    }
+    };
+    const auto unite = [&](Index x, Index y) {
+      for (;;) {
+        x = find(x), y = find(y);
+        if (x == y) return;
+        if (x < y) std::swap(x, y);
+        Index expected = x;  // x is still a root: link it below the smaller root y
+        if (__atomic_compare_exchange_n(&parent[x], &expected, y, false, __ATOMIC_ACQ_REL, __ATOMIC_RELAXED))
+          return;
+      }
+    };
+    in_parallel(threads_, edges.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+      const auto group_start = [&](std::size_t i) {
+        while (i > 0 && i < edges.size() && edges[i].key == edges[i - 1].key) ++i;
+        return i;
+      };
+      for (std::size_t i = group_start(begin), stop = group_start(end); i < stop;) {
+        std::size_t j = i + 1;
+        while (j < edges.size() && edges[j].key == edges[i].key) ++j;
+        for (std::size_t k = i + 1; k < j; ++k) unite(edges[i].face, edges[k].face);
+        i = j;
+      }
+    });
+    std::vector<std::size_t> roots(threads_, 0);
+    in_parallel(threads_, parent.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) roots[k] += parent[i] == i;
+    });
+    std::size_t components = 0;
+    for (std::size_t r : roots) components += r;
     c_.extra_boundary_components = components > 1 ? components - 1 : 0;
     edges = {};  // released before the vertex tests build their own per-vertex lists
     parent = {};
@@ -648,35 +732,40 @@ class Checker {
     std::vector<Index> faces(first[n]), fill(first.begin(), first.end() - 1);
     for (std::size_t i = 0; i < side.size(); ++i)
       for (Index v : {side[i].a, side[i].b, side[i].c}) faces[fill[v]++] = static_cast<Index>(i);
-    std::vector<Index> around;
-    for (std::size_t v = 0; v < n; ++v) {
-      if (first[v] == first[v + 1]) continue;
-      around.clear();
-      for (Index k = first[v]; k < first[v + 1]; ++k)
-        for (Index w : {side[faces[k]].a, side[faces[k]].b, side[faces[k]].c})
-          if (w != v) around.push_back(w);
-      std::sort(around.begin(), around.end());
-      around.erase(std::unique(around.begin(), around.end()), around.end());
-      bool convex = true, flat = true;
-      for (Index k = first[v]; k < first[v + 1] && convex; ++k) {
-        const Side& f = side[faces[k]];
-        if (f.inner == 0) continue;  // flat tetrahedron, counted already
-        const P3 pa = point(f.a), pb = point(f.b), pc = point(f.c);
-        for (Index w : around) {
-          if (w == f.a || w == f.b || w == f.c) continue;
-          const int s = sign_of(CGAL::orientation(pa, pb, pc, point(w)));
-          if (s != 0) flat = false;
-          if (s == -f.inner) {
-            convex = false;
-            break;
+    // Each vertex judged alone, on contiguous ranges of vertices (the counts are added).
+    std::vector<std::size_t> nonconvex(chunks(), 0);
+    in_chunks(threads_, chunks(), n, [&](unsigned part, std::size_t begin, std::size_t end) {
+      std::vector<Index> around;
+      for (std::size_t v = begin; v < end; ++v) {
+        if (first[v] == first[v + 1]) continue;
+        around.clear();
+        for (Index k = first[v]; k < first[v + 1]; ++k)
+          for (Index w : {side[faces[k]].a, side[faces[k]].b, side[faces[k]].c})
+            if (w != v) around.push_back(w);
+        std::sort(around.begin(), around.end());
+        around.erase(std::unique(around.begin(), around.end()), around.end());
+        bool convex = true, flat = true;
+        for (Index k = first[v]; k < first[v + 1] && convex; ++k) {
+          const Side& f = side[faces[k]];
+          if (f.inner == 0) continue;  // flat tetrahedron, counted already
+          const P3 pa = point(f.a), pb = point(f.b), pc = point(f.c);
+          for (Index w : around) {
+            if (w == f.a || w == f.b || w == f.c) continue;
+            const int s = sign_of(CGAL::orientation(pa, pb, pc, point(w)));
+            if (s != 0) flat = false;
+            if (s == -f.inner) {
+              convex = false;
+              break;
+            }
           }
         }
+        if (convex && flat)
+          convex =
+              flat_turns(static_cast<Index>(v), {faces.data() + first[v], faces.data() + first[v + 1]}) == 1;
+        if (!convex) ++nonconvex[part];
       }
-      if (convex && flat)
-        convex =
-            flat_turns(static_cast<Index>(v), {faces.data() + first[v], faces.data() + first[v + 1]}) == 1;
-      if (!convex) ++c_.nonconvex_boundary_vertices;
-    }
+    });
+    for (std::size_t c : nonconvex) c_.nonconvex_boundary_vertices += c;
   }
 
   /// How many times the boundary faces `at` (all containing v, all in one plane) turn around the
@@ -871,6 +960,9 @@ class Checker {
     }
     return on_boundary ? 2 : o;
   }
+
+  /// Chunks of the passes scheduled by in_chunks: 8 per thread, 1 alone.
+  unsigned chunks() const noexcept { return threads_ > 1 ? 8 * threads_ : 1; }
 
   Outcome outcome() const {
     const bool invalid = c_.missing_points || c_.bad_tets || c_.flat || c_.inverted || c_.overshared_faces ||
