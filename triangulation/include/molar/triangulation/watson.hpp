@@ -312,11 +312,13 @@ class Watson {
   // ---- locate ---------------------------------------------------------------------------------
 
   /// Visibility walk. Returns the tetrahedron containing p (or a ghost whose face p sees), or
-  /// no_index when the step bound is exceeded.
+  /// no_index when the step bound is exceeded. `W`: a parallel worker's walk, which stops at a
+  /// tetrahedron not its own (foreign); the sequential instance has no ownership test.
+  template <bool W = false>
   Index walk(const double* p, Index t) {
     if (const int g = mesh_.ghost_slot(t); g != 4) {
       t = mesh_.neighbour(t, g) >> 2;
-      if (worker_ && !owned(t)) return foreign;
+      if (W && !owned(t)) return foreign;
     }
     const double bound = options_.walk_step_factor * (4.0 + std::sqrt(double(mesh_.alive())));
     const std::size_t max_steps = static_cast<std::size_t>(std::min(bound, 4.0e9)) + 16 * mesh_.alive();
@@ -331,7 +333,7 @@ class Watson {
         const Index u = mesh_.neighbour(t, f) >> 2;
         if (u == previous) continue;
         if (side(t, f, p) == Sign::negative) {
-          if (worker_ && !owned(u)) return foreign;
+          if (W && !owned(u)) return foreign;
           previous = t;
           t = u;
           moved = true;
@@ -346,11 +348,15 @@ class Watson {
 
   // ---- insert ---------------------------------------------------------------------------------
 
+  /// Inserts vertex pi. `W` = true is a parallel worker's insertion (ownership tests, rollback, its
+  /// own slots, atomic vertex words); the sequential path is the `W` = false instance, which pays
+  /// for none of it.
+  template <bool W = false>
   bool insert(Index pi, Index& hint) {
     const double* p = pt(pi);
     Index start = no_index;
     if (options_.locate == LocateMode::walk) {
-      start = walk(p, hint);
+      start = walk<W>(p, hint);
       if (start == foreign) return abort_insertion();
       if (start == no_index) {
         failure_ = "walk did not terminate (step bound exceeded) inserting point " + std::to_string(pi);
@@ -372,7 +378,7 @@ class Watson {
     // Marks: `base` = tested and not in conflict; base+1+i = the i-th cavity tetrahedron. Older
     // insertions left smaller values, so nothing needs clearing.
     if (stamp_ > 0xF0000000u) {
-      if (worker_) {  // marks are reset between rounds only; leave the rest of the round
+      if constexpr (W) {  // marks are reset between rounds only; leave the rest of the round
         exhausted_ = true;
         return abort_insertion();
       }
@@ -411,7 +417,7 @@ class Watson {
         const Index u = mesh_.neighbour(c, f) >> 2;
         // A worker reads a tetrahedron's mark only once its vertices say it is the worker's own (the
         // outer ones too: the commit writes their neighbour words).
-        if (worker_ && !owned(u)) {
+        if (W && !owned(u)) {
           stamp_ = base_ + static_cast<std::uint32_t>(cavity_.size()) + 2;
           return abort_insertion();
         }
@@ -434,20 +440,20 @@ class Watson {
     stats_.max_cavity = std::max(stats_.max_cavity, cavity_.size());
 
     if (!build_new_tets(pi)) {
-      if (worker_) return abort_insertion();  // the refusal path runs on one thread, after the rounds
+      if constexpr (W) return abort_insertion();  // the refusal path runs on one thread, after the rounds
       ++stats_.inconsistent_cavities;
       return refuse(pi, true, hint);
     }
     if (!strategy_.accept(CavityView{pi, std::span<const Index>(new_v_), coords_.data()})) {
-      if (worker_) return abort_insertion();
+      if constexpr (W) return abort_insertion();
       return refuse(pi, false, hint);
     }
-    if (worker_ && boundary_.size() > cavity_.size() &&
+    if (W && boundary_.size() > cavity_.size() &&
         boundary_.size() - cavity_.size() > own_free_.size() + (bump_end_ - bump_)) {
       exhausted_ = true;  // out of slots of its own: leave the rest of the round
       return abort_insertion();
     }
-    hint = commit();
+    hint = commit<W>();
     duplicate_of_[pi] = pi;
     ++stats_.vertices;
     return true;
@@ -692,17 +698,21 @@ class Watson {
   }
 
   /// Replaces the cavity by the new tetrahedra; returns one of them (the next walk's start).
+  template <bool W>
   Index commit() {
     const std::size_t nb = boundary_.size(), nc = cavity_.size();
     slot_.resize(nb);
-    for (std::size_t k = 0; k < nb; ++k) slot_[k] = k < nc ? cavity_[k] : allocate();
-    for (std::size_t k = nb; k < nc; ++k) release(cavity_[k]);
+    for (std::size_t k = 0; k < nb; ++k) slot_[k] = k < nc ? cavity_[k] : allocate<W>();
+    for (std::size_t k = nb; k < nc; ++k) release<W>(cavity_[k]);
     for (std::size_t k = 0; k < nb; ++k) {
       const Index s = slot_[k];
       Index* v = mesh_.vertices(s);
       for (int i = 0; i < 4; ++i) {
-        // Other workers read vertex words (owned()): atomic stores, plain moves on x86.
-        __atomic_store_n(&v[i], new_v_[4 * k + i], __ATOMIC_RELAXED);
+        // Other workers read vertex words (owned()): a worker's are atomic stores.
+        if constexpr (W)
+          __atomic_store_n(&v[i], new_v_[4 * k + i], __ATOMIC_RELAXED);
+        else
+          v[i] = new_v_[4 * k + i];
         const Index l = links_[4 * k + i];
         if (l == outer_link) {
           mesh_.neighbour(s, i) = new_outer_[k];
@@ -754,7 +764,6 @@ class Watson {
         mesh_(parent.mesh_),
         duplicate_of_(parent.duplicate_of_),
         started_(true),
-        worker_(true),
         owner_(owner),
         partition_(&parent.partition_storage_) {
     local_key_.fill(no_index);
@@ -784,8 +793,9 @@ class Watson {
     return true;
   }
 
+  template <bool W>
   Index allocate() {
-    if (!worker_) return mesh_.allocate();
+    if constexpr (!W) return mesh_.allocate();
     if (!own_free_.empty()) {
       const Index t = own_free_.back();
       own_free_.pop_back();
@@ -793,8 +803,9 @@ class Watson {
     }
     return bump_++;
   }
+  template <bool W>
   void release(Index t) {
-    if (!worker_) return mesh_.release(t);
+    if constexpr (!W) return mesh_.release(t);
     __atomic_store_n(&mesh_.vertex(t, 0), no_index, __ATOMIC_RELAXED);
     own_free_.push_back(t);
   }
@@ -901,7 +912,7 @@ class Watson {
               continue;
             }
             w.aborted_ = false;
-            if (!w.insert(pi, hint)) {
+            if (!w.template insert<true>(pi, hint)) {
               failures[k] = w.failure_;
               break;
             }
@@ -977,8 +988,8 @@ class Watson {
   std::unordered_map<Index, std::size_t> refusals_;
   std::vector<std::uint8_t> appended_;  ///< per vertex id: 1 for a Steiner point of the strategy
   bool started_ = false;
-  // Parallel insertion: worker state (a sequential core has worker_ false and never reads the rest).
-  bool worker_ = false;
+  // Parallel insertion: worker state (read by the `W` = true instances of insert, walk, commit,
+  // allocate and release only; the sequential core never reads it).
   unsigned owner_ = 0;
   const Partition* partition_ = nullptr;
   Partition partition_storage_;
