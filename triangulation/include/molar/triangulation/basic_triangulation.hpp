@@ -5,6 +5,7 @@
 /// the coordinates, the Watson core, and the extraction of the finite mesh with the input's names.
 /// The degeneracy registry instantiates it for every backend × strategy.
 #include <algorithm>
+#include <bit>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -286,15 +287,17 @@ class BasicTriangulation final : public Triangulation {
     const Naming nm = naming();
     r.steiner_points = steiner_coordinates();
     std::vector<double>().swap(local_);
-    // Compact the finite tetrahedra in place (the mark array becomes the old → new index map) and
-    // hand the arrays over without a copy: peak memory stays that of the mesh.
+    // Compact the finite tetrahedra in place (the old → new index map is a rank over a bit per
+    // slot, 12 bytes per 64 slots) and hand the arrays over without a copy: peak memory stays that
+    // of the mesh.
     TetMesh& mesh = core_.mesh();
     auto& tv = mesh.vertex_array();
     auto& tn = mesh.neighbour_array();
-    auto& map = mesh.mark_array();
     const std::size_t slots = mesh.slots();
-    Index kept = 0;
-    for (std::size_t t = 0; t < slots; ++t) map[t] = keep(mesh, t) ? kept++ : no_index;
+    KeptRanks map(slots);
+    for (std::size_t t = 0; t < slots; ++t)
+      if (keep(mesh, t)) map.set(t);
+    const Index kept = map.finish();
     for (std::size_t t = 0; t < slots; ++t) {
       const Index k = map[t];
       if (k == no_index) continue;
@@ -320,6 +323,32 @@ class BasicTriangulation final : public Triangulation {
 
  private:
   static constexpr Index steiner_marker = box_vertex + 8;
+
+  /// The old → new index map of `take`'s compaction: a bit per slot (kept or not) and, per 64
+  /// slots, the number kept before them; map[t] = that count + the kept bits below t's.
+  class KeptRanks {
+   public:
+    explicit KeptRanks(std::size_t slots) : bits_((slots + 63) / 64, 0), before_(bits_.size(), 0) {}
+    void set(std::size_t t) noexcept { bits_[t >> 6] |= std::uint64_t(1) << (t & 63); }
+    /// Computes the counts; returns the number kept.
+    Index finish() noexcept {
+      Index n = 0;
+      for (std::size_t b = 0; b < bits_.size(); ++b) {
+        before_[b] = n;
+        n += static_cast<Index>(std::popcount(bits_[b]));
+      }
+      return n;
+    }
+    Index operator[](std::size_t t) const noexcept {
+      const std::uint64_t w = bits_[t >> 6], bit = std::uint64_t(1) << (t & 63);
+      if (!(w & bit)) return no_index;
+      return before_[t >> 6] + static_cast<Index>(std::popcount(w & (bit - 1)));
+    }
+
+   private:
+    std::vector<std::uint64_t> bits_;
+    std::vector<Index> before_;
+  };
 
   /// Resets the calling thread's predicate statistics of B for the duration of one operation and
   /// adds what the operation counted to this object's own, so a run's statistics are the run's alone

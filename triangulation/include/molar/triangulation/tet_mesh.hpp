@@ -12,8 +12,8 @@
 ///   f) and g the index of that face in u; `no_index` on an open boundary.
 /// - Freed slots are marked dead (`vertex(t,0) == no_index`) and reused first; capacity is
 ///   reserved up front, so no insertion allocates once the mesh has grown.
-/// - `mark(t)`: one 32-bit word per tetrahedron used by the core as a visit stamp (Geogram's
-///   double use of one field for conflict list and stamp).
+/// - No per-tetrahedron mark: the core keeps what one insertion visited in a small table of its own
+///   (watson.hpp, `VisitTable`), so a slot is its 4 vertices and 4 neighbour codes, 32 bytes.
 #include <algorithm>
 #include <cassert>
 #include <cstdint>
@@ -30,17 +30,15 @@ class TetMesh {
   void reserve(std::size_t tets) {
     v_.reserve(tets);
     n_.reserve(4 * tets);
-    mark_.reserve(tets);
   }
   void clear() {
     v_.clear();
     n_.clear();
-    mark_.clear();
     free_.clear();
   }
 
-  std::size_t slots() const noexcept { return mark_.size(); }
-  std::size_t alive() const noexcept { return mark_.size() - free_.size(); }
+  std::size_t slots() const noexcept { return v_.size(); }
+  std::size_t alive() const noexcept { return v_.size() - free_.size(); }
 
   Index vertex(Index t, int i) const noexcept { return v_[t][i]; }
   Index& vertex(Index t, int i) noexcept { return v_[t][i]; }
@@ -49,8 +47,6 @@ class TetMesh {
   Index neighbour(Index t, int f) const noexcept { return n_[4 * t + f]; }
   Index& neighbour(Index t, int f) noexcept { return n_[4 * t + f]; }
   Index& neighbour_code(Index code) noexcept { return n_[code]; }
-  std::uint32_t& mark(Index t) noexcept { return mark_[t]; }
-  std::uint32_t mark(Index t) const noexcept { return mark_[t]; }
 
   bool is_dead(Index t) const noexcept { return v_[t][0] == no_index; }
 
@@ -72,10 +68,9 @@ class TetMesh {
       free_.pop_back();
       return t;
     }
-    const Index t = static_cast<Index>(mark_.size());
+    const Index t = static_cast<Index>(v_.size());
     v_.emplace_back();
     n_.resize(n_.size() + 4);
-    mark_.push_back(0);
     return t;
   }
   void release(Index t) {
@@ -87,10 +82,9 @@ class TetMesh {
   // dead slots appended here and a share of the free list — and takes back what they freed or left.
   /// Appends `count` dead slots (not on the free list) and returns the first.
   Index append_dead(std::size_t count) {
-    const Index first = static_cast<Index>(mark_.size());
+    const Index first = static_cast<Index>(v_.size());
     v_.resize(v_.size() + count, Tet{no_index, no_index, no_index, no_index});
     n_.resize(n_.size() + 4 * count, no_index);
-    mark_.resize(mark_.size() + count, 0);
     return first;
   }
   /// Puts a dead slot (back) on the free list.
@@ -104,18 +98,15 @@ class TetMesh {
 
   /// Bytes held by the arrays (capacity, not size): the mesh's share of peak memory.
   std::size_t bytes() const noexcept {
-    return v_.capacity() * sizeof(Tet) +
-           (n_.capacity() + mark_.capacity() + free_.capacity()) * sizeof(Index);
+    return v_.capacity() * sizeof(Tet) + (n_.capacity() + free_.capacity()) * sizeof(Index);
   }
 
   std::vector<Tet>& vertex_array() noexcept { return v_; }
   std::vector<Index>& neighbour_array() noexcept { return n_; }
-  std::vector<std::uint32_t>& mark_array() noexcept { return mark_; }
 
  private:
   std::vector<Tet> v_;
   std::vector<Index> n_;
-  std::vector<std::uint32_t> mark_;
   std::vector<Index> free_;
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file watson.hpp
 /// (Over 600 lines: locate, cavity search, linking, commit and the refusal path share the core's
-/// private buffers, marks and stamp, which one class keeps out of every other file's reach.)
+/// private buffers and visit table, which one class keeps out of every other file's reach.)
 /// The Watson (Bowyer–Watson) insertion core, templated on a PredicateBackend `B` and a
 /// DegeneracyStrategy `S` (DESIGN.md, "The two plug points"). One core serves every combination:
 /// geometry is reached only through `B`'s static predicates, and every zero sign in a conflict test
@@ -13,8 +13,9 @@
 /// - locate: a visibility walk (Devillers, Pion, Teillaud, "Walking in a triangulation", 2002) from
 ///   the last created tetrahedron, faces tried in random order, with a step bound; or `scan`, the
 ///   paper's Table 1: test every tetrahedron.
-/// - cavity: breadth-first search over neighbours from the located tetrahedron; the tetrahedron's
-///   mark says "tested, not in conflict" or holds its position in the cavity list.
+/// - cavity: breadth-first search over neighbours from the located tetrahedron; what it visited is
+///   in a small open-addressing table of the core's (`VisitTable`: "tested, not in conflict" or the
+///   position in the cavity list), cleared for the next insertion, so the mesh has no mark word.
 /// - re-triangulation: each boundary face (c, f) becomes c with vertex f replaced *in place* by p
 ///   (positively oriented because p sees the face from c's side); the new tetrahedra are linked
 ///   to each other through the cavity-boundary edges they share, found in a table indexed by
@@ -37,6 +38,7 @@
 ///   (the tooth pipeline inserts Steiner points into a finished mesh); both go through `insert`.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <concepts>
 #include <cstdint>
@@ -375,16 +377,9 @@ class Watson {
       return true;
     }
 
-    // Marks: `base` = tested and not in conflict; base+1+i = the i-th cavity tetrahedron. Older
-    // insertions left smaller values, so nothing needs clearing.
-    if (stamp_ > 0xF0000000u) {
-      if constexpr (W) {  // marks are reset between rounds only; leave the rest of the round
-        exhausted_ = true;
-        return abort_insertion();
-      }
-      reset_marks();
-    }
-    base_ = stamp_;
+    // What this insertion visits: absent = not tested; 0 = tested and not in conflict; 1+i = the
+    // i-th cavity tetrahedron. The last insertion's entries (rolled back or refused ones too) go now.
+    visit_.clear();
     cavity_.clear();
     boundary_.clear();
     if (options_.locate == LocateMode::walk) {
@@ -400,42 +395,32 @@ class Watson {
       // The four neighbours are independent cache misses: start them all before waiting on one, and
       // those of the next cavity tetrahedron too (its neighbour row was fetched when it joined the
       // cavity), so that their latency overlaps this one's conflict tests.
-      for (int f = 0; f < 4; ++f) {
-        const Index u = mesh_.neighbour(c, f) >> 2;
-        __builtin_prefetch(&mesh_.mark(u));
-        __builtin_prefetch(mesh_.vertices(u));
-      }
+      for (int f = 0; f < 4; ++f) __builtin_prefetch(mesh_.vertices(mesh_.neighbour(c, f) >> 2));
       if (i + 1 < cavity_.size()) {
         const Index d = cavity_[i + 1];
-        for (int f = 0; f < 4; ++f) {
-          const Index u = mesh_.neighbour(d, f) >> 2;
-          __builtin_prefetch(&mesh_.mark(u));
-          __builtin_prefetch(mesh_.vertices(u));
-        }
+        for (int f = 0; f < 4; ++f) __builtin_prefetch(mesh_.vertices(mesh_.neighbour(d, f) >> 2));
       }
+      visit_.reserve_for(4);
       for (int f = 0; f < 4; ++f) {
         const Index u = mesh_.neighbour(c, f) >> 2;
-        // A worker reads a tetrahedron's mark only once its vertices say it is the worker's own (the
+        // A worker tests a tetrahedron only once its vertices say it is the worker's own (the
         // outer ones too: the commit writes their neighbour words).
-        if (W && !owned(u)) {
-          stamp_ = base_ + static_cast<std::uint32_t>(cavity_.size()) + 2;
-          return abort_insertion();
-        }
-        const std::uint32_t m = mesh_.mark(u);
-        if (m > base_) continue;
-        if (m != base_ && options_.locate == LocateMode::walk) {
+        if (W && !owned(u)) return abort_insertion();
+        const std::uint32_t h = visit_.find(u);
+        if (visit_.present(h)) {
+          if (visit_.value(h) != 0) continue;  // in the cavity
+        } else if (options_.locate == LocateMode::walk) {
           if (in_conflict(u, p)) {
-            add_to_cavity(u);
+            add_to_cavity(u, h);
             continue;
           }
-          mesh_.mark(u) = base_;
+          visit_.put(h, u, 0);
         }
         boundary_.push_back(4 * c + f);
         // The commit writes the outer tetrahedron's back pointer: fetch its line for writing now.
         __builtin_prefetch(&mesh_.neighbour_code(mesh_.neighbour(c, f)), 1);
       }
     }
-    stamp_ = base_ + static_cast<std::uint32_t>(cavity_.size()) + 2;
     stats_.cavity_tets += cavity_.size();
     stats_.max_cavity = std::max(stats_.max_cavity, cavity_.size());
 
@@ -526,17 +511,73 @@ class Watson {
     return false;
   }
 
-  void add_to_cavity(Index t) {
-    mesh_.mark(t) = base_ + 1 + static_cast<std::uint32_t>(cavity_.size());
+  /// Adds t to the cavity; `h` is t's free entry in the visit table (VisitTable::find).
+  void add_to_cavity(Index t, std::uint32_t h) {
+    visit_.put(h, t, 1 + static_cast<std::uint32_t>(cavity_.size()));
     cavity_.push_back(t);
     __builtin_prefetch(&mesh_.neighbour(t, 0));  // read when t's turn in the search comes
   }
-  std::size_t cavity_position(Index t) const noexcept { return mesh_.mark(t) - base_ - 1; }
-
-  void reset_marks() {
-    for (Index t = 0; t < mesh_.slots(); ++t) mesh_.mark(t) = 0;
-    stamp_ = 1;
+  void add_to_cavity(Index t) {
+    visit_.reserve_for(1);
+    add_to_cavity(t, visit_.find(t));
   }
+  bool in_cavity(Index t) const noexcept {
+    const std::uint32_t h = visit_.find(t);
+    return visit_.present(h) && visit_.value(h) != 0;
+  }
+  std::size_t cavity_position(Index t) const noexcept { return visit_.value(visit_.find(t)) - 1; }
+
+  /// The tetrahedra one insertion visited: open addressing on the slot number (Fibonacci hashing,
+  /// linear probing, at most half full, grown by doubling), the entries used listed for clearing.
+  /// About 45 entries per insertion (20 cavity tetrahedra and the ones across its boundary): the
+  /// table stays in L1, where a mark word per slot was a cache miss of its own and 4 bytes per slot.
+  class VisitTable {
+   public:
+    VisitTable() { grow_to(256); }
+    /// The entry holding t, or the empty entry where t would go.
+    std::uint32_t find(Index t) const noexcept {
+      std::uint32_t h = (t * 0x9E3779B1u) >> shift_;
+      while (key_[h] != t && key_[h] != no_index) h = (h + 1) & mask_;
+      return h;
+    }
+    bool present(std::uint32_t h) const noexcept { return key_[h] != no_index; }
+    std::uint32_t value(std::uint32_t h) const noexcept { return value_[h]; }
+    /// Fills empty entry h (from find, with no put or growth since).
+    void put(std::uint32_t h, Index t, std::uint32_t v) noexcept {
+      key_[h] = t;
+      value_[h] = v;
+      used_.push_back(h);
+    }
+    /// Room for `more` entries without passing half full: find's entries stay valid until then.
+    void reserve_for(std::size_t more) {
+      if (2 * (used_.size() + more) > key_.size()) grow_to(2 * key_.size());
+    }
+    void clear() noexcept {
+      for (std::uint32_t h : used_) key_[h] = no_index;
+      used_.clear();
+    }
+
+   private:
+    void grow_to(std::size_t n) {
+      std::vector<Index> old_key;
+      std::vector<std::uint32_t> old_value;
+      old_key.swap(key_);
+      old_value.swap(value_);
+      std::vector<std::uint32_t> old_used;
+      old_used.swap(used_);
+      key_.assign(n, no_index);
+      value_.assign(n, 0);
+      mask_ = static_cast<std::uint32_t>(n - 1);
+      shift_ = static_cast<int>(32 - std::countr_zero(n));
+      used_.reserve(n / 2);
+      for (std::uint32_t h : old_used) put(find(old_key[h]), old_key[h], old_value[h]);
+    }
+    std::vector<Index> key_;
+    std::vector<std::uint32_t> value_;
+    std::vector<std::uint32_t> used_;
+    std::uint32_t mask_ = 0;
+    int shift_ = 32;
+  };
 
   static int slot_of(const Index* v, Index x) noexcept {
     return v[0] == x ? 0 : v[1] == x ? 1 : v[2] == x ? 2 : v[3] == x ? 3 : 4;
@@ -677,7 +718,7 @@ class Watson {
           if (step > nc) return false;
           const Index code = mesh_.neighbour(t, q);
           const Index u = code >> 2;
-          if (mesh_.mark(u) <= base_) {
+          if (!in_cavity(u)) {
             const Index kk = face_new_[4 * cavity_position(t) + q];
             const int sz = slot_of(mesh_.vertices(t), z);
             if (kk == no_index || sz == 4 || links_[4 * kk + sz] != no_index) return false;
@@ -738,7 +779,7 @@ class Watson {
   // are written) meets a tetrahedron not its worker's is rolled back — nothing was committed — and
   // goes to the next round, whose slabs are cut along the next axis. When a round inserts too few,
   // the rest is inserted sequentially. Each worker is a Watson sharing this one's mesh, coordinates
-  // and duplicate table, with its own buffers, stamp, random walk, statistics, strategy copy and
+  // and duplicate table, with its own buffers, visit table, random walk, statistics, strategy copy and
   // slots (a share of the free list and a block of dead slots appended before the round).
   //
   // With an exact backend and an order-independent strategy the result is the unique (symbolically
@@ -868,7 +909,6 @@ class Watson {
                        order.begin() + std::ptrdiff_t(next + slice));
         next += slice;
         if (pending.size() < min_parallel_batch && next == order.size()) break;
-        if (stamp_ > 0x80000000u) reset_marks();
         // Slabs at quantiles of the round's points along the round's axis (x, y, z in turn: a point
         // rolled back near one round's boundary is inside a slab in the next).
         partition_storage_.axis = static_cast<int>(round % 3);
@@ -885,11 +925,10 @@ class Watson {
                   partition_storage_.bound.begin() + partition_storage_.cuts);
         for (auto& l : lists) l.clear();
         for (Index pi : pending) lists[workers[0]->slab_of(pi)].push_back(pi);
-        // Hints, slots and stamps, handed out on this thread.
+        // Hints and slots, handed out on this thread.
         std::vector<Index> hints(T, no_index);
         for (unsigned k = 0; k < T; ++k) {
           Watson& w = *workers[k];
-          w.stamp_ = stamp_;
           w.aborted_ = w.exhausted_ = false;
           w.own_free_.clear();
           if (lists[k].empty()) continue;
@@ -936,7 +975,6 @@ class Watson {
             return false;
           }
           B::stats() += counts[k];  // the workers' predicate calls count in this thread's run
-          stamp_ = std::max(stamp_, w.stamp_);
           for (Index t : w.own_free_) mesh_.add_free(t);
           w.own_free_.clear();
           for (Index t = w.bump_; t < w.bump_end_; ++t) mesh_.add_free(t);
@@ -994,7 +1032,7 @@ class Watson {
   const Partition* partition_ = nullptr;
   Partition partition_storage_;
   bool aborted_ = false;    ///< the last insert was rolled back (foreign tetrahedron, no slots, refusal)
-  bool exhausted_ = false;  ///< the worker ran out of slots or stamps: the rest of its round is carried
+  bool exhausted_ = false;  ///< the worker ran out of slots: the rest of its round is carried
   std::vector<Index> own_free_;
   Index bump_ = 0, bump_end_ = 0;  ///< the worker's block of dead slots
   std::size_t vertices_provisional_ = 0;
@@ -1004,8 +1042,7 @@ class Watson {
   DelaunayStats stats_;
   std::uint32_t rng_ = 0x9E3779B9u;
   static constexpr Index outer_link = no_index - 1;
-  std::uint32_t stamp_ = 1;
-  std::uint32_t base_ = 0;
+  VisitTable visit_;
   std::vector<Index> cavity_, boundary_, new_v_, new_outer_, links_, slot_, face_new_;
   std::vector<Index> edge_table_;          ///< edge_table_side² first faces, no_index = empty
   std::vector<std::uint32_t> used_edges_;  ///< edge_table_ entries written by this insertion
