@@ -79,8 +79,8 @@ class BasicTriangulation final : public Triangulation {
     std::vector<Index> rest;
     bool ok = core_.start(sequence, ids, rest);
     std::vector<Index>().swap(sequence);
-    if (ok) ok = core_.insert_batch(rest, ids);
     std::vector<Index>().swap(rest);
+    if (ok) ok = core_.insert_all(ids);  // the same order as insert_batch(rest, ids)
     stats_.seconds_insert += insert_clock.seconds();
     stats_.cpu_seconds_build += clock.cpu_seconds();
     if (!ok && core_.degenerate_input()) throw DegenerateInput(core_.failure());

@@ -119,6 +119,7 @@ class Watson {
     mesh_.reserve(8 * order.size() + 64 + (parallel() ? 2048 * std::size_t(thread_count()) : 0));
     Index first[4];
     if (!initial_tetrahedron(order, first, rest)) return false;
+    std::copy(first, first + 4, first_);
     build_initial(first);
     started_ = true;
     return true;
@@ -148,6 +149,39 @@ class Watson {
       ++done;
       if (options_.progress && done % options_.progress_every == 0) options_.progress(done, total);
     }
+    return finish_batch(total);
+  }
+
+  /// After `start` on the ids 0 .. ids−1 in order: inserts the ids it left, in order — what
+  /// `insert_batch(rest, ids)` does — without the list of 4 bytes per point held to the end of the
+  /// build (the parallel path cuts the list into rounds: there it is built).
+  bool insert_all(std::size_t ids) {
+    const auto first = [&](Index v) {
+      return v == first_[0] || v == first_[1] || v == first_[2] || v == first_[3];
+    };
+    if (!started_ || parallel() || ids < 4 || coords_.size() / 3 != ids) {
+      std::vector<Index> rest;
+      rest.reserve(ids);
+      for (Index v = 0; v < ids; ++v)
+        if (!first(v)) rest.push_back(v);
+      return insert_batch(rest, ids);
+    }
+    if (duplicate_of_.size() < ids) {
+      duplicate_of_.resize(ids, no_index);
+      appended_.resize(ids, 0);
+    }
+    std::size_t done = 4;
+    for (Index pi = 0; pi < ids; ++pi) {
+      if (first(pi)) continue;
+      if (!insert(pi, hint_)) return false;
+      ++done;
+      if (options_.progress && done % options_.progress_every == 0) options_.progress(done, ids);
+    }
+    return finish_batch(ids);
+  }
+
+ private:
+  bool finish_batch(std::size_t total) {
     // Deferred points, in rounds: a refusal in round r defers to round r+1. Every refusal of a point
     // counts towards max_refusals, so the rounds end.
     while (!deferred_.empty()) {
@@ -160,6 +194,7 @@ class Watson {
     return true;
   }
 
+ public:
   /// The visibility walk from the last created tetrahedron: the tetrahedron containing p, or a
   /// ghost whose hull face p sees; no_index when the step bound is exceeded (inexact backends).
   Index locate(const double* p) { return walk(p, hint_); }
@@ -1037,6 +1072,7 @@ class Watson {
   Index bump_ = 0, bump_end_ = 0;  ///< the worker's block of dead slots
   std::size_t vertices_provisional_ = 0;
   Index hint_ = 0;
+  Index first_[4] = {no_index, no_index, no_index, no_index};  ///< the first tetrahedron's vertices
   std::string failure_;
   bool degenerate_input_ = false;
   DelaunayStats stats_;
