@@ -5,6 +5,9 @@
 /// the coordinates, the Watson core, and the extraction of the finite mesh with the input's names.
 /// The degeneracy registry instantiates it for every backend × strategy.
 #include <algorithm>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <bit>
 #include <numeric>
 #include <stdexcept>
@@ -80,6 +83,7 @@ class BasicTriangulation final : public Triangulation {
     bool ok = core_.start(sequence, ids, rest);
     std::vector<Index>().swap(sequence);
     std::vector<Index>().swap(rest);
+    release_free_heap();
     if (ok) ok = core_.insert_all(ids);  // the same order as insert_batch(rest, ids)
     stats_.seconds_insert += insert_clock.seconds();
     stats_.cpu_seconds_build += clock.cpu_seconds();
@@ -284,9 +288,12 @@ class BasicTriangulation final : public Triangulation {
   DelaunayResult take() override {
     const Stopwatch clock;
     DelaunayResult r = summary();
-    const Naming nm = naming();
     r.steiner_points = steiner_coordinates();
+    // The coordinates go before the names are built (4 bytes per id beside the whole mesh), so
+    // that take() never outgrows the build's own peak.
+    const std::size_t ids = local_.size() / 3;
     std::vector<double>().swap(local_);
+    const Naming nm = naming(ids);
     // Compact the finite tetrahedra in place (the old → new index map is a rank over a bit per
     // slot, 12 bytes per 64 slots) and hand the arrays over without a copy: peak memory stays that
     // of the mesh.
@@ -323,6 +330,15 @@ class BasicTriangulation final : public Triangulation {
 
  private:
   static constexpr Index steiner_marker = box_vertex + 8;
+
+  /// Hands the heap's free pages back to the system before the mesh grows: glibc keeps what the
+  /// ordering and the start freed (arrays of 4–24 bytes per point that fell under its adaptive mmap
+  /// threshold) resident, where it would count in the build's peak.
+  static void release_free_heap() noexcept {
+#if defined(__GLIBC__)
+    malloc_trim(0);
+#endif
+  }
 
   /// The old → new index map of `take`'s compaction: a bit per slot (kept or not) and, per 64
   /// slots, the number kept before them; map[t] = that count + the kept bits below t's.
@@ -401,8 +417,8 @@ class BasicTriangulation final : public Triangulation {
     names_valid_ = false;
   }
 
-  Naming naming() const {
-    const std::size_t ids = local_.size() / 3;
+  Naming naming() const { return naming(local_.size() / 3); }
+  Naming naming(std::size_t ids) const {
     Naming nm;
     nm.final.assign(ids, no_index);
     for (std::size_t s = 0; s < steiner_.size(); ++s) nm.final[steiner_[s]] = static_cast<Index>(inputs_ + s);
