@@ -5,6 +5,10 @@
 /// the coordinates, the Watson core, and the extraction of the finite mesh with the input's names.
 /// The degeneracy registry instantiates it for every backend × strategy.
 #include <algorithm>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+#include <bit>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -78,8 +82,9 @@ class BasicTriangulation final : public Triangulation {
     std::vector<Index> rest;
     bool ok = core_.start(sequence, ids, rest);
     std::vector<Index>().swap(sequence);
-    if (ok) ok = core_.insert_batch(rest, ids);
     std::vector<Index>().swap(rest);
+    release_free_heap();
+    if (ok) ok = core_.insert_all(ids);  // the same order as insert_batch(rest, ids)
     stats_.seconds_insert += insert_clock.seconds();
     stats_.cpu_seconds_build += clock.cpu_seconds();
     if (!ok && core_.degenerate_input()) throw DegenerateInput(core_.failure());
@@ -283,18 +288,23 @@ class BasicTriangulation final : public Triangulation {
   DelaunayResult take() override {
     const Stopwatch clock;
     DelaunayResult r = summary();
-    const Naming nm = naming();
     r.steiner_points = steiner_coordinates();
+    // The coordinates go before the names are built (4 bytes per id beside the whole mesh), so
+    // that take() never outgrows the build's own peak.
+    const std::size_t ids = local_.size() / 3;
     std::vector<double>().swap(local_);
-    // Compact the finite tetrahedra in place (the mark array becomes the old → new index map) and
-    // hand the arrays over without a copy: peak memory stays that of the mesh.
+    const Naming nm = naming(ids);
+    // Compact the finite tetrahedra in place (the old → new index map is a rank over a bit per
+    // slot, 12 bytes per 64 slots) and hand the arrays over without a copy: peak memory stays that
+    // of the mesh.
     TetMesh& mesh = core_.mesh();
     auto& tv = mesh.vertex_array();
     auto& tn = mesh.neighbour_array();
-    auto& map = mesh.mark_array();
     const std::size_t slots = mesh.slots();
-    Index kept = 0;
-    for (std::size_t t = 0; t < slots; ++t) map[t] = keep(mesh, t) ? kept++ : no_index;
+    KeptRanks map(slots);
+    for (std::size_t t = 0; t < slots; ++t)
+      if (keep(mesh, t)) map.set(t);
+    const Index kept = map.finish();
     for (std::size_t t = 0; t < slots; ++t) {
       const Index k = map[t];
       if (k == no_index) continue;
@@ -320,6 +330,41 @@ class BasicTriangulation final : public Triangulation {
 
  private:
   static constexpr Index steiner_marker = box_vertex + 8;
+
+  /// Hands the heap's free pages back to the system before the mesh grows: glibc keeps what the
+  /// ordering and the start freed (arrays of 4–24 bytes per point that fell under its adaptive mmap
+  /// threshold) resident, where it would count in the build's peak.
+  static void release_free_heap() noexcept {
+#if defined(__GLIBC__)
+    malloc_trim(0);
+#endif
+  }
+
+  /// The old → new index map of `take`'s compaction: a bit per slot (kept or not) and, per 64
+  /// slots, the number kept before them; map[t] = that count + the kept bits below t's.
+  class KeptRanks {
+   public:
+    explicit KeptRanks(std::size_t slots) : bits_((slots + 63) / 64, 0), before_(bits_.size(), 0) {}
+    void set(std::size_t t) noexcept { bits_[t >> 6] |= std::uint64_t(1) << (t & 63); }
+    /// Computes the counts; returns the number kept.
+    Index finish() noexcept {
+      Index n = 0;
+      for (std::size_t b = 0; b < bits_.size(); ++b) {
+        before_[b] = n;
+        n += static_cast<Index>(std::popcount(bits_[b]));
+      }
+      return n;
+    }
+    Index operator[](std::size_t t) const noexcept {
+      const std::uint64_t w = bits_[t >> 6], bit = std::uint64_t(1) << (t & 63);
+      if (!(w & bit)) return no_index;
+      return before_[t >> 6] + static_cast<Index>(std::popcount(w & (bit - 1)));
+    }
+
+   private:
+    std::vector<std::uint64_t> bits_;
+    std::vector<Index> before_;
+  };
 
   /// Resets the calling thread's predicate statistics of B for the duration of one operation and
   /// adds what the operation counted to this object's own, so a run's statistics are the run's alone
@@ -372,8 +417,8 @@ class BasicTriangulation final : public Triangulation {
     names_valid_ = false;
   }
 
-  Naming naming() const {
-    const std::size_t ids = local_.size() / 3;
+  Naming naming() const { return naming(local_.size() / 3); }
+  Naming naming(std::size_t ids) const {
     Naming nm;
     nm.final.assign(ids, no_index);
     for (std::size_t s = 0; s < steiner_.size(); ++s) nm.final[steiner_[s]] = static_cast<Index>(inputs_ + s);
