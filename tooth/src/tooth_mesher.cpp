@@ -150,6 +150,21 @@ class Mesher {
   std::size_t nonmanifold_edges(std::vector<Vec3>* pts, std::vector<std::int32_t>* cuts);
   bool far_enough(const Vec3& p, const Tet& tet) const;
   bool isolated(const Vec3& p, const std::vector<Vec3>& pending);
+  /// A repair point off the cuts but within a tenth of the shortest-edge bound of one is put on it.
+  /// A zero crossing on an edge from a cut vertex can lie a hair off the cut (at 100x the paper's
+  /// density, 3e-5 mm): its tetrahedra are flat against the cut (a dihedral angle of 6e-8 degrees),
+  /// and the non-manifold relabelling turned some of them into pieces of a material that touch it
+  /// along edges only.
+  void snap_to_cut(Vec3& p, std::int32_t& cut) const {
+    if (cut >= 0) return;
+    const std::size_t k = fields_->slab_of(p[2]);
+    for (const std::size_t s : {k, k + 1})
+      if (s < heights_.size() && std::abs(p[2] - heights_[s]) < min_edge_ / 10) {
+        p[2] = heights_[s];
+        cut = static_cast<std::int32_t>(s);
+        return;
+      }
+  }
   MaterialMesh finish();
 
   const SliceSet& set_;
@@ -987,14 +1002,16 @@ std::size_t Mesher::find_ruptures(std::vector<Vec3>& pts, std::vector<std::int32
         }
       }
     }
-    const Vec3 p = at(u);
+    Vec3 p = at(u);
+    std::int32_t on = cut;
+    snap_to_cut(p, on);
     if (!far_enough(p, t) || !isolated(p, pts)) {
       ++at_min_edge;
       continue;
     }
     if (!taken.insert(cell_key(p)).second) continue;
     pts.push_back(p);
-    cuts.push_back(cut);
+    cuts.push_back(on);
   }
   return ruptures;
 }
@@ -1032,6 +1049,7 @@ std::size_t Mesher::nonmanifold_edges(std::vector<Vec3>* pts, std::vector<std::i
         cut = cuts_[a];
         p[2] = heights_[static_cast<std::size_t>(cut)];
       }
+      snap_to_cut(p, cut);
       if (dist(p, pos(a)) < min_edge_ || !isolated(p, *pts)) continue;
       pts->push_back(p);
       cuts->push_back(cut);

@@ -51,7 +51,8 @@ class BasicTriangulation final : public Triangulation {
     if (n >= std::size_t(box_vertex) - 16) throw DegenerateInput("too many points for 32-bit indices");
     const bool box = options_.hull == HullMode::box;
     const std::size_t corners = box ? 8 : 0;
-    std::vector<Index> order = insertion_order(input, options_.order, options_.seed);
+    // The ordering on the insertion's threads: the permutation is the same for every count.
+    std::vector<Index> order = insertion_order(input, options_.order, options_.seed, core_.thread_count());
     // The core numbers vertices by insertion rank and reads coordinates copied in that order: points
     // near in space are then near in memory, which is what makes the walk and the cavity search
     // cache-friendly (CGAL gets the same from allocating vertices in spatial-sort order). Box mode:
@@ -102,7 +103,7 @@ class BasicTriangulation final : public Triangulation {
       throw DegenerateInput("too many points for 32-bit indices");
     std::vector<Index> order(m);
     std::iota(order.begin(), order.end(), Index{0});
-    order_indices(more, order, options_.order, options_.seed + inputs_);
+    order_indices(more, order, options_.order, options_.seed + inputs_, core_.thread_count());
     const std::size_t first = local_.size() / 3;
     std::vector<Index> sequence(m);
     for (std::size_t k = 0; k < m; ++k) {
