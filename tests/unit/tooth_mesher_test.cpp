@@ -356,6 +356,30 @@ TEST(ToothMesh, PiecesOfAMaterialAreJoinedThroughTetrahedraBetweenTheCuts) {
   EXPECT_NE(check.outcome, triangulation::Outcome::invalid);
 }
 
+// No vertex lies a hair off a cut: a repair point within a tenth of the shortest-edge bound of a
+// cut is put on it. Six cuts 0.316 mm apart through the crown at 0.079 mm spacing (10x the paper's
+// density) gave 162 such vertices without the rule, and tetrahedra flat against the cut.
+TEST(ToothMesh, NoVertexLiesAHairOffACut) {
+  Meshed m;
+  m.set = phantom_slices(phantom(), phantom_heights(6, 0.316, 4.0));
+  m.options.points.point_spacing = 0.079;
+  m.mesh = mesh_slices(m.set, m.options, m.report, phantom_solids(phantom_ptr()), "phantom");
+  ASSERT_GT(m.report.repair_points, 0u);
+  const double bound = m.options.min_edge_fraction * m.options.points.point_spacing / 10;
+  std::size_t on_cuts = 0, hair_off = 0;
+  for (std::size_t v = 0; v < m.mesh.mesh.points.size(); ++v) {
+    const Vec3 p = point(m.mesh, static_cast<Index>(v));
+    double h = 0;  // height along the frame's axis
+    for (int i = 0; i < 3; ++i) h += (p[i] - m.set.frame.origin[i]) * m.set.frame.axis[i];
+    double nearest = INFINITY;
+    for (const auto& s : m.set.slices) nearest = std::min(nearest, std::abs(h - s.height));
+    on_cuts += nearest < 1e-12;
+    hair_off += nearest >= 1e-12 && nearest < bound;
+  }
+  EXPECT_GT(on_cuts, m.report.contour_points);
+  EXPECT_EQ(hair_off, 0u);
+}
+
 TEST(ToothMesh, EnamelOnlyIsOneSolidWithTheToothsVolume) {
   const auto& three = phantom_mesh({.slice_labels = true});
   ToothMeshOptions o;
