@@ -171,7 +171,7 @@ TEST_F(MeshCli, LayersPutPointsBetweenTheCutsOfASliceFile) {
     on_layers += std::abs(third - std::round(third)) < 1e-9 && std::abs(z - std::round(z)) > 0.1;
   }
   EXPECT_GT(on_layers, 0);
-  EXPECT_LE(on_layers, n);
+  EXPECT_GE(on_layers, layer_points);  // every layer point the report counts is a node on a layer
   const auto none = run("mesh " + slices + " --layers none --stats " + path("n.json"));
   ASSERT_EQ(none.code, 0) << none.text();
   EXPECT_EQ(nlohmann::json::parse(slurp(path("n.json")))["points"]["layer"], 0);

@@ -372,19 +372,18 @@ void Mesher::add_layers(const std::vector<std::vector<Contour>>& contours) {
     return b == Boundary::enamel ? 0 : b == Boundary::dentine ? 1 : 2;
   };
   std::unordered_map<std::uint64_t, std::vector<std::array<double, 2>>> taken;
-  const auto cell_key = [&](double x, double y) {
-    const auto i = static_cast<std::int64_t>(std::floor(x / keep));
-    const auto j = static_cast<std::int64_t>(std::floor(y / keep));
+  // A hash grid of cells `keep` wide: a point is free when no point taken on the layer is within
+  // `keep` of it, which only the 3 x 3 cells around its own can hold.
+  const auto cell = [&](double c) { return static_cast<std::int64_t>(std::floor(c / keep)); };
+  const auto key = [](std::int64_t i, std::int64_t j) {
     return (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) ^
            (static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4Full);
   };
   const auto free_at = [&](double x, double y) {
-    const auto i = static_cast<std::int64_t>(std::floor(x / keep));
-    const auto j = static_cast<std::int64_t>(std::floor(y / keep));
+    const std::int64_t i = cell(x), j = cell(y);
     for (std::int64_t di = -1; di <= 1; ++di)
       for (std::int64_t dj = -1; dj <= 1; ++dj) {
-        const auto it = taken.find((static_cast<std::uint64_t>(i + di) * 0x9E3779B97F4A7C15ull) ^
-                                   (static_cast<std::uint64_t>(j + dj) * 0xC2B2AE3D27D4EB4Full));
+        const auto it = taken.find(key(i + di, j + dj));
         if (it == taken.end()) continue;
         for (const auto& q : it->second)
           if ((q[0] - x) * (q[0] - x) + (q[1] - y) * (q[1] - y) < keep * keep) return false;
@@ -422,7 +421,7 @@ void Mesher::add_layers(const std::vector<std::vector<Contour>>& contours) {
                 break;
             }
             if (!found || !free_at(x, y)) continue;
-            taken[cell_key(x, y)].push_back({x, y});
+            taken[key(cell(x), cell(y))].push_back({x, y});
             v_.add({x, y, h}, -1, false);
             ++rep_.layer_points;
           }
