@@ -110,4 +110,11 @@ triangulation::DelaunayResult triangulate(const triangulation::PointSet& points,
   return t->take();
 }
 
+triangulation::DelaunayResult triangulate(triangulation::PointSet&& points,
+                                          const triangulation::DelaunayOptions& options) {
+  const auto t = make_triangulation(options);
+  t->build(std::move(points));
+  return t->take();
+}
+
 }  // namespace molar::degeneracy

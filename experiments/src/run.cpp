@@ -105,7 +105,12 @@ RunRecord run_here(PointSet points, const std::string& source, const RunOptions&
   rec.provenance = current_provenance();
   DelaunayResult r;
   try {
-    r = degeneracy::triangulate(points, o.delaunay);
+    // The core takes the coordinates over for the build (one copy fewer at the peak) and hands
+    // them back with the mesh; the labels stay here.
+    PointSet lent;
+    lent.xyz = std::move(points.xyz);
+    r = degeneracy::triangulate(std::move(lent), o.delaunay);
+    points.xyz = std::move(r.input_xyz);
   } catch (const DegenerateInput& e) {
     rec.input_error = InputErrorInfo{source, 0, e.what()};
     rec.outcome = Outcome::failed;

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <map>
+#include <numeric>
+#include <random>
 #include <set>
 
 #include "cgal_oracle.hpp"
@@ -11,6 +14,7 @@
 #include "molar/experiments/families.hpp"
 #include "molar/io/io.hpp"
 #include "molar/predicates/exact.hpp"
+#include "molar/triangulation/basic_triangulation.hpp"
 #include "molar/triangulation/checker.hpp"
 #include "molar/triangulation/strategy.hpp"
 
@@ -97,6 +101,77 @@ TEST(TriangulationObject, DuplicatesInALaterBatchMergeIntoTheFirstOccurrence) {
   EXPECT_EQ(r.duplicate_of[n], 5u);
   EXPECT_EQ(r.duplicate_of[n + 1], n + 1);
   EXPECT_EQ(r.stats.duplicates, 1u);
+}
+
+// Catches: the borrowing build (build(PointSet&&), the run pipeline's, one coordinate copy fewer)
+// giving another mesh, other names or duplicates than the copying one, or handing the coordinates
+// back permuted or changed — for every strategy (those that move or add points copy instead),
+// both hulls, duplicate groups whose smallest index is not the first inserted, and a later batch.
+TEST(TriangulationObject, BorrowingTheCoordinatesChangesNothing) {
+  PointSet points = experiments::uniform_cube(600, 7);
+  for (std::size_t i = 0; i < 600; i += 37) points.push_back(points[i][0], points[i][1], points[i][2]);
+  for (std::size_t i = 599; i > 500; i -= 23) {  // a copy before its original in the input
+    const std::array<double, 3> p{points[i][0], points[i][1], points[i][2]};
+    points.xyz.insert(points.xyz.begin(), p.begin(), p.end());
+  }
+  const PointSet later = experiments::uniform_cube(150, 8);
+  for (const auto& strategy : degeneracy::strategies()) {
+    for (const auto hull : {triangulation::HullMode::infinite, triangulation::HullMode::box}) {
+      DelaunayOptions o;
+      o.predicates = "adaptive";
+      o.strategy = strategy.name;
+      o.hull = hull;
+      const std::string what =
+          std::string(strategy.name) + (hull == triangulation::HullMode::box ? " box" : "");
+      auto copying = degeneracy::make_triangulation(o);
+      auto borrowing = degeneracy::make_triangulation(o);
+      PointSet lent = points;
+      ASSERT_TRUE(copying->build(points)) << what;
+      ASSERT_TRUE(borrowing->build(std::move(lent))) << what;
+      EXPECT_TRUE(lent.xyz.empty()) << what;
+      ASSERT_TRUE(copying->insert(later)) << what;
+      ASSERT_TRUE(borrowing->insert(later)) << what;
+      const auto a = copying->take(), b = borrowing->take();
+      EXPECT_EQ(a.stats.duplicates, b.stats.duplicates) << what;
+      if (strategy.name == "symbolic") {
+        EXPECT_GT(b.stats.duplicates, 20u) << what;  // perturb moves them apart
+      }
+      EXPECT_EQ(a.tets, b.tets) << what;
+      EXPECT_EQ(a.neighbours, b.neighbours) << what;
+      EXPECT_EQ(a.duplicate_of, b.duplicate_of) << what;
+      EXPECT_EQ(a.unresolved, b.unresolved) << what;
+      EXPECT_EQ(a.steiner_points, b.steiner_points) << what;
+      EXPECT_TRUE(a.input_xyz.empty()) << what;
+      std::vector<double> all = points.xyz;
+      all.insert(all.end(), later.xyz.begin(), later.xyz.end());
+      EXPECT_EQ(b.input_xyz, all) << what;  // bit-identical doubles, in input order
+    }
+  }
+}
+
+// Catches: the in-place permutation of take() after borrowing leaving a record short of its
+// destination or overwriting one — in the one-block case and in the two-pass one (more than 2^14
+// records: blocks, then cycles within each), for random, reversed and identity permutations.
+TEST(TriangulationObject, RecordsReachTheirDestinationsInPlace) {
+  std::mt19937 rng(11);
+  for (const std::size_t n : {0, 1, 7, 16384, 16385, 100003, 262144}) {
+    for (int kind = 0; kind < 3; ++kind) {
+      std::vector<Index> to(n);
+      std::iota(to.begin(), to.end(), Index{0});
+      if (kind == 0) std::shuffle(to.begin(), to.end(), rng);
+      if (kind == 1) std::reverse(to.begin(), to.end());
+      std::vector<std::uint64_t> payload(n);
+      for (std::size_t i = 0; i < n; ++i) payload[i] = 1000000007ull * i + 3;
+      std::vector<std::uint64_t> expected(n);
+      for (std::size_t i = 0; i < n; ++i) expected[to[i]] = payload[i];
+      triangulation::permute_to_destinations(std::span<Index>(to), [&](std::size_t i, std::size_t j) {
+        std::swap(to[i], to[j]);
+        std::swap(payload[i], payload[j]);
+      });
+      EXPECT_EQ(payload, expected) << n << " " << kind;
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(to[i], i) << n << " " << kind;
+    }
+  }
 }
 
 // The DegeneracyStrategy concept (strategy.hpp) turns hook mistakes into compile errors. These

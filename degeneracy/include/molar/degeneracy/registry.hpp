@@ -69,5 +69,9 @@ std::unique_ptr<triangulation::Triangulation> make_triangulation(
 /// input with no 3D triangulation.
 triangulation::DelaunayResult triangulate(const triangulation::PointSet& points,
                                           const triangulation::DelaunayOptions& options);
+/// The same without a second copy of the coordinates (Triangulation::build(PointSet&&)): the
+/// points' coordinates are taken over and come back in DelaunayResult::input_xyz.
+triangulation::DelaunayResult triangulate(triangulation::PointSet&& points,
+                                          const triangulation::DelaunayOptions& options);
 
 }  // namespace molar::degeneracy

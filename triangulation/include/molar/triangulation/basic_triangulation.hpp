@@ -10,6 +10,7 @@
 #endif
 #include <bit>
 #include <numeric>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -35,6 +36,37 @@ inline void append_box(std::vector<double>& coords, const BoundingBox& box, doub
     for (int k = 0; k < 3; ++k) coords.push_back(((c >> k) & 1) ? box.centre(k) + h : box.centre(k) - h);
 }
 
+/// Moves record i to position to[i] for a permutation `to` of 0..n−1, in place: `swap(i, j)`
+/// exchanges records i and j of every array concerned, `to` among them (it ends as the identity).
+/// Following the permutation's cycles directly would chase one cache miss after another (a random
+/// permutation of 10M points: seconds); instead a first pass moves every record into its target's
+/// block of `block` positions (American flag sort: one write stream per block, the blocks' fronts stay
+/// in cache), and a second pass cycles within each block, which fits in the L2 cache.
+template <class Swap>
+void permute_to_destinations(std::span<Index> to, Swap&& swap) {
+  constexpr std::size_t block_bits = 14, block = std::size_t(1) << block_bits;
+  const std::size_t n = to.size(), blocks = (n + block - 1) / block;
+  const auto place_within = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      while (to[i] != i) swap(i, std::size_t(to[i]));
+  };
+  if (blocks <= 1) return place_within(0, n);
+  std::vector<std::size_t> next(blocks);
+  for (std::size_t b = 0; b < blocks; ++b) next[b] = b * block;  // block b receives [b·block, (b+1)·block)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t end = std::min(n, (b + 1) * block);
+    while (next[b] < end) {
+      const std::size_t i = next[b], d = to[i] >> block_bits;
+      if (d == b) {
+        ++next[b];
+      } else {
+        swap(i, next[d]++);
+      }
+    }
+  }
+  for (std::size_t b = 0; b < blocks; ++b) place_within(b * block, std::min(n, (b + 1) * block));
+}
+
 template <class B, class S>
 requires DegeneracyStrategy<S, B>
 class BasicTriangulation final : public Triangulation {
@@ -42,7 +74,28 @@ class BasicTriangulation final : public Triangulation {
   BasicTriangulation(const DelaunayOptions& options, S strategy)
       : options_(options), strategy_(std::move(strategy)), core_(local_, strategy_, options_) {}
 
-  bool build(const PointSet& input) override {
+  bool build(const PointSet& input) override { return build_from(input, nullptr); }
+  bool build(PointSet&& input) override {
+    if (!borrows_coordinates()) {
+      const bool ok = build_from(input, nullptr);
+      returned_xyz_ = std::move(input.xyz);
+      lent_ = true;
+      return ok;
+    }
+    return build_from(input, &input.xyz);
+  }
+
+ private:
+  /// Whether build(PointSet&&) can take the caller's coordinates as the core's: only when nothing
+  /// moves or adds points (a strategy's prepare or recover hook) and no box corners come first, so
+  /// that local id k is input point name_[k] for every k.
+  bool borrows_coordinates() const noexcept {
+    return !S::overrides.prepare && !S::overrides.recover && options_.hull != HullMode::box;
+  }
+
+  /// The build of both overloads; `owned` is the caller's coordinate buffer (input.xyz itself) when
+  /// borrowing, permuted into insertion order in place instead of copied.
+  bool build_from(const PointSet& input, std::vector<double>* owned) {
     const StatsGuard guard(*this);
     const Stopwatch clock;
     const std::size_t n = input.size();
@@ -57,19 +110,30 @@ class BasicTriangulation final : public Triangulation {
     // near in space are then near in memory, which is what makes the walk and the cavity search
     // cache-friendly (CGAL gets the same from allocating vertices in spatial-sort order). Box mode:
     // the 8 corners come first.
-    local_.clear();
-    local_.reserve(3 * (n + corners));
-    name_.clear();
-    name_.reserve(n + corners);
-    if (box) {
-      append_box(local_, BoundingBox::of(input.xyz), options_.box_scale);
-      for (Index c = 0; c < 8; ++c) name_.push_back(box_vertex + c);
+    borrowed_ = owned != nullptr;
+    if (owned) {
+      // The copy in insertion order replaces the caller's buffer, which goes now, before the mesh
+      // grows (so the build's peak has one copy); take() puts the points back in input order in
+      // place. The order is the names.
+      local_.resize(3 * n);
+      for (std::size_t k = 0; k < n; ++k) std::copy_n(input[order[k]], 3, local_.data() + 3 * k);
+      std::vector<double>().swap(*owned);
+      name_ = std::move(order);
+    } else {
+      local_.clear();
+      local_.reserve(3 * (n + corners));
+      name_.clear();
+      name_.reserve(n + corners);
+      if (box) {
+        append_box(local_, BoundingBox::of(input.xyz), options_.box_scale);
+        for (Index c = 0; c < 8; ++c) name_.push_back(box_vertex + c);
+      }
+      for (Index i : order) {
+        local_.insert(local_.end(), input[i], input[i] + 3);
+        name_.push_back(i);
+      }
+      std::vector<Index>().swap(order);
     }
-    for (Index i : order) {
-      local_.insert(local_.end(), input[i], input[i] + 3);
-      name_.push_back(i);
-    }
-    std::vector<Index>().swap(order);
     inputs_ = n;
     const std::size_t ids = n + corners;
     // A strategy's `prepare` hook (perturb: move every point) sees the core's private copy only; the
@@ -93,6 +157,7 @@ class BasicTriangulation final : public Triangulation {
     return ok;
   }
 
+ public:
   bool insert(const PointSet& more) override {
     if (taken_) throw std::logic_error("Triangulation::insert after take(): the mesh was handed out");
     const StatsGuard guard(*this);
@@ -113,6 +178,7 @@ class BasicTriangulation final : public Triangulation {
     }
     inputs_ += m;
     stats_.points += m;
+    if (lent_) returned_xyz_.insert(returned_xyz_.end(), more.xyz.begin(), more.xyz.end());
     strategy_.prepare(local_, first, first + m);
     stats_.seconds_order += clock.seconds();
     const Stopwatch insert_clock;
@@ -290,14 +356,61 @@ class BasicTriangulation final : public Triangulation {
     const Stopwatch clock;
     DelaunayResult r = summary();
     r.steiner_points = steiner_coordinates();
-    // The coordinates go before the names are built (4 bytes per id beside the whole mesh), so
-    // that take() never outgrows the build's own peak.
     const std::size_t ids = local_.size() / 3;
-    std::vector<double>().swap(local_);
-    const Naming nm = naming(ids);
-    // Compact the finite tetrahedra in place (the old → new index map is a rank over a bit per
-    // slot, 12 bytes per 64 slots) and hand the arrays over without a copy: peak memory stays that
-    // of the mesh.
+    if (borrowed_) {
+      take_borrowed(r);
+    } else {
+      // The coordinates go before the names are built (4 bytes per id beside the whole mesh), so
+      // that take() never outgrows the build's own peak.
+      std::vector<double>().swap(local_);
+      r.input_xyz = std::move(returned_xyz_);
+      const Naming nm = naming(ids);
+      const Index kept = compact_into(r, [&](Index v) { return nm.final[v]; });
+      finish_result(r, nm, kept);
+    }
+    r.stats.seconds_extract = clock.seconds();
+    taken_ = true;
+    return r;
+  }
+
+ private:
+  /// take() after borrowing: every local id is an input point (no box, no Steiner point), so the
+  /// names are name_ itself but for duplicate groups, and the duplicate table and the coordinates
+  /// go back to input order in place — nothing of 4 or 24 bytes per point is allocated beside the
+  /// mesh, and take() stays under the build's peak.
+  void take_borrowed(DelaunayResult& r) {
+    std::vector<Index>& dup = core_.duplicate_table();
+    Naming nm;
+    if (core_.stats().duplicates) nm = naming(inputs_);  // a group is named by its smallest index
+    const auto final_of = [&](Index v) { return nm.final.empty() ? name_[v] : nm.final[v]; };
+    const Index kept = compact_into(r, final_of);
+    for (Index k : core_.unresolved()) r.unresolved.push_back(name_[k]);
+    std::sort(r.unresolved.begin(), r.unresolved.end());
+    r.stats.unresolved = r.unresolved.size();
+    r.stats.tetrahedra = kept;
+    dup.resize(inputs_);
+    for (Index& d : dup)
+      if (d != no_index) d = final_of(d);
+    // Local id k is input point name_[k]: the duplicate table and the coordinates go there.
+    local_.resize(3 * inputs_);
+    double* xyz = local_.data();
+    permute_to_destinations(std::span<Index>(name_), [&](std::size_t i, std::size_t j) {
+      std::swap(name_[i], name_[j]);
+      std::swap(dup[i], dup[j]);
+      std::swap_ranges(xyz + 3 * i, xyz + 3 * i + 3, xyz + 3 * j);
+    });
+    r.duplicate_of = std::move(dup);
+    dup.clear();
+    r.input_xyz = std::move(local_);
+    local_.clear();
+    name_.clear();
+  }
+
+  /// Compacts the finite tetrahedra in place (the old → new index map is a rank over a bit per
+  /// slot, 12 bytes per 64 slots), renames their vertices by `final_of` and hands the arrays to r
+  /// without a copy: peak memory stays that of the mesh. Returns the tetrahedra kept.
+  template <class Final>
+  Index compact_into(DelaunayResult& r, const Final& final_of) {
     TetMesh& mesh = core_.mesh();
     auto& tv = mesh.vertex_array();
     auto& tn = mesh.neighbour_array();
@@ -310,7 +423,7 @@ class BasicTriangulation final : public Triangulation {
       const Index k = map[t];
       if (k == no_index) continue;
       Tet v = tv[t];
-      for (auto& x : v) x = nm.final[x];
+      for (auto& x : v) x = final_of(x);
       tv[k] = v;
       for (int f = 0; f < 4; ++f) {
         const Index code = tn[4 * t + f];
@@ -323,13 +436,9 @@ class BasicTriangulation final : public Triangulation {
     r.tets = std::move(tv);
     r.neighbours = std::move(tn);
     mesh.clear();
-    finish_result(r, nm, kept);
-    r.stats.seconds_extract = clock.seconds();
-    taken_ = true;
-    return r;
+    return kept;
   }
 
- private:
   static constexpr Index steiner_marker = box_vertex + 8;
 
   /// Hands the heap's free pages back to the system before the mesh grows: glibc keeps what the
@@ -513,6 +622,9 @@ class BasicTriangulation final : public Triangulation {
       local_;  ///< the core's coordinates: box corners, points in insertion order, Steiner points
   std::vector<Index> name_;     ///< per local id: input index, box_vertex + c, or steiner_marker
   std::vector<Index> steiner_;  ///< local ids of the Steiner points, in creation order
+  bool borrowed_ = false;       ///< local_ is the caller's buffer (build(PointSet&&)), in insertion order
+  std::vector<double> returned_xyz_;  ///< build(PointSet&&) without borrowing: the caller's buffer
+  bool lent_ = false;                 ///< ... and the later batches are appended to it
   std::size_t inputs_ = 0;
   DelaunayStats stats_;
   predicates::PredicateStats predicate_stats_;

@@ -94,6 +94,9 @@ struct DelaunayResult {
   /// Steiner points added by the strategy, 3 doubles each; Steiner point k is vertex n + k of `tets`
   /// (n = input points), DESIGN.md "Indices are the input's".
   std::vector<double> steiner_points;
+  /// take() after build(PointSet&&): the input points' coordinates handed back, in input order
+  /// (3 doubles each, every batch); otherwise empty.
+  std::vector<double> input_xyz;
   DelaunayStats stats;
   nlohmann::json predicate_stats;
   nlohmann::json strategy_stats;

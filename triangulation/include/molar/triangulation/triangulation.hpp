@@ -54,6 +54,14 @@ class Triangulation {
   /// Throws DegenerateInput when they have no 3D triangulation. Returns false with `failure()` set
   /// when the core gives up (a weak backend: walk bound exceeded).
   virtual bool build(const PointSet& points) = 0;
+  /// The same triangulation without a second copy of the coordinates (24 bytes per point less at
+  /// the peak): the triangulation takes `points.xyz` over (moved from; the labels stay the
+  /// caller's) and `take()` hands it back, bit-identical and in input order, in
+  /// DelaunayResult::input_xyz — with every point inserted later by `insert` after them. A strategy
+  /// that moves or adds points (a `prepare` or `recover` hook) and the box hull work on a copy, as
+  /// build(const PointSet&) does, and hand the caller's buffer back unchanged all the same. When it
+  /// throws, the points are lost with the triangulation.
+  virtual bool build(PointSet&& points) = 0;
   /// Inserts more points into the built triangulation; they become input points size()…, in order.
   virtual bool insert(const PointSet& points) = 0;
 
@@ -89,7 +97,8 @@ class Triangulation {
   /// unchanged and can take more points.
   virtual DelaunayResult extract() const = 0;
   /// Like extract, but hands the arrays over without a copy (peak memory stays that of the mesh);
-  /// the triangulation is empty afterwards and `insert` throws std::logic_error.
+  /// the triangulation is empty afterwards and `insert` throws std::logic_error. After
+  /// build(PointSet&&), DelaunayResult::input_xyz holds the input coordinates.
   virtual DelaunayResult take() = 0;
 };
 

@@ -106,7 +106,7 @@ class Watson {
   /// are returned in `rest`, in order, for `insert_batch`.
   bool start(std::span<const Index> order, std::size_t id_count, std::vector<Index>& rest) {
     duplicate_of_.assign(id_count, no_index);
-    appended_.assign(id_count, 0);
+    appended_.assign(S::overrides.recover ? id_count : 0, 0);  // only a recover hook appends points
     unresolved_.clear();
     deferred_.clear();
     refusals_.clear();
@@ -135,7 +135,7 @@ class Watson {
     const std::size_t ids = coords_.size() / 3;
     if (duplicate_of_.size() < ids) {
       duplicate_of_.resize(ids, no_index);
-      appended_.resize(ids, 0);
+      if constexpr (S::overrides.recover) appended_.resize(ids, 0);
     }
     const std::size_t total = progress_total ? progress_total : order.size();
     std::size_t done = total - order.size();
@@ -168,7 +168,7 @@ class Watson {
     }
     if (duplicate_of_.size() < ids) {
       duplicate_of_.resize(ids, no_index);
-      appended_.resize(ids, 0);
+      if constexpr (S::overrides.recover) appended_.resize(ids, 0);
     }
     std::size_t done = 4;
     for (Index pi = 0; pi < ids; ++pi) {
@@ -205,6 +205,8 @@ class Watson {
   const TetMesh& mesh() const noexcept { return mesh_; }
   TetMesh& mesh() noexcept { return mesh_; }
   const std::vector<Index>& duplicate_of() const noexcept { return duplicate_of_; }
+  /// The table itself, for an owner that takes it over once the mesh is done (take()).
+  std::vector<Index>& duplicate_table() noexcept { return duplicate_of_; }
   const std::vector<Index>& unresolved() const noexcept { return unresolved_; }
   const std::string& failure() const noexcept { return failure_; }
   DelaunayStats& stats() noexcept { return stats_; }
@@ -1059,7 +1061,9 @@ class Watson {
   // Refusal path only: points waiting for the next deferred round, and refusals per point.
   std::vector<Index> deferred_;
   std::unordered_map<Index, std::size_t> refusals_;
-  std::vector<std::uint8_t> appended_;  ///< per vertex id: 1 for a Steiner point of the strategy
+  /// Per vertex id: 1 for a Steiner point of the strategy (empty without a recover hook, which alone
+  /// appends points: 1 byte per point less).
+  std::vector<std::uint8_t> appended_;
   bool started_ = false;
   // Parallel insertion: worker state (read by the `W` = true instances of insert, walk, commit,
   // allocate and release only; the sequential core never reads it).
