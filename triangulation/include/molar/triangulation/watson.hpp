@@ -631,7 +631,7 @@ class Watson {
     if (nb == 0) return false;
     new_v_.resize(4 * nb);
     new_outer_.resize(nb);
-    links_.assign(4 * nb, no_index);
+    links_.assign(4 * nb + 1, no_index);  // + the edge table's spare entry
     for (std::size_t k = 0; k < nb; ++k) {
       const Index c = boundary_[k] >> 2;
       const int f = static_cast<int>(boundary_[k] & 3u);
@@ -687,42 +687,45 @@ class Watson {
       if (edges)
         for (std::size_t k = 0; k < used; ++k) edge_table_[used_edges_[k]] = no_index;
     };
+    // Branch-free pairing: whether an edge is met for the first or the second time is a coin toss
+    // the branch predictor loses half the time (81 edges per insertion). The second face's write to
+    // its partner goes to a spare entry (links_[4·nb]) when there is no partner yet.
+    Index* const links = links_.data();
+    const Index spare = static_cast<Index>(4 * nb);
+    const auto pair = [&](int a, int b, Index code) {
+      const std::uint32_t e = static_cast<std::uint32_t>(std::min(a, b) * edge_table_side + std::max(a, b));
+      const Index first = edge_table_[e];
+      const bool fresh = first == no_index;
+      edge_table_[e] = fresh ? code : no_index;
+      links[code] = first;
+      links[fresh ? spare : first] = code;
+      used_edges_[used] = e;
+      used += fresh;
+      open += fresh ? 1 : -1;
+    };
     for (std::size_t k = 0; k < nb; ++k) {
       const int f = static_cast<int>(boundary_[k] & 3u);
       const Index* nv = new_v_.data() + 4 * k;
-      int l[4];
-      for (int i = 0; i < 4; ++i) {
-        if (i == f) continue;
-        l[i] = local(nv[i]);
-        if (l[i] < 0) {
-          clear(true);
-          return LinkResult::too_many_vertices;
-        }
+      // The boundary face's three slots (all but f); the new face opposite slot s[j] holds p and the
+      // edge of the other two.
+      const std::uint8_t* s = face_slots[f];
+      const int l0 = local(nv[s[0]]), l1 = local(nv[s[1]]), l2 = local(nv[s[2]]);
+      if ((l0 | l1 | l2) < 0) {
+        clear(true);
+        return LinkResult::too_many_vertices;
       }
-      for (int j = 0; j < 4; ++j) {
-        if (j == f) continue;
-        const int x = other_slots[f][j][0], y = other_slots[f][j][1];
-        const int lo = std::min(l[x], l[y]), hi = std::max(l[x], l[y]);
-        const std::uint32_t e = static_cast<std::uint32_t>(lo * edge_table_side + hi);
-        const Index code = static_cast<Index>(4 * k + j);
-        const Index first = edge_table_[e];
-        if (first == no_index) {
-          edge_table_[e] = code;
-          used_edges_[used++] = e;
-          ++open;
-        } else {
-          links_[code] = first;
-          links_[first] = code;
-          edge_table_[e] = no_index;
-          --open;
-        }
-      }
+      const Index code = static_cast<Index>(4 * k);
+      pair(l1, l2, code + s[0]);
+      pair(l0, l2, code + s[1]);
+      pair(l0, l1, code + s[2]);
     }
     // Otherwise an edge on one or three faces: not a closed 2-manifold (inexact predicates).
     clear(open != 0);
     return open == 0 ? LinkResult::linked : LinkResult::inconsistent;
   }
 
+  /// The three slots other than f, in increasing order.
+  static constexpr std::uint8_t face_slots[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
   /// The two slots other than f and j, for every f != j.
   static constexpr int other_slots[4][4][2] = {
       {{0, 0}, {2, 3}, {1, 3}, {1, 2}},
