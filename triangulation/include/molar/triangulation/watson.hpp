@@ -858,14 +858,32 @@ class Watson {
     return k;
   }
 
-  /// Whether every finite vertex of t is in this worker's slab (a dead slot is no one's).
+  /// Whether every finite vertex of t is in this worker's slab (a dead slot is no one's). The slab
+  /// of each vertex id is a byte of the round's table (written before the round, read-only during
+  /// it): a worker asks about 45 tetrahedra per insertion, and the table spares it a coordinate
+  /// load and the comparison with each cut per vertex.
   bool owned(Index t) noexcept {
     for (int i = 0; i < 4; ++i) {
       const Index v = __atomic_load_n(&mesh_.vertex(t, i), __ATOMIC_RELAXED);
       if (v == infinite_vertex) continue;
-      if (v == no_index || slab_of(v) != owner_) return false;
+      if (v == no_index || slab_table_[v] != owner_) return false;
     }
     return true;
+  }
+
+  /// The round's slab of every vertex id, on the round's threads.
+  void fill_slab_table(unsigned threads) {
+    const std::size_t ids = coords_.size() / 3;
+    slab_storage_.resize(ids);
+    const auto fill = [&](unsigned k) {
+      const std::size_t begin = ids * k / threads, end = ids * (k + 1) / threads;
+      for (std::size_t v = begin; v < end; ++v)
+        slab_storage_[v] = static_cast<std::uint8_t>(slab_of(Index(v)));
+    };
+    std::vector<std::thread> helpers;
+    for (unsigned k = 1; k < threads; ++k) helpers.emplace_back(fill, k);
+    fill(0);
+    for (auto& h : helpers) h.join();
   }
 
   bool abort_insertion() noexcept {
@@ -963,12 +981,14 @@ class Watson {
         }
         std::sort(partition_storage_.bound.begin(),
                   partition_storage_.bound.begin() + partition_storage_.cuts);
+        fill_slab_table(T);
         for (auto& l : lists) l.clear();
-        for (Index pi : pending) lists[workers[0]->slab_of(pi)].push_back(pi);
+        for (Index pi : pending) lists[slab_storage_[pi]].push_back(pi);
         // Hints and slots, handed out on this thread.
         std::vector<Index> hints(T, no_index);
         for (unsigned k = 0; k < T; ++k) {
           Watson& w = *workers[k];
+          w.slab_table_ = slab_storage_.data();
           w.aborted_ = w.exhausted_ = false;
           w.own_free_.clear();
           if (lists[k].empty()) continue;
@@ -1037,6 +1057,7 @@ class Watson {
         merge_stats(workers[k]->stats_);
         strategy_.merge(strategies[k]);
       }
+      std::vector<std::uint8_t>().swap(slab_storage_);
       rest = std::move(pending);
       return true;
     }
@@ -1072,6 +1093,8 @@ class Watson {
   // allocate and release only; the sequential core never reads it).
   unsigned owner_ = 0;
   const Partition* partition_ = nullptr;
+  std::vector<std::uint8_t> slab_storage_;    ///< the parent's: the round's slab per vertex id
+  const std::uint8_t* slab_table_ = nullptr;  ///< a worker's view of it
   Partition partition_storage_;
   bool aborted_ = false;    ///< the last insert was rolled back (foreign tetrahedron, no slots, refusal)
   bool exhausted_ = false;  ///< the worker ran out of slots: the rest of its round is carried
