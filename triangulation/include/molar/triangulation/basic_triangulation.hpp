@@ -94,7 +94,7 @@ class BasicTriangulation final : public Triangulation {
   }
 
   /// The build of both overloads; `owned` is the caller's coordinate buffer (input.xyz itself) when
-  /// borrowing, permuted into insertion order in place instead of copied.
+  /// borrowing, freed as soon as the copy in insertion order is made (take() restores it).
   bool build_from(const PointSet& input, std::vector<double>* owned) {
     const StatsGuard guard(*this);
     const Stopwatch clock;
