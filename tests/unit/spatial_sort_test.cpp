@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -27,35 +28,18 @@ bool is_permutation_of_all(std::vector<Index> v) {
   return true;
 }
 
-/// Skilling's transpose, then the bits interleaved one by one (x's bit first in each triple): the
-/// index hilbert_index_3d must return, whatever its own interleaving.
-std::uint64_t reference_index(std::uint32_t x, std::uint32_t y, std::uint32_t z, int bits) {
-  std::uint32_t X[3] = {x, y, z};
-  const std::uint32_t M = 1u << (bits - 1);
-  for (std::uint32_t Q = M; Q > 1; Q >>= 1) {
-    const std::uint32_t P = Q - 1;
-    for (int i = 0; i < 3; ++i) {
-      if (X[i] & Q) {
-        X[0] ^= P;
-      } else {
-        const std::uint32_t t = (X[0] ^ X[i]) & P;
-        X[0] ^= t;
-        X[i] ^= t;
-      }
-    }
-  }
-  for (int i = 1; i < 3; ++i) X[i] ^= X[i - 1];
-  std::uint32_t t = 0;
-  for (std::uint32_t Q = M; Q > 1; Q >>= 1)
-    if (X[2] & Q) t ^= Q - 1;
-  for (int i = 0; i < 3; ++i) X[i] ^= t;
+/// The transpose's bits interleaved one by one (X[0]'s bit first in each triple): the index
+/// hilbert_index_3d must return, whatever its own interleaving.
+std::uint64_t interleaved_bit_by_bit(const std::array<std::uint32_t, 3>& X, int bits) {
   std::uint64_t key = 0;
   for (int b = bits - 1; b >= 0; --b)
     for (int i = 0; i < 3; ++i) key = (key << 1) | ((X[i] >> b) & 1u);
   return key;
 }
 
-TEST(SpatialSort, HilbertIndexIsSkillingsInterleavedBitByBit) {
+// Catches: a wrong mask or shift in the index's interleave (its spread of each coordinate's bits
+// three apart), at every bit width up to 21.
+TEST(SpatialSort, HilbertIndexIsTheTransposeInterleavedBitByBit) {
   std::uint64_t s = 12345;
   for (int bits : {1, 2, 5, 13, 20, 21})
     for (int k = 0; k < 20000; ++k) {
@@ -65,7 +49,7 @@ TEST(SpatialSort, HilbertIndexIsSkillingsInterleavedBitByBit) {
         v = static_cast<std::uint32_t>(s >> 33) & ((1u << bits) - 1);
       }
       ASSERT_EQ(triangulation::hilbert_index_3d(c[0], c[1], c[2], bits),
-                reference_index(c[0], c[1], c[2], bits))
+                interleaved_bit_by_bit(triangulation::hilbert_transpose_3d(c[0], c[1], c[2], bits), bits))
           << bits << " bits: " << c[0] << " " << c[1] << " " << c[2];
     }
   // The curve's first cells for 1 bit: a Hilbert curve visits the 8 corners, each once.
@@ -74,6 +58,54 @@ TEST(SpatialSort, HilbertIndexIsSkillingsInterleavedBitByBit) {
     corners.push_back(triangulation::hilbert_index_3d(c & 1, (c >> 1) & 1, c >> 2, 1));
   std::sort(corners.begin(), corners.end());
   for (int c = 0; c < 8; ++c) EXPECT_EQ(corners[c], std::uint64_t(c));
+}
+
+// Catches: a transform that is no Hilbert curve (a wrong step of Skilling's transform, a Gray code
+// left out), checked by what defines the curve rather than by a second copy of the transform: it
+// numbers the 2^(3·bits) cells once each, starts at the origin, and the cell after each cell is
+// one of its six face neighbours — on whole cubes up to 5 bits, and around random cells at 21.
+TEST(SpatialSort, HilbertIndexWalksFromFaceNeighbourToFaceNeighbour) {
+  using triangulation::hilbert_index_3d;
+  for (int bits = 1; bits <= 5; ++bits) {
+    const std::uint32_t side = 1u << bits;
+    std::vector<std::array<std::uint32_t, 3>> cell_of(std::size_t(side) * side * side, {side, side, side});
+    for (std::uint32_t x = 0; x < side; ++x)
+      for (std::uint32_t y = 0; y < side; ++y)
+        for (std::uint32_t z = 0; z < side; ++z) {
+          const std::uint64_t h = hilbert_index_3d(x, y, z, bits);
+          ASSERT_LT(h, cell_of.size()) << bits;
+          ASSERT_EQ(cell_of[h][0], side) << bits << ": index " << h << " given twice";
+          cell_of[h] = {x, y, z};
+        }
+    EXPECT_EQ(cell_of[0], (std::array<std::uint32_t, 3>{0, 0, 0})) << bits;
+    for (std::size_t h = 0; h + 1 < cell_of.size(); ++h) {
+      int distance = 0;
+      for (int i = 0; i < 3; ++i) distance += std::abs(int(cell_of[h][i]) - int(cell_of[h + 1][i]));
+      ASSERT_EQ(distance, 1) << bits << " bits, index " << h;
+    }
+  }
+  std::uint64_t s = 777;
+  const std::uint64_t last = (std::uint64_t(1) << 63) - 1;
+  for (int k = 0; k < 20000; ++k) {
+    std::uint32_t c[3];
+    for (auto& v : c) {
+      s = s * 6364136223846793005ull + 1442695040888963407ull;
+      v = static_cast<std::uint32_t>(s >> 33) & ((1u << 21) - 1);
+    }
+    const std::uint64_t h = hilbert_index_3d(c[0], c[1], c[2], 21);
+    int next = 0, previous = 0;
+    for (int i = 0; i < 3; ++i)
+      for (int d : {-1, 1}) {
+        std::uint32_t n[3] = {c[0], c[1], c[2]};
+        if ((d < 0 && n[i] == 0) || (d > 0 && n[i] == (1u << 21) - 1)) continue;
+        n[i] += d;
+        const std::uint64_t g = hilbert_index_3d(n[0], n[1], n[2], 21);
+        next += g == h + 1;
+        previous += h > 0 && g == h - 1;
+      }
+    ASSERT_EQ(next, h < last ? 1 : 0) << c[0] << " " << c[1] << " " << c[2];
+    ASSERT_EQ(previous, h > 0 ? 1 : 0) << c[0] << " " << c[1] << " " << c[2];
+  }
 }
 
 TEST(SpatialSort, ParallelOrdersAreTheSequentialPermutation) {

@@ -641,32 +641,10 @@ class Checker {
         std::sort(edges.begin() + first[v], edges.begin() + first[v + 1], before);
     });
     first = {};
-    // The edge tests on ranges that start and end between groups of equal keys.
-    std::vector<CheckCounts> local(chunks());
-    in_chunks(threads_, chunks(), edges.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
-      const auto group_start = [&](std::size_t i) {
-        while (i > 0 && i < edges.size() && edges[i].key == edges[i - 1].key) ++i;
-        return i;
-      };
-      CheckCounts& c = local[k];
-      for (std::size_t i = group_start(begin), stop = group_start(end); i < stop;) {
-        std::size_t j = i + 1;
-        while (j < edges.size() && edges[j].key == edges[i].key) ++j;
-        if (j - i != 2)
-          ++c.open_boundary_edges;
-        else if (!convex_across(edges[i], edges[i + 1]))
-          ++c.nonconvex_boundary_edges;
-        i = j;
-      }
-    });
-    for (const CheckCounts& c : local) {
-      c_.open_boundary_edges += c.open_boundary_edges;
-      c_.nonconvex_boundary_edges += c.nonconvex_boundary_edges;
-    }
-    // Union-find over boundary faces joined by shared edges, for the component count, on the threads
-    // (the same ranges): a root is linked below a smaller root by compare-and-swap, paths are halved
-    // by compare-and-swap, so whatever the interleaving the final partition, hence the count of roots,
-    // is the connectivity of the faces.
+    // Union-find over boundary faces joined by shared edges, for the component count: a root is
+    // linked below a smaller root by compare-and-swap, paths are halved by compare-and-swap, so
+    // whatever the interleaving the final partition, hence the count of roots, is the connectivity
+    // of the faces.
     std::vector<Index> parent(boundary_.size());
     for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<Index>(i);
     const auto find = [&parent](Index x) {
@@ -688,18 +666,30 @@ class Checker {
           return;
       }
     };
-    in_parallel(threads_, edges.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+    // One pass over the groups of equal keys, on ranges that start and end between groups: the edge
+    // tests, and the faces of each edge joined.
+    std::vector<CheckCounts> local(chunks());
+    in_chunks(threads_, chunks(), edges.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
       const auto group_start = [&](std::size_t i) {
         while (i > 0 && i < edges.size() && edges[i].key == edges[i - 1].key) ++i;
         return i;
       };
+      CheckCounts& c = local[k];
       for (std::size_t i = group_start(begin), stop = group_start(end); i < stop;) {
         std::size_t j = i + 1;
         while (j < edges.size() && edges[j].key == edges[i].key) ++j;
-        for (std::size_t k = i + 1; k < j; ++k) unite(edges[i].face, edges[k].face);
+        if (j - i != 2)
+          ++c.open_boundary_edges;
+        else if (!convex_across(edges[i], edges[i + 1]))
+          ++c.nonconvex_boundary_edges;
+        for (std::size_t e = i + 1; e < j; ++e) unite(edges[i].face, edges[e].face);
         i = j;
       }
     });
+    for (const CheckCounts& c : local) {
+      c_.open_boundary_edges += c.open_boundary_edges;
+      c_.nonconvex_boundary_edges += c.nonconvex_boundary_edges;
+    }
     std::vector<std::size_t> roots(threads_, 0);
     in_parallel(threads_, parent.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) roots[k] += parent[i] == i;

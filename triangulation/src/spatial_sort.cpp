@@ -11,10 +11,10 @@
 
 namespace molar::triangulation {
 
-std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z, int bits) noexcept {
-  // Skilling (2004): transform the coordinates in place into the "transpose" of the Hilbert index,
-  // then interleave their bits (x holds the most significant bit of each triple).
-  std::uint32_t X[3] = {x, y, z};
+std::array<std::uint32_t, 3> hilbert_transpose_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z,
+                                                  int bits) noexcept {
+  // Skilling (2004): transform the coordinates in place into the "transpose" of the Hilbert index.
+  std::array<std::uint32_t, 3> X{x, y, z};
   const std::uint32_t M = 1u << (bits - 1);
   // Inverse undo of excess work.
   for (std::uint32_t Q = M; Q > 1; Q >>= 1) {
@@ -35,6 +35,11 @@ std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z
   for (std::uint32_t Q = M; Q > 1; Q >>= 1)
     if (X[2] & Q) t ^= Q - 1;
   for (int i = 0; i < 3; ++i) X[i] ^= t;
+  return X;
+}
+
+std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z, int bits) noexcept {
+  const std::array<std::uint32_t, 3> X = hilbert_transpose_3d(x, y, z, bits);
   // Interleave: bit b of X[0], X[1], X[2] goes to bit 3b+2, 3b+1, 3b of the key (the bit-by-bit
   // loop's result, by spreading each coordinate's bits three apart with masks).
   const auto spread = [](std::uint64_t v) {

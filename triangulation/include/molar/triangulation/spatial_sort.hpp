@@ -7,6 +7,7 @@
 /// The 3D Hilbert index is computed by Skilling's transpose algorithm ("Programming the Hilbert
 /// curve", AIP Conf. Proc. 707, 2004) on a grid over the bounding box, as fine as fits beside the
 /// point index in one 64-bit sort key.
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -18,7 +19,12 @@ namespace molar::triangulation {
 
 enum class InsertionOrder { brio, hilbert, input };
 
-/// 3·bits-bit Hilbert index of a point whose coordinates are already scaled to [0, 2^bits), bits ≤ 21.
+/// Skilling's (2004) transform of a point's coordinates (scaled to [0, 2^bits), bits ≤ 21) into the
+/// "transpose" of its Hilbert index: bit b of the index's triple b is in X[0], X[1], X[2].
+std::array<std::uint32_t, 3> hilbert_transpose_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z,
+                                                  int bits) noexcept;
+/// 3·bits-bit Hilbert index of a point whose coordinates are already scaled to [0, 2^bits), bits ≤ 21:
+/// the transpose's bits interleaved (X[0]'s the most significant of each triple).
 std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z, int bits = 21) noexcept;
 
 /// `threads` below: the keys, the sorts and the bounding box run on that many threads (blocks of at

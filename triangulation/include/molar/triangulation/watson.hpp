@@ -83,8 +83,7 @@ class Watson {
         strategy_(strategy),
         options_(options),
         mesh_(own_mesh_),
-        duplicate_of_(own_duplicate_of_),
-        partition_(&partition_storage_) {
+        duplicate_of_(own_duplicate_of_) {
     local_key_.fill(no_index);
   }
   Watson(const Watson&) = delete;
@@ -726,13 +725,6 @@ class Watson {
 
   /// The three slots other than f, in increasing order.
   static constexpr std::uint8_t face_slots[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
-  /// The two slots other than f and j, for every f != j.
-  static constexpr int other_slots[4][4][2] = {
-      {{0, 0}, {2, 3}, {1, 3}, {1, 2}},
-      {{2, 3}, {0, 0}, {0, 3}, {0, 2}},
-      {{1, 3}, {0, 3}, {0, 0}, {0, 1}},
-      {{1, 2}, {0, 2}, {0, 1}, {0, 0}},
-  };
 
   /// Any cavity size: turn around each edge through the old cavity tetrahedra (still intact) until
   /// the rotation leaves the cavity; the face it leaves by is the partner's boundary face.
@@ -845,16 +837,16 @@ class Watson {
         mesh_(parent.mesh_),
         duplicate_of_(parent.duplicate_of_),
         started_(true),
-        owner_(owner),
-        partition_(&parent.partition_storage_) {
+        owner_(owner) {
     local_key_.fill(no_index);
     rng_ = 0x9E3779B9u ^ (0x85EBCA6Bu * (owner + 1));
   }
 
+  /// The slab of vertex v in the round's partition (the parent's; workers read the slab table).
   unsigned slab_of(Index v) const noexcept {
-    const double x = pt(v)[partition_->axis];
+    const double x = pt(v)[partition_.axis];
     unsigned k = 0;
-    while (k < partition_->cuts && x >= partition_->bound[k]) ++k;
+    while (k < partition_.cuts && x >= partition_.bound[k]) ++k;
     return k;
   }
 
@@ -969,18 +961,17 @@ class Watson {
         if (pending.size() < min_parallel_batch && next == order.size()) break;
         // Slabs at quantiles of the round's points along the round's axis (x, y, z in turn: a point
         // rolled back near one round's boundary is inside a slab in the next).
-        partition_storage_.axis = static_cast<int>(round % 3);
-        partition_storage_.cuts = T - 1;
+        partition_.axis = static_cast<int>(round % 3);
+        partition_.cuts = T - 1;
         x.resize(pending.size());
-        for (std::size_t i = 0; i < pending.size(); ++i) x[i] = pt(pending[i])[partition_storage_.axis];
+        for (std::size_t i = 0; i < pending.size(); ++i) x[i] = pt(pending[i])[partition_.axis];
         for (unsigned k = 0; k + 1 < T; ++k) {
           const std::size_t q =
               std::min(pending.size() - 1, std::size_t((double(k) + 1) / double(T) * double(pending.size())));
           std::nth_element(x.begin(), x.begin() + std::ptrdiff_t(q), x.end());
-          partition_storage_.bound[k] = x[q];
+          partition_.bound[k] = x[q];
         }
-        std::sort(partition_storage_.bound.begin(),
-                  partition_storage_.bound.begin() + partition_storage_.cuts);
+        std::sort(partition_.bound.begin(), partition_.bound.begin() + partition_.cuts);
         fill_slab_table(T);
         for (auto& l : lists) l.clear();
         for (Index pi : pending) lists[slab_storage_[pi]].push_back(pi);
@@ -1092,10 +1083,9 @@ class Watson {
   // Parallel insertion: worker state (read by the `W` = true instances of insert, walk, commit,
   // allocate and release only; the sequential core never reads it).
   unsigned owner_ = 0;
-  const Partition* partition_ = nullptr;
+  Partition partition_;                       ///< the parent's: the round's slabs
   std::vector<std::uint8_t> slab_storage_;    ///< the parent's: the round's slab per vertex id
   const std::uint8_t* slab_table_ = nullptr;  ///< a worker's view of it
-  Partition partition_storage_;
   bool aborted_ = false;    ///< the last insert was rolled back (foreign tetrahedron, no slots, refusal)
   bool exhausted_ = false;  ///< the worker ran out of slots: the rest of its round is carried
   std::vector<Index> own_free_;
