@@ -610,12 +610,16 @@ TEST(Checker, BoundaryPassesGiveTheSameReportOnEveryThreadCount) {
     CheckOptions one;
     one.threads = 1;
     const CheckReport first = check_mesh(ps, tets, one, nb);
-    if (m == 0) EXPECT_EQ(first.outcome, Outcome::valid_delaunay);
+    if (m == 0) {
+      EXPECT_EQ(first.outcome, Outcome::valid_delaunay);
+    }
     if (m == 1) {
       EXPECT_GT(first.counts.nonconvex_boundary_edges, 10u);
       EXPECT_GT(first.counts.nonconvex_boundary_vertices, 10u);
     }
-    if (m == 2) EXPECT_GT(first.counts.open_boundary_edges, 0u);
+    if (m == 2) {
+      EXPECT_GT(first.counts.open_boundary_edges, 0u);
+    }
     for (unsigned threads : {2u, 3u, 5u, 16u}) {
       CheckOptions many;
       many.threads = threads;
