@@ -1,8 +1,9 @@
-// Properties of the exact predicate backends (adaptive, exact, cgal): they agree on the sign of
-// all four predicates for uniform, ulp-perturbed near-degenerate and exactly degenerate inputs,
-// over magnitudes 2^-100..2^100 (1e-30..1e30) and under large exact translations, and the sign is
-// alternating under permutations of the arguments; and over the whole double range. Each RapidCheck
-// case draws a seed and checks a batch of calls, 100 cases per property.
+// Properties of the exact predicate backends (adaptive, with and without its static filter, exact,
+// cgal): they agree on the sign of all four predicates for uniform, ulp-perturbed near-degenerate
+// and exactly degenerate inputs, over magnitudes 2^-100..2^100 (1e-30..1e30) and under large exact
+// translations, and the sign is alternating under permutations of the arguments; and over the
+// whole double range. Each RapidCheck case draws a seed and checks a batch of calls, 100 cases per
+// property.
 //
 // Seeds: MOLAR_PROP (delaunay_support.hpp) fixes each property's seed (FNV-1a of its id), so CI
 // runs the same cases every time. To fuzz with fresh seeds, set RapidCheck's seed, e.g.
@@ -65,6 +66,24 @@ Sign call_stage_d(Predicate p, const double* x) {
   return Sign::zero;
 }
 
+/// adaptive through its static filter (adaptive.hpp), made for the smallest box that holds the
+/// call's points: the box the Watson core would have if these were all its points. The 2D
+/// predicates have no filtered form.
+Sign call_filtered(Predicate p, const double* x) {
+  if (p != Predicate::orient3d && p != Predicate::insphere) return call<Adaptive>(p, x);
+  const int n = xp::arity(p);
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = x[k];
+  for (int q = 1; q < n; ++q)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], x[3 * q + k]);
+      hi[k] = std::max(hi[k], x[3 * q + k]);
+    }
+  const StaticFilter f = Adaptive::static_filter(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  return p == Predicate::orient3d ? Adaptive::orient3d(x, x + 3, x + 6, x + 9, f)
+                                  : Adaptive::insphere(x, x + 3, x + 6, x + 9, x + 12, f);
+}
+
 /// adaptive without its double-word stage W: Shewchuk's stages A–D alone.
 Sign call_without_w(Predicate p, const double* x) { return call<AdaptiveShewchuk>(p, x); }
 
@@ -73,6 +92,7 @@ Sign call_without_w(Predicate p, const double* x) { return call<AdaptiveShewchuk
 void check_agreement(Predicate p, const double* x) {
   const Sign e = call<Exact>(p, x);
   RC_ASSERT(call<Adaptive>(p, x) == e);
+  RC_ASSERT(call_filtered(p, x) == e);
   RC_ASSERT(call_without_w(p, x) == e);
   RC_ASSERT(call<Cgal>(p, x) == e);
   RC_ASSERT(call_stage_d(p, x) == e);
@@ -159,6 +179,7 @@ MOLAR_PROP(PredicateAgreement, LargeExactTranslations, 100, 100, (std::uint64_t 
 void check_exact_backends(Predicate p, const double* x) {
   const Sign e = call<Exact>(p, x);
   RC_ASSERT(call<Adaptive>(p, x) == e);
+  RC_ASSERT(call_filtered(p, x) == e);
   RC_ASSERT(call<AdaptiveShewchuk>(p, x) == e);
   RC_ASSERT(call<Cgal>(p, x) == e);
 }
@@ -227,6 +248,7 @@ TEST(PredicateMagnitudes, PowersOfTenWhereAdaptiveFailedAgreeWithExact) {
           const Sign e = call<Exact>(p, x.data());
           ASSERT_EQ(call<Adaptive>(p, x.data()), e)
               << to_string(p) << " " << xp::to_string(f) << " at " << scale;
+          ASSERT_EQ(call_filtered(p, x.data()), e) << to_string(p) << " filtered at " << scale;
           ASSERT_EQ(call<AdaptiveShewchuk>(p, x.data()), e) << to_string(p) << " at " << scale;
           ASSERT_EQ(call<Cgal>(p, x.data()), e) << to_string(p) << " at " << scale;
         }

@@ -26,7 +26,9 @@ namespace molar::degeneracy {
 struct PerturbStrategy : cure::PlainTies {
   static constexpr const char* name = "perturb";
   static constexpr const char* description =
-      "the paper's random perturbation of every coordinate before triangulating";
+      "the paper's random perturbation of every coordinate before triangulating; the mesh is Delaunay "
+      "for the moved points, so the checker, which judges the input's, may find faces that are not "
+      "(valid-not-delaunay, exit code 1)";
   static constexpr triangulation::StrategyHooks overrides{.prepare = true};
 
   explicit PerturbStrategy(const triangulation::StrategyOptions& o) : options(o), rng(o.seed) {}

@@ -27,8 +27,10 @@
 /// Statistics record which stage answered, each under its own name: 0..4 = A, B, C, D, W; 5 =
 /// "B-double" and 6 = "B-int128", stage B's shortcuts for small integer differences (adaptive.cpp),
 /// counted apart from the expansion stage B; 7 = "scaled" and 8 = "gmp", the exact paths for
-/// calls outside the safe range (see "Every magnitude" below). The sign conventions are molar's (sign.hpp):
-/// orient3d and insphere are the negatives of Shewchuk's.
+/// calls outside the safe range (see "Every magnitude" below); 9 = "static", stage A with a bound
+/// computed once per run from the extents of the points (the overloads taking a `StaticFilter`,
+/// see "the static filter" below), which skips the permanent and changes no answer. The sign
+/// conventions are molar's (sign.hpp): orient3d and insphere are the negatives of Shewchuk's.
 ///
 /// Every magnitude. Shewchuk's stages are exact only if no intermediate overflows or underflows
 /// (§4); `adaptive` is exact for *every* finite input, subnormals, 1.7e308 and mixed magnitudes in
@@ -47,6 +49,7 @@
 /// predicates bench`; adaptive stays within 1.3× of floating).
 #include <cmath>
 
+#include "molar/predicates/backend.hpp"
 #include "molar/predicates/sign.hpp"
 #include "molar/predicates/stats.hpp"
 
@@ -107,7 +110,8 @@ enum Stage : int {
   stage_b_double = 5,
   stage_b_int128 = 6,
   stage_scaled = 7,
-  stage_gmp = 8
+  stage_gmp = 8,
+  stage_static = 9
 };
 
 /// A sign and the stage (1..8, see Stage) that decided it, packed as stage·4 + (sign + 1).
@@ -161,8 +165,13 @@ template <class... D>
   return std::abs(det) - (iccerrboundA * permanent + underflow * (lifts + 1.0)) >= 0.0;
 }
 
-[[gnu::always_inline]] inline bool orient3d_a(const double* a, const double* b, const double* c,
-                                              const double* d, double& det, double& permanent) noexcept {
+/// Stage A of orient3d: `det`, and when `WithPermanent` its permanent, the bound |det| is tested
+/// against and the certificate (without it neither is evaluated nor written: the static filter's
+/// form, which needs only det).
+template <bool WithPermanent = true>
+[[gnu::always_inline]] inline bool orient3d_terms(const double* a, const double* b, const double* c,
+                                                  const double* d, double& det, double& permanent,
+                                                  double& bound) noexcept {
   using namespace adaptive_bounds;
   const double adx = a[0] - d[0], ady = a[1] - d[1], adz = a[2] - d[2];
   const double bdx = b[0] - d[0], bdy = b[1] - d[1], bdz = b[2] - d[2];
@@ -171,16 +180,26 @@ template <class... D>
   const double cdxady = cdx * ady, adxcdy = adx * cdy;
   const double adxbdy = adx * bdy, bdxady = bdx * ady;
   det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  if constexpr (!WithPermanent) return false;
   const double adz_ = std::abs(adz), bdz_ = std::abs(bdz), cdz_ = std::abs(cdz);
   permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * adz_ + (std::abs(cdxady) + std::abs(adxcdy)) * bdz_ +
               (std::abs(adxbdy) + std::abs(bdxady)) * cdz_;
-  return std::abs(det) - (o3derrboundA * permanent + underflow * ((adz_ + bdz_ + cdz_) + 1.0)) >= 0.0 ||
+  bound = o3derrboundA * permanent + underflow * ((adz_ + bdz_ + cdz_) + 1.0);
+  return std::abs(det) - bound >= 0.0 ||
          (permanent == 0.0 && no_product_underflows(adx, ady, adz, bdx, bdy, bdz, cdx, cdy, cdz));
 }
 
-[[gnu::always_inline]] inline bool insphere_a(const double* a, const double* b, const double* c,
-                                              const double* d, const double* e, double& det,
-                                              double& permanent) noexcept {
+[[gnu::always_inline]] inline bool orient3d_a(const double* a, const double* b, const double* c,
+                                              const double* d, double& det, double& permanent) noexcept {
+  double bound;
+  return orient3d_terms<true>(a, b, c, d, det, permanent, bound);
+}
+
+/// Stage A of insphere, in the two forms of `orient3d_terms`.
+template <bool WithPermanent = true>
+[[gnu::always_inline]] inline bool insphere_terms(const double* a, const double* b, const double* c,
+                                                  const double* d, const double* e, double& det,
+                                                  double& permanent, double& bound) noexcept {
   using namespace adaptive_bounds;
   const double aex = a[0] - e[0], aey = a[1] - e[1], aez = a[2] - e[2];
   const double bex = b[0] - e[0], bey = b[1] - e[1], bez = b[2] - e[2];
@@ -203,6 +222,7 @@ template <class... D>
   const double clift = cex * cex + cey * cey + cez * cez;
   const double dlift = dex * dex + dey * dey + dez * dez;
   det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+  if constexpr (!WithPermanent) return false;
   const double aez_ = std::abs(aez), bez_ = std::abs(bez), cez_ = std::abs(cez), dez_ = std::abs(dez);
   const double ab_ = std::abs(aexbey) + std::abs(bexaey), bc_ = std::abs(bexcey) + std::abs(cexbey);
   const double cd_ = std::abs(cexdey) + std::abs(dexcey), da_ = std::abs(dexaey) + std::abs(aexdey);
@@ -211,7 +231,45 @@ template <class... D>
               (dez_ * ab_ + aez_ * bd_ + bez_ * da_) * clift +
               (cez_ * da_ + dez_ * ac_ + aez_ * cd_) * blift + (bez_ * cd_ + cez_ * bd_ + dez_ * bc_) * alift;
   const double lifts = (alift + blift) + (clift + dlift), zs = (aez_ + bez_) + (cez_ + dez_);
-  return std::abs(det) - (isperrboundA * permanent + underflow * (lifts * (zs + 1.0) + 1.0)) >= 0.0;
+  bound = isperrboundA * permanent + underflow * (lifts * (zs + 1.0) + 1.0);
+  return std::abs(det) - bound >= 0.0;
+}
+
+[[gnu::always_inline]] inline bool insphere_a(const double* a, const double* b, const double* c,
+                                              const double* d, const double* e, double& det,
+                                              double& permanent) noexcept {
+  double bound;
+  return insphere_terms<true>(a, b, c, d, e, det, permanent, bound);
+}
+
+// ---- the static filter: stage A's bound at the run's largest differences -------------------------
+// Stage A certifies a sign when fl(|det| − bound) ≥ 0, that is when |det| ≥ bound, and `bound` is a
+// floating-point expression of + and × in the absolute values of the call's rounded differences
+// (|fl(a·b)| = fl(|a|·|b|)). Rounding to nearest is monotone, so on non-negative operands every +
+// and × is monotone in each operand, and the same expression evaluated at per-axis bounds X ≥ |aex|,
+// Y ≥ |aey|, Z ≥ |aez| (for every difference of the call) is at least the call's bound. The
+// functions below are those expressions, term for term in stage A's order of evaluation, at the
+// bounds. For points in a box of extents X = fl(xmax − xmin), ...: |a_x − e_x| ≤ xmax − xmin, so
+// |fl(a_x − e_x)| ≤ X, again by monotonicity. A call with fl(|det| − static bound) ≥ 0 therefore
+// passes stage A with the same det, and gets stage A's sign: the filter changes no answer, only
+// which calls skip the permanent. An overflow makes the call's bound infinite (file comment), hence
+// the static one, which no |det| passes; infinite or NaN extents give an infinite or NaN bound,
+// which no call passes either.
+[[gnu::always_inline]] inline double orient3d_static_bound(double x, double y, double z) noexcept {
+  using namespace adaptive_bounds;
+  const double xy = x * y + x * y;                      // |bdxcdy| + |cdxbdy|, and the other two
+  const double permanent = (xy * z + xy * z) + xy * z;  // ... · adz_ + ... · bdz_ + ... · cdz_
+  return o3derrboundA * permanent + underflow * ((z + z + z) + 1.0);
+}
+
+[[gnu::always_inline]] inline double insphere_static_bound(double x, double y, double z) noexcept {
+  using namespace adaptive_bounds;
+  const double xy = x * y + x * y;                // ab_, bc_, cd_, da_, ac_, bd_
+  const double minor = z * xy + z * xy + z * xy;  // aez_ * bc_ + bez_ * ac_ + cez_ * ab_, ...
+  const double lift = x * x + y * y + z * z;      // alift, ...
+  const double permanent = minor * lift + minor * lift + minor * lift + minor * lift;
+  const double lifts = (lift + lift) + (lift + lift), zs = (z + z) + (z + z);
+  return isperrboundA * permanent + underflow * (lifts * (zs + 1.0) + 1.0);
 }
 
 /// Stage A of `lifted_incircle` (coplanar in-circle on axes (i, j), lifted with all three).
@@ -268,8 +326,8 @@ struct AdaptiveT {
                    "magnitude"
                  : "Shewchuk's four stages A-D alone (a test configuration of adaptive)";
   static constexpr bool is_exact = true;
-  static constexpr StageNames stage_names{{"A", "B", "C", "D", "W", "B-double", "B-int128", "scaled", "gmp"},
-                                          9};
+  static constexpr StageNames stage_names{
+      {"A", "B", "C", "D", "W", "B-double", "B-int128", "scaled", "gmp", "static"}, 10};
 
   /// This thread's counts (stats.hpp); one sink per instantiation.
   static PredicateStats& stats() noexcept {
@@ -332,6 +390,40 @@ struct AdaptiveT {
     const Sign s = -adaptive_detail::verdict_sign(v);
     record(stats(), Predicate::insphere, adaptive_detail::verdict_stage(v), s);
     return s;
+  }
+
+  /// The static filter for points whose coordinates lie in a box of extents x, y, z (each the
+  /// rounded max − min of an axis; see "the static filter" above).
+  static StaticFilter static_filter(double x, double y, double z) noexcept {
+    return {.orient3d = adaptive_detail::orient3d_static_bound(x, y, z),
+            .insphere = adaptive_detail::insphere_static_bound(x, y, z)};
+  }
+
+  /// orient3d of points inside the box `f` was made for: the determinant alone against the static
+  /// bound, else the staged evaluation. The same sign as `orient3d(a, b, c, d)`.
+  static Sign orient3d(const double* a, const double* b, const double* c, const double* d,
+                       const StaticFilter& f) noexcept {
+    double det, unused, unused_bound;
+    adaptive_detail::orient3d_terms<false>(a, b, c, d, det, unused, unused_bound);
+    if (std::abs(det) - f.orient3d >= 0.0) [[likely]] {
+      const Sign s = -sign_of(det);
+      record(stats(), Predicate::orient3d, adaptive_detail::stage_static, s);
+      return s;
+    }
+    return orient3d(a, b, c, d);
+  }
+
+  /// insphere with the static filter, as orient3d above.
+  static Sign insphere(const double* a, const double* b, const double* c, const double* d, const double* e,
+                       const StaticFilter& f) noexcept {
+    double det, unused, unused_bound;
+    adaptive_detail::insphere_terms<false>(a, b, c, d, e, det, unused, unused_bound);
+    if (std::abs(det) - f.insphere >= 0.0) [[likely]] {
+      const Sign s = -sign_of(det);
+      record(stats(), Predicate::insphere, adaptive_detail::stage_static, s);
+      return s;
+    }
+    return insphere(a, b, c, d, e);
   }
 
   /// See coplanar.hpp and det::lifted_incircle. A floating filter with the sound bound

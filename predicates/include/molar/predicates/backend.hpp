@@ -16,9 +16,16 @@
 ///   exact for every finite input), `stage_names` (a `StageNames` constant);
 /// - `stats()`: this thread's statistics sink, `PredicateStats&` (stats.hpp).
 ///
+/// Optionally (`StaticallyFiltered`), a backend offers a static filter: `static_filter(x, y, z)`
+/// makes a `StaticFilter` for points inside a box of extents x, y, z, and `orient3d(a, b, c, d, f)`
+/// and `insphere(a, b, c, d, e, f)` take it and return the sign the plain calls return, for points
+/// inside that box, usually sooner. The Watson core keeps one per run (watson.hpp).
+///
 /// The signatures are checked by conversion to a function pointer of exactly that type (a
 /// `noexcept` function converts too), which a template, a default argument or a different
 /// parameter type would fail.
+#include <concepts>
+#include <limits>
 #include <string_view>
 #include <type_traits>
 
@@ -26,6 +33,12 @@
 #include "molar/predicates/stats.hpp"
 
 namespace molar::predicates {
+
+/// Per-predicate bounds of a backend's static filter (`StaticallyFiltered`); infinite: no filter.
+struct StaticFilter {
+  double orient3d = std::numeric_limits<double>::infinity();
+  double insphere = std::numeric_limits<double>::infinity();
+};
 
 namespace backend_detail {
 using P = const double*;
@@ -60,6 +73,14 @@ concept PredicateBackend = requires {
   requires backend_detail::is<decltype(B::stage_names), StageNames>;
   requires B::stage_names.count >= 1 && B::stage_names.count <= max_stages;
   requires !B::name.empty();
+};
+
+template <class B>
+concept StaticallyFiltered = PredicateBackend<B> &&
+    requires(const double* p, double x, const StaticFilter& f) {
+  { B::static_filter(x, x, x) } -> std::same_as<StaticFilter>;
+  { B::orient3d(p, p, p, p, f) } -> std::same_as<Sign>;
+  { B::insphere(p, p, p, p, p, f) } -> std::same_as<Sign>;
 };
 
 }  // namespace molar::predicates

@@ -11,9 +11,10 @@
 /// thread had counted before, so nested and consecutive runs each see only their own calls.
 ///
 /// Stage meaning per backend (`B::stage_names`): adaptive A/B/C/D as in Shewchuk (1997) §4.2, W,
-/// the two integer shortcuts of stage B, and the two exact paths for inputs outside the range where
-/// the staged evaluation is exact (adaptive.hpp); `cgal` answers in one stage (only the total is
-/// observable from outside CGAL, see cgal.hpp); floating and exact answer everything in stage 0.
+/// the two integer shortcuts of stage B, the two exact paths for inputs outside the range where the
+/// staged evaluation is exact, and "static", stage A with a bound computed once per run
+/// (adaptive.hpp); `cgal` answers in one stage (only the total is observable from outside CGAL,
+/// see cgal.hpp); floating and exact answer everything in stage 0.
 #include <array>
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
@@ -28,7 +29,7 @@
 
 namespace molar::predicates {
 
-inline constexpr int max_stages = 9;
+inline constexpr int max_stages = 10;
 
 /// Counts per predicate kind (indexed by `Predicate`, `lifted_incircle_kind` included).
 struct PredicateStats {

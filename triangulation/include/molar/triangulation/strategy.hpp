@@ -11,7 +11,9 @@
 /// - `sphere_tie<B>(p0, p1, p2, p3, p)` and `circle_tie<B>(p0, p1, p2, p)` (required): the conflict
 ///   answer when B's in-sphere (or, for a hull face, coplanar in-circle) sign is exactly zero.
 /// - `accept(CavityView)` (required): the new tetrahedra of a cavity, before anything is committed.
-/// - `recover(RefusalView, coords)` (optional): what to do with a refused point.
+/// - `recover(RefusalView, coords)` (optional): what to do with a refused point. It may move that
+///   point and append points, and must not change any other coordinate: the core widens its static
+///   filter's box (watson.hpp) by the refused point and the appended ones only.
 /// - `stats()` (required): the strategy's own counters, as JSON.
 ///
 /// Why the `overrides` declaration: with defaults in a base, a misspelt optional hook (`recovr`)

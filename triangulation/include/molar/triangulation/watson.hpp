@@ -42,13 +42,16 @@
 #include <cmath>
 #include <concepts>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
 #include <thread>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
+#include "molar/predicates/backend.hpp"
 #include "molar/predicates/coplanar.hpp"
 #include "molar/predicates/sign.hpp"
 #include "molar/predicates/stats.hpp"
@@ -110,6 +113,10 @@ class Watson {
     deferred_.clear();
     refusals_.clear();
     mesh_.clear();
+    lo_.fill(std::numeric_limits<double>::infinity());
+    hi_.fill(-std::numeric_limits<double>::infinity());
+    covered_ids_ = 0;
+    cover_new_points();
     // Slots at the high-water mark: about 6.7 finite tetrahedra per point for points in general
     // position (fewer when many are on the hull), plus two ghosts per hull vertex — up to 2 per
     // point when every point is on the hull (stacked contours: 5.9 + 2). Reserving only address
@@ -136,6 +143,7 @@ class Watson {
       duplicate_of_.resize(ids, no_index);
       if constexpr (S::overrides.recover) appended_.resize(ids, 0);
     }
+    cover_new_points();
     const std::size_t total = progress_total ? progress_total : order.size();
     std::size_t done = total - order.size();
     std::vector<Index> rest;  // parallel: what the rounds left for this thread
@@ -169,6 +177,7 @@ class Watson {
       duplicate_of_.resize(ids, no_index);
       if constexpr (S::overrides.recover) appended_.resize(ids, 0);
     }
+    cover_new_points();
     std::size_t done = 4;
     for (Index pi = 0; pi < ids; ++pi) {
       if (first(pi)) continue;
@@ -200,6 +209,13 @@ class Watson {
 
   /// Whether vertex id v was appended by the strategy (a Steiner point).
   bool appended(Index v) const noexcept { return v < appended_.size() && appended_[v]; }
+
+  /// The static filter of the run (adaptive.hpp) and the box it holds for: every point a predicate
+  /// of the run can see, moved and appended points included, is inside [first, second].
+  const predicates::StaticFilter& static_filter() const noexcept { return filter_; }
+  std::pair<std::array<double, 3>, std::array<double, 3>> static_filter_box() const noexcept {
+    return {lo_, hi_};
+  }
 
   const TetMesh& mesh() const noexcept { return mesh_; }
   TetMesh& mesh() noexcept { return mesh_; }
@@ -313,6 +329,52 @@ class Watson {
 
   // ---- predicates on the mesh ---------------------------------------------------------------
 
+  /// The backend's orient3d and insphere, through its static filter when it has one
+  /// (`StaticallyFiltered`): the same signs, most of them without stage A's permanent.
+  Sign orient3d(const double* a, const double* b, const double* c, const double* d) const noexcept {
+    if constexpr (predicates::StaticallyFiltered<B>)
+      return B::orient3d(a, b, c, d, filter_);
+    else
+      return B::orient3d(a, b, c, d);
+  }
+  Sign insphere(const double* a, const double* b, const double* c, const double* d,
+                const double* e) const noexcept {
+    if constexpr (predicates::StaticallyFiltered<B>)
+      return B::insphere(a, b, c, d, e, filter_);
+    else
+      return B::insphere(a, b, c, d, e);
+  }
+
+  /// Widens the static filter's box to vertex v (a point a strategy moved) or to the ids not yet
+  /// covered (new points). The box holds every point a predicate of the run can see: the filter's
+  /// bound is only valid inside it (adaptive.hpp, "the static filter").
+  void cover(Index v) noexcept {
+    for (int k = 0; k < 3; ++k) {
+      lo_[k] = std::min(lo_[k], pt(v)[k]);
+      hi_[k] = std::max(hi_[k], pt(v)[k]);
+    }
+  }
+  void cover_new_points() noexcept {
+    if constexpr (predicates::StaticallyFiltered<B>) {
+      const std::size_t ids = coords_.size() / 3;
+      if (covered_ids_ >= ids) return;
+      for (std::size_t v = covered_ids_; v < ids; ++v) cover(static_cast<Index>(v));
+      covered_ids_ = ids;
+      refresh_filter();
+    }
+  }
+  void refresh_filter() noexcept {
+    if constexpr (predicates::StaticallyFiltered<B>) {
+      // A NaN coordinate leaves lo_ > hi_ or a NaN extent, and so an infinite or NaN bound: no
+      // call passes the filter (the staged evaluation decides, as without it).
+      if (!(lo_[0] <= hi_[0] && lo_[1] <= hi_[1] && lo_[2] <= hi_[2])) {
+        filter_ = predicates::StaticFilter{};
+        return;
+      }
+      filter_ = B::static_filter(hi_[0] - lo_[0], hi_[1] - lo_[1], hi_[2] - lo_[2]);
+    }
+  }
+
   /// Watson's test: is p inside the circumsphere of t (for a ghost: beyond its hull face)?
   bool in_conflict(Index t, const double* p) {
     ++stats_.conflict_tests;
@@ -323,13 +385,13 @@ class Watson {
                   : v[3] == infinite_vertex ? 3
                                             : 4;
     if (g == 4) {
-      const Sign s = B::insphere(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p);
+      const Sign s = insphere(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p);
       if (s != Sign::zero) return s == Sign::positive;
       return strategy_.template sphere_tie<B>(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p);
     }
     const double* q[4];
     for (int i = 0; i < 4; ++i) q[i] = i == g ? p : pt(v[i]);
-    const Sign o = B::orient3d(q[0], q[1], q[2], q[3]);
+    const Sign o = orient3d(q[0], q[1], q[2], q[3]);
     if (o != Sign::zero) return o == Sign::positive;
     const double* f[3];
     for (int i = 0, k = 0; i < 4; ++i)
@@ -344,7 +406,7 @@ class Watson {
     const Index* v = mesh_.vertices(t);
     const double* q[4] = {pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3])};
     q[f] = p;
-    return B::orient3d(q[0], q[1], q[2], q[3]);
+    return orient3d(q[0], q[1], q[2], q[3]);
   }
 
   // ---- locate ---------------------------------------------------------------------------------
@@ -499,6 +561,11 @@ class Watson {
     if (refusals >= max_refusals) {
       coords_.resize(count_before);
       action = RecoverAction::give_up;
+    }
+    if (action != RecoverAction::give_up) {  // recover may move pi and append points (strategy.hpp)
+      cover(pi);
+      refresh_filter();
+      cover_new_points();
     }
     switch (action) {
       case RecoverAction::defer:
@@ -838,6 +905,7 @@ class Watson {
         duplicate_of_(parent.duplicate_of_),
         started_(true),
         owner_(owner) {
+    filter_ = parent.filter_;  // workers run no refusal path, so the parent's box holds for the batch
     local_key_.fill(no_index);
     rng_ = 0x9E3779B9u ^ (0x85EBCA6Bu * (owner + 1));
   }
@@ -1092,6 +1160,11 @@ class Watson {
   Index bump_ = 0, bump_end_ = 0;  ///< the worker's block of dead slots
   std::size_t vertices_provisional_ = 0;
   Index hint_ = 0;
+  /// The static filter and the box it holds for: every coordinate of ids below covered_ids_ (and
+  /// every point a strategy moved) is inside [lo_, hi_].
+  predicates::StaticFilter filter_{};
+  std::array<double, 3> lo_{}, hi_{};
+  std::size_t covered_ids_ = 0;
   Index first_[4] = {no_index, no_index, no_index, no_index};  ///< the first tetrahedron's vertices
   std::string failure_;
   bool degenerate_input_ = false;

@@ -1,0 +1,241 @@
+// adaptive's static filter (adaptive.hpp, "the static filter"): stage A's bound evaluated once at
+// the run's largest differences, and the Watson core's box of every point a run's predicates see.
+// Each test names the wrong behaviour it would catch.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <vector>
+
+#include "molar/experiments/families.hpp"
+#include "molar/predicates/backends.hpp"
+#include "molar/predicates/exact.hpp"
+#include "molar/triangulation/random.hpp"
+#include "molar/triangulation/watson.hpp"
+
+namespace {
+
+using namespace molar;
+using predicates::Adaptive;
+using predicates::Sign;
+namespace ad = predicates::adaptive_detail;
+
+/// The stage-A bound of one orient3d or insphere call (what |det| is tested against).
+double orient3d_call_bound(const double* a, const double* b, const double* c, const double* d) {
+  double det, permanent, bound;
+  ad::orient3d_terms<true>(a, b, c, d, det, permanent, bound);
+  return bound;
+}
+double insphere_call_bound(const double* a, const double* b, const double* c, const double* d,
+                           const double* e) {
+  double det, permanent, bound;
+  ad::insphere_terms<true>(a, b, c, d, e, det, permanent, bound);
+  return bound;
+}
+
+/// Extents of the axes over n points.
+std::array<double, 3> extents(const double* x, int n) {
+  std::array<double, 3> lo, hi;
+  lo.fill(std::numeric_limits<double>::infinity());
+  hi.fill(-std::numeric_limits<double>::infinity());
+  for (int q = 0; q < n; ++q)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], x[3 * q + k]);
+      hi[k] = std::max(hi[k], x[3 * q + k]);
+    }
+  return {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+}
+
+// Catches: a static bound that is not stage A's bound term for term (a term dropped, a constant
+// changed, another order of evaluation). With e at one corner of a box and a, b, c, d at the
+// opposite one, every difference of the call is the box's extent on its axis, so the call's bound
+// is the static bound's expression at the same values: they must be equal, not merely close.
+TEST(StaticFilter, CornerCallsMeetTheStaticBoundExactly) {
+  triangulation::SplitMix64 rng(11);
+  for (int scale : {-1074, -1000, -600, -200, -30, 0, 30, 200, 500}) {
+    for (int i = 0; i < 50; ++i) {
+      double lo[3], hi[3];
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::ldexp(rng.uniform() - 0.5, scale);
+        hi[k] = lo[k] + std::ldexp(rng.uniform(), scale);
+      }
+      const double x = hi[0] - lo[0], y = hi[1] - lo[1], z = hi[2] - lo[2];
+      const auto f = Adaptive::static_filter(x, y, z);
+      EXPECT_EQ(insphere_call_bound(hi, hi, hi, hi, lo), f.insphere) << scale;
+      EXPECT_EQ(orient3d_call_bound(hi, hi, hi, lo), f.orient3d) << scale;
+      EXPECT_EQ(f.insphere, ad::insphere_static_bound(x, y, z));
+    }
+  }
+}
+
+// Catches: a static bound below some call's bound for points inside the box (a missing
+// monotonicity step, the extents taken per point instead of per axis, the box not holding a point
+// on its boundary). Points are drawn in the box, a third of the coordinates on its faces, at every
+// magnitude.
+TEST(StaticFilter, EveryCallInTheBoxHasABoundBelowTheStaticOne) {
+  triangulation::SplitMix64 rng(5);
+  int finite = 0;
+  for (int scale = -1074; scale <= 1000; scale += 37) {
+    for (int i = 0; i < 200; ++i) {
+      double x[15];
+      for (double& c : x) {
+        const double u = rng.uniform();
+        c = std::ldexp(u < 1.0 / 6 ? 0.0 : u < 1.0 / 3 ? 1.0 : rng.uniform(), scale);
+      }
+      const auto ext = extents(x, 5);
+      const auto f = Adaptive::static_filter(ext[0], ext[1], ext[2]);
+      // An infinite or NaN static bound passes nothing (NonFiniteExtentsPassNothing); a finite one
+      // must bound the call's, which is then finite too (EXPECT_LE fails on NaN).
+      if (std::isfinite(f.insphere)) {
+        EXPECT_LE(insphere_call_bound(x, x + 3, x + 6, x + 9, x + 12), f.insphere) << scale;
+        ++finite;
+      }
+      if (std::isfinite(f.orient3d)) {
+        EXPECT_LE(orient3d_call_bound(x, x + 3, x + 6, x + 9), f.orient3d) << scale;
+        ++finite;
+      }
+    }
+  }
+  EXPECT_GT(finite, 10000);
+}
+
+// Catches: a filtered call that decides a sign stage A would not (the filter's claim), or a sign
+// other than the exact one. Near-cospherical and near-coplanar calls (a unit sphere's points, each
+// moved by a few ulps; four points of a plane and one moved), where many calls fall through; each
+// passes the filter only where the plain call answers in stage A, and every answer is exact.
+TEST(StaticFilter, FilteredCallsPassStageAAndAreExact) {
+  triangulation::SplitMix64 rng(9);
+  std::uint64_t passed = 0, fell_through = 0;
+  const auto stage = [](predicates::Predicate p, int s) {
+    return Adaptive::stats().stage[static_cast<int>(p)][s];
+  };
+  for (int i = 0; i < 20000; ++i) {
+    double x[15];
+    for (int q = 0; q < 5; ++q) {
+      const double t = 6.283185307179586 * rng.uniform(), u = 2 * rng.uniform() - 1;
+      const double r = std::sqrt(1 - u * u);
+      x[3 * q] = r * std::cos(t);
+      x[3 * q + 1] = r * std::sin(t);
+      x[3 * q + 2] = u;
+      if (i % 2) x[3 * q + 2] = 0.25;  // coplanar: orient3d near zero
+      for (int k = 0; k < 3; ++k)
+        x[3 * q + k] = std::nextafter(x[3 * q + k], rng.uniform() < 0.5 ? -2.0 : 2.0);
+    }
+    const auto ext = extents(x, 5);
+    const auto f = Adaptive::static_filter(ext[0], ext[1], ext[2]);
+    predicates::StatsScope<Adaptive> scope;
+    using P = predicates::Predicate;
+    const Sign s = Adaptive::insphere(x, x + 3, x + 6, x + 9, x + 12, f);
+    const bool static_insphere = stage(P::insphere, ad::stage_static) == 1;
+    const Sign o = Adaptive::orient3d(x, x + 3, x + 6, x + 9, f);
+    const bool static_orient = stage(P::orient3d, ad::stage_static) == 1;
+    ASSERT_EQ(s, predicates::Exact::insphere(x, x + 3, x + 6, x + 9, x + 12)) << i;
+    ASSERT_EQ(o, predicates::Exact::orient3d(x, x + 3, x + 6, x + 9)) << i;
+    const auto a_insphere = stage(P::insphere, ad::stage_a);
+    Adaptive::insphere(x, x + 3, x + 6, x + 9, x + 12);
+    if (static_insphere) ASSERT_EQ(stage(P::insphere, ad::stage_a), a_insphere + 1) << i;
+    const auto a_orient = stage(P::orient3d, ad::stage_a);
+    Adaptive::orient3d(x, x + 3, x + 6, x + 9);
+    if (static_orient) ASSERT_EQ(stage(P::orient3d, ad::stage_a), a_orient + 1) << i;
+    passed += static_insphere + static_orient;
+    fell_through += !static_insphere + !static_orient;
+  }
+  // Both paths taken, or the test says nothing about one of them.
+  EXPECT_GT(passed, 1000u);
+  EXPECT_GT(fell_through, 1000u);
+}
+
+// Catches: a filter that passes what it cannot certify. An infinite, NaN or overflowing extent
+// must leave every call to the staged evaluation.
+TEST(StaticFilter, NonFiniteExtentsPassNothing) {
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& e : {std::array{inf, 1.0, 1.0}, std::array{1.0, nan, 1.0}, std::array{1e300, 1e300, 1e300},
+                        std::array{inf, 0.0, 1.0}}) {
+    const auto f = Adaptive::static_filter(e[0], e[1], e[2]);
+    EXPECT_FALSE(std::isfinite(f.insphere)) << e[0] << " " << e[1];  // ∞ or NaN: |det| − bound ≥ 0 fails
+    EXPECT_FALSE(std::isfinite(f.orient3d)) << e[0] << " " << e[1];
+  }
+}
+
+/// A strategy whose recover moves the refused point far outside the input's box, then appends a
+/// Steiner point outside it on the other side: the core's box must follow both.
+struct FarMovingStrategy : triangulation::StrategyBase {
+  static constexpr const char* name = "far-moving";
+  static constexpr const char* description = "test: recover moves the point, then appends one";
+  static constexpr triangulation::StrategyHooks overrides{.recover = true};
+  triangulation::Index target = 0;
+  int refused = 0;
+  template <class B>
+  bool sphere_tie(const double*, const double*, const double*, const double*, const double*) {
+    return false;
+  }
+  template <class B>
+  bool circle_tie(const double*, const double*, const double*, const double*) {
+    return false;
+  }
+  bool accept(const triangulation::CavityView& v) {
+    if (v.point != target || refused >= 2) return true;
+    ++refused;
+    return false;
+  }
+  triangulation::RecoverAction recover(const triangulation::RefusalView& v, std::vector<double>& coords) {
+    if (v.refusals == 1) {
+      coords[3 * std::size_t(v.point)] = 1e3;
+      return triangulation::RecoverAction::retry;
+    }
+    coords.insert(coords.end(), {-1e3, 0.5, -2e3});
+    return triangulation::RecoverAction::steiner;
+  }
+  nlohmann::json stats() const { return nlohmann::json::object(); }
+};
+
+// Catches: the core's static-filter box not widened by a point recover moved or appended (its
+// bound would then be too small for calls on those points), or not covering the input.
+TEST(StaticFilter, TheCoresBoxHoldsMovedAndAppendedPoints) {
+  const auto input = experiments::uniform_cube(400, 3);
+  std::vector<double> coords = input.xyz;
+  FarMovingStrategy strategy;
+  strategy.target = 200;
+  triangulation::DelaunayOptions options;
+  triangulation::Watson<Adaptive, FarMovingStrategy> core(coords, strategy, options);
+  std::vector<triangulation::Index> order(input.size()), rest;
+  std::iota(order.begin(), order.end(), triangulation::Index{0});
+  ASSERT_TRUE(core.start(order, order.size(), rest));
+  ASSERT_TRUE(core.insert_batch(rest));
+  ASSERT_EQ(strategy.refused, 2);
+  ASSERT_EQ(coords.size(), 3 * (input.size() + 1));  // the Steiner point
+  EXPECT_EQ(coords[3 * 200], 1e3);
+  const auto [lo, hi] = core.static_filter_box();
+  for (std::size_t v = 0; v < coords.size() / 3; ++v)
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_LE(lo[k], coords[3 * v + k]) << v;
+      EXPECT_GE(hi[k], coords[3 * v + k]) << v;
+    }
+  const auto f = Adaptive::static_filter(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  EXPECT_EQ(core.static_filter().insphere, f.insphere);
+  EXPECT_EQ(core.static_filter().orient3d, f.orient3d);
+}
+
+// Catches: the core not using the filter at all (the overloads never chosen): on uniform points
+// nearly every insphere call is answered by it.
+TEST(StaticFilter, TheCoreAnswersMostCallsThroughIt) {
+  const auto input = experiments::uniform_cube(20000, 4);
+  std::vector<double> coords = input.xyz;
+  FarMovingStrategy strategy;
+  strategy.target = triangulation::no_index;  // refuses nothing
+  triangulation::DelaunayOptions options;
+  predicates::StatsScope<Adaptive> scope;
+  triangulation::Watson<Adaptive, FarMovingStrategy> core(coords, strategy, options);
+  std::vector<triangulation::Index> order(input.size()), rest;
+  std::iota(order.begin(), order.end(), triangulation::Index{0});
+  ASSERT_TRUE(core.start(order, order.size(), rest));
+  ASSERT_TRUE(core.insert_batch(rest));
+  const int k = static_cast<int>(predicates::Predicate::insphere);
+  const auto& s = scope.counts();
+  EXPECT_GT(s.stage[k][ad::stage_static], 0.95 * double(s.calls[k]));
+}
+
+}  // namespace
