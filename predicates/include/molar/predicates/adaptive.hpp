@@ -410,7 +410,7 @@ struct AdaptiveT {
       record(stats(), Predicate::orient3d, adaptive_detail::stage_static, s);
       return s;
     }
-    return orient3d(a, b, c, d);
+    return orient3d_unfiltered(a, b, c, d);
   }
 
   /// insphere with the static filter, as orient3d above.
@@ -423,9 +423,23 @@ struct AdaptiveT {
       record(stats(), Predicate::insphere, adaptive_detail::stage_static, s);
       return s;
     }
+    return insphere_unfiltered(a, b, c, d, e);
+  }
+
+ private:
+  // The filtered forms' fallbacks, out of line: inlined, the compiler shared the determinant's
+  // products between the filter and stage A and kept them alive across the test, spilling a dozen
+  // of them to the stack on the hot path (113 instructions per filtered insphere call).
+  [[gnu::noinline]] static Sign orient3d_unfiltered(const double* a, const double* b, const double* c,
+                                                    const double* d) noexcept {
+    return orient3d(a, b, c, d);
+  }
+  [[gnu::noinline]] static Sign insphere_unfiltered(const double* a, const double* b, const double* c,
+                                                    const double* d, const double* e) noexcept {
     return insphere(a, b, c, d, e);
   }
 
+ public:
   /// See coplanar.hpp and det::lifted_incircle. A floating filter with the sound bound
   /// `liftederrboundA` (adaptive_bounds), else the GMP evaluation (a rare path: only for points in
   /// the plane of a hull face). Counted as lifted_incircle_kind, stage A or gmp.

@@ -68,11 +68,14 @@ class TetMesh {
       free_.pop_back();
       return t;
     }
-    const Index t = static_cast<Index>(v_.size());
-    v_.emplace_back();
-    n_.resize(n_.size() + 4);
+    // Grow by a block of dead slots, handed out in increasing order before any later one (the
+    // free list is a stack): the same slot numbers as growing by one, without two out-of-line
+    // vector resizes per new slot.
+    const Index t = append_dead(grow_block);
+    for (Index k = grow_block - 1; k >= 1; --k) free_.push_back(t + k);
     return t;
   }
+  static constexpr Index grow_block = 64;
   void release(Index t) {
     v_[t][0] = no_index;
     free_.push_back(t);

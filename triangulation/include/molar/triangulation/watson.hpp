@@ -376,7 +376,7 @@ class Watson {
   }
 
   /// Watson's test: is p inside the circumsphere of t (for a ghost: beyond its hull face)?
-  bool in_conflict(Index t, const double* p) {
+  [[gnu::always_inline]] bool in_conflict(Index t, const double* p) {
     ++stats_.conflict_tests;
     const Index* v = mesh_.vertices(t);
     const int g = v[0] == infinite_vertex   ? 0
@@ -454,8 +454,10 @@ class Watson {
   template <bool W = false>
   bool insert(Index pi, Index& hint) {
     const double* p = pt(pi);
+    // Read once: the search loop's stores could alias the options, so the compiler reloads them.
+    const bool walking = options_.locate == LocateMode::walk;
     Index start = no_index;
-    if (options_.locate == LocateMode::walk) {
+    if (walking) {
       start = walk<W>(p, hint);
       if (start == foreign) return abort_insertion();
       if (start == no_index) {
@@ -480,7 +482,7 @@ class Watson {
     visit_.clear();
     cavity_.clear();
     boundary_.clear();
-    if (options_.locate == LocateMode::walk) {
+    if (walking) {
       // The located tetrahedron contains p, so it is in conflict under exact predicates; an
       // inexact backend may disagree, and then p could not be inserted consistently.
       add_to_cavity(start);
@@ -507,7 +509,7 @@ class Watson {
         const std::uint32_t h = visit_.find(u);
         if (visit_.present(h)) {
           if (visit_.value(h) != 0) continue;  // in the cavity
-        } else if (options_.locate == LocateMode::walk) {
+        } else if (walking) {
           if (in_conflict(u, p)) {
             add_to_cavity(u, h);
             continue;
@@ -527,7 +529,8 @@ class Watson {
       ++stats_.inconsistent_cavities;
       return refuse(pi, true, hint);
     }
-    if (!strategy_.accept(CavityView{pi, std::span<const Index>(new_v_), coords_.data()})) {
+    if (!strategy_.accept(
+            CavityView{pi, std::span<const Index>(new_v_.data(), 4 * boundary_.size()), coords_.data()})) {
       if constexpr (W) return abort_insertion();
       return refuse(pi, false, hint);
     }
@@ -630,6 +633,27 @@ class Watson {
   }
   std::size_t cavity_position(Index t) const noexcept { return visit_.value(visit_.find(t)) - 1; }
 
+  /// A growing list of indices whose append is always inlined (std::vector::push_back was an
+  /// out-of-line call in the cavity search, 2% of a one-thread build): the storage only grows, by
+  /// doubling, out of line.
+  class IndexBuffer {
+   public:
+    [[gnu::always_inline]] void push_back(Index x) {
+      if (size_ == data_.size()) [[unlikely]]
+        grow();
+      data_[size_++] = x;
+    }
+    void clear() noexcept { size_ = 0; }
+    std::size_t size() const noexcept { return size_; }
+    std::size_t capacity() const noexcept { return data_.size(); }
+    Index operator[](std::size_t i) const noexcept { return data_[i]; }
+
+   private:
+    [[gnu::noinline]] void grow() { data_.resize(std::max<std::size_t>(64, 2 * data_.size())); }
+    std::vector<Index> data_;
+    std::size_t size_ = 0;
+  };
+
   /// The tetrahedra one insertion visited: open addressing on the slot number (Fibonacci hashing,
   /// linear probing, at most half full, grown by doubling), the entries used listed for clearing.
   /// About 45 entries per insertion (20 cavity tetrahedra and the ones across its boundary): the
@@ -649,15 +673,15 @@ class Watson {
     void put(std::uint32_t h, Index t, std::uint32_t v) noexcept {
       key_[h] = t;
       value_[h] = v;
-      used_.push_back(h);
+      used_[used_count_++] = h;  // at most half full (reserve_for): room for every entry
     }
     /// Room for `more` entries without passing half full: find's entries stay valid until then.
     void reserve_for(std::size_t more) {
-      if (2 * (used_.size() + more) > key_.size()) grow_to(2 * key_.size());
+      if (2 * (used_count_ + more) > key_.size()) grow_to(2 * key_.size());
     }
     void clear() noexcept {
-      for (std::uint32_t h : used_) key_[h] = no_index;
-      used_.clear();
+      for (std::size_t i = 0; i < used_count_; ++i) key_[used_[i]] = no_index;
+      used_count_ = 0;
     }
 
    private:
@@ -668,16 +692,22 @@ class Watson {
       old_value.swap(value_);
       std::vector<std::uint32_t> old_used;
       old_used.swap(used_);
+      const std::size_t old_count = used_count_;
       key_.assign(n, no_index);
       value_.assign(n, 0);
       mask_ = static_cast<std::uint32_t>(n - 1);
       shift_ = static_cast<int>(32 - std::countr_zero(n));
-      used_.reserve(n / 2);
-      for (std::uint32_t h : old_used) put(find(old_key[h]), old_key[h], old_value[h]);
+      used_.assign(n / 2 + 1, 0);
+      used_count_ = 0;
+      for (std::size_t i = 0; i < old_count; ++i) {
+        const std::uint32_t h = old_used[i];
+        put(find(old_key[h]), old_key[h], old_value[h]);
+      }
     }
     std::vector<Index> key_;
     std::vector<std::uint32_t> value_;
-    std::vector<std::uint32_t> used_;
+    std::vector<std::uint32_t> used_;  ///< entries put since the last clear, used_count_ of them
+    std::size_t used_count_ = 0;
     std::uint32_t mask_ = 0;
     int shift_ = 32;
   };
@@ -695,8 +725,12 @@ class Watson {
   bool build_new_tets(Index pi) {
     const std::size_t nb = boundary_.size();
     if (nb == 0) return false;
-    new_v_.resize(4 * nb);
-    new_outer_.resize(nb);
+    // Grown, never shrunk (their sizes are the largest cavity's): a resize to each insertion's size
+    // was an out-of-line call that zero-filled whatever it grew by.
+    if (new_v_.size() < 4 * nb) [[unlikely]] {
+      new_v_.resize(4 * nb);
+      new_outer_.resize(nb);
+    }
     links_.assign(4 * nb + 1, no_index);  // + the edge table's spare entry
     for (std::size_t k = 0; k < nb; ++k) {
       const Index c = boundary_[k] >> 2;
@@ -756,18 +790,24 @@ class Watson {
     // Branch-free pairing: whether an edge is met for the first or the second time is a coin toss
     // the branch predictor loses half the time (81 edges per insertion). The second face's write to
     // its partner goes to a spare entry (links_[4·nb]) when there is no partner yet.
+    // The arrays are read through local pointers: the byte stores of `local` may alias any member
+    // (char aliasing), which made the compiler reload every vector's data pointer after them. The
+    // choices are arithmetic, not ternaries, which GCC 12 compiled as branches on `fresh` again.
     Index* const links = links_.data();
+    Index* const edges = edge_table_.data();
+    std::uint32_t* const used_edges = used_edges_.data();
     const Index spare = static_cast<Index>(4 * nb);
+    static_assert(no_index == ~Index{0});
     const auto pair = [&](int a, int b, Index code) {
       const std::uint32_t e = static_cast<std::uint32_t>(std::min(a, b) * edge_table_side + std::max(a, b));
-      const Index first = edge_table_[e];
-      const bool fresh = first == no_index;
-      edge_table_[e] = fresh ? code : no_index;
+      const Index first = edges[e];
+      const Index fresh = first == no_index;  // 1 or 0
+      edges[e] = code | (fresh - 1);          // fresh: code; else no_index (the pair is complete)
       links[code] = first;
-      links[fresh ? spare : first] = code;
-      used_edges_[used] = e;
+      links[std::min(first, spare)] = code;  // fresh (first = no_index): the spare entry
+      used_edges[used] = e;
       used += fresh;
-      open += fresh ? 1 : -1;
+      open += 2 * std::size_t(fresh) - 1;
     };
     for (std::size_t k = 0; k < nb; ++k) {
       const int f = static_cast<int>(boundary_[k] & 3u);
@@ -841,7 +881,8 @@ class Watson {
   template <bool W>
   Index commit() {
     const std::size_t nb = boundary_.size(), nc = cavity_.size();
-    slot_.resize(nb);
+    if (slot_.size() < nb) [[unlikely]]
+      slot_.resize(nb);
     for (std::size_t k = 0; k < nb; ++k) slot_[k] = k < nc ? cavity_[k] : allocate<W>();
     for (std::size_t k = nb; k < nc; ++k) release<W>(cavity_[k]);
     for (std::size_t k = 0; k < nb; ++k) {
@@ -1172,7 +1213,8 @@ class Watson {
   std::uint32_t rng_ = 0x9E3779B9u;
   static constexpr Index outer_link = no_index - 1;
   VisitTable visit_;
-  std::vector<Index> cavity_, boundary_, new_v_, new_outer_, links_, slot_, face_new_;
+  IndexBuffer cavity_, boundary_;
+  std::vector<Index> new_v_, new_outer_, links_, slot_, face_new_;
   std::vector<Index> edge_table_;          ///< edge_table_side² first faces, no_index = empty
   std::vector<std::uint32_t> used_edges_;  ///< edge_table_ entries written by this insertion
   static constexpr int local_bits = 7, local_slots = 1 << local_bits;
