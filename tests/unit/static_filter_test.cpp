@@ -10,6 +10,7 @@
 #include <numeric>
 #include <vector>
 
+#include "molar/degeneracy/cure_support.hpp"
 #include "molar/experiments/families.hpp"
 #include "molar/predicates/backends.hpp"
 #include "molar/predicates/exact.hpp"
@@ -162,20 +163,13 @@ TEST(StaticFilter, NonFiniteExtentsPassNothing) {
 
 /// A strategy whose recover moves the refused point far outside the input's box, then appends a
 /// Steiner point outside it on the other side: the core's box must follow both.
-struct FarMovingStrategy : triangulation::StrategyBase {
+/// Ties as `none` (cure::PlainTies).
+struct FarMovingStrategy : degeneracy::cure::PlainTies {
   static constexpr const char* name = "far-moving";
   static constexpr const char* description = "test: recover moves the point, then appends one";
   static constexpr triangulation::StrategyHooks overrides{.recover = true};
   triangulation::Index target = 0;
   int refused = 0;
-  template <class B>
-  bool sphere_tie(const double*, const double*, const double*, const double*, const double*) {
-    return false;
-  }
-  template <class B>
-  bool circle_tie(const double*, const double*, const double*, const double*) {
-    return false;
-  }
   bool accept(const triangulation::CavityView& v) {
     if (v.point != target || refused >= 2) return true;
     ++refused;
