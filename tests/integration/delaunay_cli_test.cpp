@@ -268,9 +268,10 @@ TEST_F(DelaunayCli, SummaryNamesOnlyViolationsAndNanOptionsAreUsageErrors) {
   EXPECT_EQ(ok.out.find("check:"), std::string::npos) << ok.out;
   EXPECT_EQ(ok.out.find("interior_faces"), std::string::npos) << ok.out;
   const CliRun bad = run("delaunay " + default_input + " --predicates floating --strategy none");
-  if (bad.code == 1 && bad.out.find("outcome invalid") != std::string::npos)
+  if (bad.code == 1 && bad.out.find("outcome invalid") != std::string::npos) {
     EXPECT_NE(bad.out.find("check:"), std::string::npos) << "an invalid mesh must name its violations\n"
                                                          << bad.out;
+  }
   for (const char* v : {"nan", "inf", "-1", "0"}) {
     const CliRun r = run("delaunay " + default_input + " --hull box --box-scale " + v);
     EXPECT_EQ(r.code, 2) << v;
