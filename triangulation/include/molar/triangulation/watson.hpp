@@ -634,8 +634,8 @@ class Watson {
   std::size_t cavity_position(Index t) const noexcept { return visit_.value(visit_.find(t)) - 1; }
 
   /// A growing list of indices whose append is always inlined (std::vector::push_back was an
-  /// out-of-line call in the cavity search, 2% of a one-thread build): the storage only grows, by
-  /// doubling, out of line.
+  /// out-of-line call in the cavity search: 5% of a one-thread build's instructions, cachegrind):
+  /// the storage only grows, by doubling, out of line.
   class IndexBuffer {
    public:
     [[gnu::always_inline]] void push_back(Index x) {
