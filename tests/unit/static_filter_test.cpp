@@ -137,10 +137,14 @@ TEST(StaticFilter, FilteredCallsPassStageAAndAreExact) {
     ASSERT_EQ(o, predicates::Exact::orient3d(x, x + 3, x + 6, x + 9)) << i;
     const auto a_insphere = stage(P::insphere, ad::stage_a);
     Adaptive::insphere(x, x + 3, x + 6, x + 9, x + 12);
-    if (static_insphere) ASSERT_EQ(stage(P::insphere, ad::stage_a), a_insphere + 1) << i;
+    if (static_insphere) {
+      ASSERT_EQ(stage(P::insphere, ad::stage_a), a_insphere + 1) << i;
+    }
     const auto a_orient = stage(P::orient3d, ad::stage_a);
     Adaptive::orient3d(x, x + 3, x + 6, x + 9);
-    if (static_orient) ASSERT_EQ(stage(P::orient3d, ad::stage_a), a_orient + 1) << i;
+    if (static_orient) {
+      ASSERT_EQ(stage(P::orient3d, ad::stage_a), a_orient + 1) << i;
+    }
     passed += static_insphere + static_orient;
     fell_through += !static_insphere + !static_orient;
   }

@@ -282,3 +282,27 @@ TEST(Watson, HugeCavitiesAreLinkedToo) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Watson, PinchedCavityBoundariesAreRefused) {
+  // `floating` on points of a sphere makes cavities whose boundary meets itself along an edge (the
+  // edge on four boundary faces, two each way). Filling such a cavity gives an edge of the new
+  // point whose faces do not close up: the mesh is no longer a manifold and a later walk can cycle.
+  // The linking pairs faces by directed edges and requires every pairing to be mutual, so these
+  // points are refused (with `none`: unresolved) and the run ends with a mesh. Measured: 104 of
+  // 200 points refused; pairing edges in order of arrival, as the core did before, accepted them
+  // all and failed at point 121 with a walk past its step bound.
+  const PointSet points = experiments::random_sphere(200, 1);
+  DelaunayOptions o;
+  o.predicates = "floating";
+  o.strategy = "none";
+  o.threads = 1;
+  const auto r = degeneracy::triangulate(points, o);
+  EXPECT_NE(r.outcome, triangulation::Outcome::failed) << r.failure;
+  EXPECT_GT(r.stats.inconsistent_cavities, 0u);
+  EXPECT_EQ(r.stats.inconsistent_cavities, r.stats.refused);
+  EXPECT_EQ(r.stats.unresolved, r.stats.refused);
+}
+
+}  // namespace

@@ -86,9 +86,8 @@ class Watson {
         strategy_(strategy),
         options_(options),
         mesh_(own_mesh_),
-        duplicate_of_(own_duplicate_of_) {
-    local_key_.fill(no_index);
-  }
+        duplicate_of_(own_duplicate_of_),
+        local_of_(own_local_of_) {}
   Watson(const Watson&) = delete;
   Watson& operator=(const Watson&) = delete;
 
@@ -108,6 +107,7 @@ class Watson {
   /// are returned in `rest`, in order, for `insert_batch`.
   bool start(std::span<const Index> order, std::size_t id_count, std::vector<Index>& rest) {
     duplicate_of_.assign(id_count, no_index);
+    local_of_.assign(id_count, 0);
     appended_.assign(S::overrides.recover ? id_count : 0, 0);  // only a recover hook appends points
     unresolved_.clear();
     deferred_.clear();
@@ -141,6 +141,7 @@ class Watson {
     const std::size_t ids = coords_.size() / 3;
     if (duplicate_of_.size() < ids) {
       duplicate_of_.resize(ids, no_index);
+      local_of_.resize(ids, 0);
       if constexpr (S::overrides.recover) appended_.resize(ids, 0);
     }
     cover_new_points();
@@ -175,6 +176,7 @@ class Watson {
     }
     if (duplicate_of_.size() < ids) {
       duplicate_of_.resize(ids, no_index);
+      local_of_.resize(ids, 0);
       if constexpr (S::overrides.recover) appended_.resize(ids, 0);
     }
     cover_new_points();
@@ -230,8 +232,7 @@ class Watson {
     return (cavity_.capacity() + boundary_.capacity() + new_v_.capacity() + new_outer_.capacity() +
             links_.capacity() + slot_.capacity() + face_new_.capacity() + edge_table_.capacity()) *
                sizeof(Index) +
-           sizeof(local_key_) + sizeof(local_number_) + sizeof(local_used_) +
-           used_edges_.capacity() * sizeof(std::uint32_t);
+           sizeof(local_used_) + local_of_.capacity() + face_locals_.capacity() * sizeof(std::uint32_t);
   }
 
  private:
@@ -584,6 +585,7 @@ class Watson {
           return true;
         }
         duplicate_of_.resize(ids, no_index);
+        local_of_.resize(ids, 0);
         appended_.resize(ids, 1);
         for (std::size_t s = first; s < ids; ++s) {
           ++stats_.steiner_points;
@@ -754,84 +756,88 @@ class Watson {
   static constexpr int edge_table_side = 64;
 
   /// The usual case: the cavity boundary has at most 63 vertices. Each gets a small local number
-  /// (the ghost is 0), and a (side × side) table indexed by the local numbers of an edge holds the
-  /// first new face seen on that edge until its partner arrives — a perfect hash, no probing.
-  /// The local numbers live in a 128-entry open-addressing table (at most 63 keys: never more than
-  /// half full), cleared after each insertion through the list of the slots it used: no per-vertex
-  /// array (8 bytes per point before) and no cache miss on a vertex-indexed one.
+  /// (the ghost is 0), and a (side × side) table indexed by the local numbers of a *directed* edge
+  /// pairs the new faces (after HXT's computeAdjacenciesFast, Marot et al. 2019). The boundary is a
+  /// consistently oriented closed surface, so a face's edge a→b is b→a in its partner: a first pass
+  /// writes each face's three directed edges, a second reads each edge's reverse. No entry is
+  /// cleared: a stale one is caught by the check that every pairing is mutual.
+  /// The local numbers live in a byte per vertex id (local_of_, 0 = none), cleared after each
+  /// insertion through the list of the vertices numbered. The boundary's vertices are the cavity's,
+  /// whose coordinates the conflict tests have just read, and their bytes are 24 times denser than
+  /// those: a 128-entry hash table cost more (its probe loop mispredicted). Parallel workers share
+  /// the bytes because a worker's cavity vertices are all in its own slab.
   LinkResult link_by_edge_table() {
-    if (edge_table_.empty()) edge_table_.assign(edge_table_side * edge_table_side, no_index);
+    if (edge_table_.empty()) edge_table_.assign(edge_table_side * edge_table_side, 0);
     const std::size_t nb = boundary_.size();
-    if (used_edges_.size() < 3 * nb) used_edges_.resize(3 * nb);
+    if (face_locals_.size() < nb) face_locals_.resize(2 * nb);
     int count = 1;
-    std::size_t open = 0, used = 0;
-    auto local = [&](Index v) -> int {
+    // Branch-free: whether a vertex is met for the first time is a coin toss the branch predictor
+    // loses. A number past the table's side is caught after the face (count > edge_table_side).
+    std::uint8_t* const number = local_of_.data();
+    Index* const vertex_of = local_used_.data();
+    auto local = [&](Index v) -> std::uint32_t {
       if (v == infinite_vertex) return 0;
-      unsigned h = (v * 0x9E3779B1u) >> (32 - local_bits);
-      while (true) {
-        const Index key = local_key_[h];
-        if (key == v) return local_number_[h];
-        if (key == no_index) break;
-        h = (h + 1) & (local_slots - 1);
-      }
-      if (count == edge_table_side) return -1;
-      local_key_[h] = v;
-      local_number_[h] = static_cast<std::uint8_t>(count);
-      local_used_[count] = static_cast<std::uint8_t>(h);
-      return count++;
+      const int n = number[v];
+      const int fresh = n == 0;
+      const int l = n | (count & -fresh);  // n = 0 when fresh
+      number[v] = static_cast<std::uint8_t>(l);
+      vertex_of[count] = v;  // kept only when fresh: the next number overwrites it otherwise
+      count += fresh;
+      return static_cast<std::uint32_t>(l);
     };
-    // Every exit clears what this call wrote into the two tables (a closed boundary has already
-    // emptied the edge table: every entry met its partner).
-    auto clear = [&](bool edges) {
-      for (int i = 1; i < count; ++i) local_key_[local_used_[i]] = no_index;
-      if (edges)
-        for (std::size_t k = 0; k < used; ++k) edge_table_[used_edges_[k]] = no_index;
+    auto clear_numbers = [&] {
+      for (int i = 1; i < count; ++i) number[vertex_of[i]] = 0;
     };
-    // Branch-free pairing: whether an edge is met for the first or the second time is a coin toss
-    // the branch predictor loses half the time (81 edges per insertion). The second face's write to
-    // its partner goes to a spare entry (links_[4·nb]) when there is no partner yet.
-    // The arrays are read through local pointers: the byte stores of `local` may alias any member
-    // (char aliasing), which made the compiler reload every vector's data pointer after them. The
-    // choices are arithmetic, not ternaries, which GCC 12 compiled as branches on `fresh` again.
     Index* const links = links_.data();
     Index* const edges = edge_table_.data();
-    std::uint32_t* const used_edges = used_edges_.data();
-    const Index spare = static_cast<Index>(4 * nb);
-    static_assert(no_index == ~Index{0});
-    const auto pair = [&](int a, int b, Index code) {
-      const std::uint32_t e = static_cast<std::uint32_t>(std::min(a, b) * edge_table_side + std::max(a, b));
-      const Index first = edges[e];
-      const Index fresh = first == no_index;  // 1 or 0
-      edges[e] = code | (fresh - 1);          // fresh: code; else no_index (the pair is complete)
-      links[code] = first;
-      links[std::min(first, spare)] = code;  // fresh (first = no_index): the spare entry
-      used_edges[used] = e;
-      used += fresh;
-      open += 2 * std::size_t(fresh) - 1;
-    };
+    std::uint32_t* const locals = face_locals_.data();
+    constexpr std::uint32_t side = edge_table_side;
+    // Pass 1: the edge table entry of directed edge a→b is the new face holding it, the one
+    // opposite the boundary face's third vertex c.
     for (std::size_t k = 0; k < nb; ++k) {
       const int f = static_cast<int>(boundary_[k] & 3u);
       const Index* nv = new_v_.data() + 4 * k;
-      // The boundary face's three slots (all but f); the new face opposite slot s[j] holds p and the
-      // edge of the other two.
-      const std::uint8_t* s = face_slots[f];
-      const int l0 = local(nv[s[0]]), l1 = local(nv[s[1]]), l2 = local(nv[s[2]]);
-      if ((l0 | l1 | l2) < 0) {
-        clear(true);
+      const std::uint8_t* s = oriented_face_slots[f];
+      const std::uint32_t la = local(nv[s[0]]), lb = local(nv[s[1]]), lc = local(nv[s[2]]);
+      if (count > edge_table_side) [[unlikely]] {
+        clear_numbers();
         return LinkResult::too_many_vertices;
       }
       const Index code = static_cast<Index>(4 * k);
-      pair(l1, l2, code + s[0]);
-      pair(l0, l2, code + s[1]);
-      pair(l0, l1, code + s[2]);
+      edges[la * side + lb] = code + s[2];
+      edges[lb * side + lc] = code + s[0];
+      edges[lc * side + la] = code + s[1];
+      locals[k] = la | lb << 8 | lc << 16;
     }
-    // Otherwise an edge on one or three faces: not a closed 2-manifold (inexact predicates).
-    clear(open != 0);
-    return open == 0 ? LinkResult::linked : LinkResult::inconsistent;
+    clear_numbers();
+    // Pass 2: each face's partner holds the reverse edge. A closed, consistently oriented boundary
+    // pairs every face with one that pairs back; anything else (an edge on one face or on three,
+    // both faces of an edge giving it the same direction: inexact predicates) leaves some pairing
+    // not mutual or out of range. links_[4·nb] is a spare entry for out-of-range partners.
+    const Index spare = static_cast<Index>(4 * nb);
+    for (std::size_t k = 0; k < nb; ++k) {
+      const int f = static_cast<int>(boundary_[k] & 3u);
+      const std::uint8_t* s = oriented_face_slots[f];
+      const std::uint32_t la = locals[k] & 0xFFu, lb = locals[k] >> 8 & 0xFFu, lc = locals[k] >> 16;
+      const Index code = static_cast<Index>(4 * k);
+      links[code + s[2]] = std::min(edges[lb * side + la], spare);
+      links[code + s[0]] = std::min(edges[lc * side + lb], spare);
+      links[code + s[1]] = std::min(edges[la * side + lc], spare);
+    }
+    bool mutual = true;
+    for (std::size_t k = 0; k < nb; ++k) {
+      const int f = static_cast<int>(boundary_[k] & 3u);
+      const std::uint8_t* s = oriented_face_slots[f];
+      const Index code = static_cast<Index>(4 * k);
+      for (int j = 0; j < 3; ++j) mutual &= links[links[code + s[j]]] == code + s[j];
+    }
+    return mutual ? LinkResult::linked : LinkResult::inconsistent;
   }
 
-  /// The three slots other than f, in increasing order.
-  static constexpr std::uint8_t face_slots[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  /// The three slots other than f in the cyclic order of the face's orientation as part of the
+  /// tetrahedron's boundary (face i of (v0 v1 v2 v3) is (−1)^i times the others in order), so that
+  /// two tetrahedra of the same orientation give their shared face's edges opposite directions.
+  static constexpr std::uint8_t oriented_face_slots[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
 
   /// Any cavity size: turn around each edge through the old cavity tetrahedra (still intact) until
   /// the rotation leaves the cavity; the face it leaves by is the partner's boundary face.
@@ -944,10 +950,10 @@ class Watson {
         options_(parent.options_),
         mesh_(parent.mesh_),
         duplicate_of_(parent.duplicate_of_),
+        local_of_(parent.local_of_),
         started_(true),
         owner_(owner) {
     filter_ = parent.filter_;  // workers run no refusal path, so the parent's box holds for the batch
-    local_key_.fill(no_index);
     rng_ = 0x9E3779B9u ^ (0x85EBCA6Bu * (owner + 1));
   }
 
@@ -1181,6 +1187,9 @@ class Watson {
   std::vector<Index> own_duplicate_of_;  ///< ditto
   TetMesh& mesh_;
   std::vector<Index>& duplicate_of_;
+  std::vector<std::uint8_t> own_local_of_;  ///< ditto
+  /// Per vertex id: its local number in link_by_edge_table, 0 outside it (1 byte per point).
+  std::vector<std::uint8_t>& local_of_;
   std::vector<Index> unresolved_;
   // Refusal path only: points waiting for the next deferred round, and refusals per point.
   std::vector<Index> deferred_;
@@ -1215,14 +1224,11 @@ class Watson {
   VisitTable visit_;
   IndexBuffer cavity_, boundary_;
   std::vector<Index> new_v_, new_outer_, links_, slot_, face_new_;
-  std::vector<Index> edge_table_;          ///< edge_table_side² first faces, no_index = empty
-  std::vector<std::uint32_t> used_edges_;  ///< edge_table_ entries written by this insertion
-  static constexpr int local_bits = 7, local_slots = 1 << local_bits;
-  /// The cavity boundary's local vertex numbers (link_by_edge_table): keys (no_index = empty), numbers,
-  /// and the slot of each number for clearing.
-  std::array<Index, local_slots> local_key_;
-  std::array<std::uint8_t, local_slots> local_number_{};
-  std::array<std::uint8_t, edge_table_side> local_used_{};
+  std::vector<Index> edge_table_;           ///< edge_table_side² directed edges: the new face holding each
+  std::vector<std::uint32_t> face_locals_;  ///< per boundary face: its three local numbers, a byte each
+  /// The vertex of each local number of this insertion (entry `count` is scratch, written by every
+  /// lookup: see link_by_edge_table), for clearing local_of_.
+  std::array<Index, edge_table_side + 4> local_used_{};
 
  public:
   bool degenerate_input() const noexcept { return degenerate_input_; }
