@@ -16,17 +16,16 @@ std::array<std::uint32_t, 3> hilbert_transpose_3d(std::uint32_t x, std::uint32_t
   // Skilling (2004): transform the coordinates in place into the "transpose" of the Hilbert index.
   std::array<std::uint32_t, 3> X{x, y, z};
   const std::uint32_t M = 1u << (bits - 1);
-  // Inverse undo of excess work.
+  // Inverse undo of excess work. Branch-free: the bit tested is a coin toss for scattered points
+  // (63 mispredictable branches per key at 21 bits). Bit set: invert X[0]'s low bits; clear:
+  // exchange the low bits of X[0] and X[i] (nothing for i = 0).
   for (std::uint32_t Q = M; Q > 1; Q >>= 1) {
     const std::uint32_t P = Q - 1;
     for (int i = 0; i < 3; ++i) {
-      if (X[i] & Q) {
-        X[0] ^= P;
-      } else {
-        const std::uint32_t t = (X[0] ^ X[i]) & P;
-        X[0] ^= t;
-        X[i] ^= t;
-      }
+      const std::uint32_t set = 0u - ((X[i] & Q) != 0);  // all ones when the bit is set
+      const std::uint32_t t = (X[0] ^ X[i]) & P & ~set;
+      X[0] ^= (P & set) | t;
+      if (i != 0) X[i] ^= t;
     }
   }
   // Gray encode.
