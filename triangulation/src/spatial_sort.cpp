@@ -199,20 +199,29 @@ void order_indices(const PointSet& points, std::span<Index> idx, InsertionOrder 
   }
   // splitmix64 + Fisher–Yates rather than std::shuffle, whose permutation differs between standard
   // libraries: the same seed gives the same order, hence the same mesh, with any toolchain.
-  SplitMix64 rng(seed);
-  shuffle(idx, rng);
   // Rounds from the end: the last round is the larger half of what remains, as in CGAL's
   // multiscale sort with ratio 1/2; the first round (below the threshold) is sorted too. All rounds
-  // share one grid over the whole bounding box.
+  // share one grid over the whole bounding box, so each point's key is computed once, in the
+  // caller's order (the points are read in sequence, not gathered after the shuffle), and the
+  // words themselves are shuffled and sorted round by round: the swaps depend only on the size,
+  // so this is the order of shuffling the indices and keying each round.
   const HilbertKeys keys(points, idx, threads);
-  std::vector<std::uint64_t> words, buffer;
+  std::vector<std::uint64_t> words(idx.size()), buffer;
+  in_blocks(threads, idx.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+    for (std::size_t j = begin; j < end; ++j) words[j] = keys.word(idx[j]);
+  });
+  SplitMix64 rng(seed);
+  shuffle(std::span<std::uint64_t>(words), rng);
   constexpr std::size_t threshold = 64;
   std::size_t end = idx.size();
   while (end > 0) {
     const std::size_t begin = end > threshold ? end / 2 : 0;
-    sort_range(keys, idx.subspan(begin, end - begin), words, buffer, threads);
+    parallel_sort(words.data() + begin, end - begin, threads, buffer);
     end = begin;
   }
+  in_blocks(threads, idx.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+    for (std::size_t j = begin; j < end; ++j) idx[j] = keys.index(words[j]);
+  });
 }
 
 }  // namespace molar::triangulation
