@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <iterator>
 #include <limits>
 #include <numeric>
 #include <vector>
@@ -102,6 +105,58 @@ TEST(StaticFilter, EveryCallInTheBoxHasABoundBelowTheStaticOne) {
   }
   EXPECT_GT(finite, 10000);
 }
+
+#ifdef MOLAR_INSPHERE_PAIRS
+// Catches: a two-lane determinant that is not stage A's det bit for bit (an operation in another
+// order, a sign handled differently, a swapped lane): the filter's soundness is about that value.
+// Random coordinates at every magnitude with zeros, ones and equal coordinates mixed in, signed
+// zeros, near-cospherical calls, and infinities; NaN results must agree on being NaN (a negated
+// NaN operand may flip the result's sign bit: no sign is read from a NaN).
+TEST(StaticFilter, TheTwoLaneDeterminantIsStageAsBitForBit) {
+  triangulation::SplitMix64 rng(11);
+  const auto same = [](double x, double y) {
+    return (std::isnan(x) && std::isnan(y)) ||
+           std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y);
+  };
+  const double specials[] = {0.0,
+                             -0.0,
+                             1.0,
+                             -1.0,
+                             std::numeric_limits<double>::infinity(),
+                             -std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::denorm_min(),
+                             std::numeric_limits<double>::max()};
+  int compared = 0, nonzero = 0;
+  for (int scale = -1074; scale <= 1020; scale += 23) {
+    for (int i = 0; i < 300; ++i) {
+      double x[15];
+      for (double& c : x) {
+        const double u = rng.uniform();
+        c = u < 0.02   ? specials[rng.below(std::size(specials))]
+            : u < 0.12 ? std::ldexp(1.0, scale)
+                       : std::ldexp(rng.uniform() - 0.5, scale);
+      }
+      if (i % 3 == 0) {  // near-cospherical: five points of a sphere, rounded
+        for (int k = 0; k < 5; ++k) {
+          const double t = rng.uniform() * 6.283185307179586, h = 2 * rng.uniform() - 1;
+          const double r = std::sqrt(1 - h * h);
+          x[3 * k] = std::ldexp(r * std::cos(t), scale);
+          x[3 * k + 1] = std::ldexp(r * std::sin(t), scale);
+          x[3 * k + 2] = std::ldexp(h, scale);
+        }
+      }
+      double det, unused, unused_bound;
+      ad::insphere_terms<false>(x, x + 3, x + 6, x + 9, x + 12, det, unused, unused_bound);
+      const double pairs = ad::insphere_det_pairs(x, x + 3, x + 6, x + 9, x + 12);
+      ASSERT_TRUE(same(det, pairs)) << scale << " " << i << ": " << det << " vs " << pairs;
+      ++compared;
+      nonzero += std::isfinite(det) && det != 0.0;
+    }
+  }
+  EXPECT_GT(compared, 25000);
+  EXPECT_GT(nonzero, 4000);  // finite and nonzero: the scales from about 2^-200 to 2^200
+}
+#endif
 
 // Catches: a filtered call that decides a sign stage A would not (the filter's claim), or a sign
 // other than the exact one. Near-cospherical and near-coplanar calls (a unit sphere's points, each

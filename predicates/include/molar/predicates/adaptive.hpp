@@ -272,6 +272,64 @@ template <bool WithPermanent = true>
   return isperrboundA * permanent + underflow * (lifts * (zs + 1.0) + 1.0);
 }
 
+// ---- the static filter's insphere determinant, two lanes at a time ----------------------------
+// The filtered insphere needs stage A's det and nothing else, bit for bit (the argument above is
+// about that very value). `insphere_det_pairs` evaluates the same expression tree as
+// insphere_terms, each operation on the same two operands in the same order, but two independent
+// operations per instruction in the two lanes of a 128-bit vector (GCC/Clang vector extensions:
+// SSE2 on x86-64, NEON on AArch64; IEEE-754 lane by lane, and -ffp-contract=off forbids fusing):
+//   [aex aey] ... from one load per point;  [ab cd], [bc da], [ac bd] = the six 2×2 minors;
+//   [abc cda], [bcd dab];  [alift clift], [blift dlift];
+//   [dlift·abc − clift·dab, blift·cda − alift·bcd], whose lanes are added last.
+// x − y is computed as x + (−y) where the lanes' signs differ; both are the same IEEE operation.
+// In the scalar form GCC spills a dozen of the 16 registers' values to the stack; the pairs fit.
+#if defined(__GNUC__) && (defined(__clang__) || __GNUC__ >= 12)
+#define MOLAR_INSPHERE_PAIRS 1
+typedef double insphere_pair __attribute__((vector_size(16)));
+[[gnu::always_inline]] inline insphere_pair load_pair(const double* p) noexcept {
+  insphere_pair v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline double insphere_det_pairs(const double* a, const double* b, const double* c,
+                                                        const double* d, const double* e) noexcept {
+  using v2 = insphere_pair;
+  const v2 exy = load_pair(e), ez = {e[2], e[2]};
+  const v2 axy = load_pair(a) - exy, bxy = load_pair(b) - exy;
+  const v2 cxy = load_pair(c) - exy, dxy = load_pair(d) - exy;
+  const v2 z_ab = v2{a[2], b[2]} - ez, z_cd = v2{c[2], d[2]} - ez;  // [aez bez], [cez dez]
+  const v2 x_ac = __builtin_shufflevector(axy, cxy, 0, 2), y_ac = __builtin_shufflevector(axy, cxy, 1, 3);
+  const v2 x_bd = __builtin_shufflevector(bxy, dxy, 0, 2), y_bd = __builtin_shufflevector(bxy, dxy, 1, 3);
+  const v2 x_ab = __builtin_shufflevector(axy, bxy, 0, 2), y_ab = __builtin_shufflevector(axy, bxy, 1, 3);
+  const v2 x_cd = __builtin_shufflevector(cxy, dxy, 0, 2), y_cd = __builtin_shufflevector(cxy, dxy, 1, 3);
+  // ab = aex·bey − bex·aey, cd = cex·dey − dex·cey
+  const v2 ab_cd = x_ac * y_bd - x_bd * y_ac;
+  // bc = bex·cey − cex·bey, da = dex·aey − aex·dey
+  const v2 bc_da =
+      x_bd * __builtin_shufflevector(y_ac, y_ac, 1, 0) - __builtin_shufflevector(x_ac, x_ac, 1, 0) * y_bd;
+  // ac = aex·cey − cex·aey, bd = bex·dey − dex·bey
+  const v2 ac_bd = x_ab * y_cd - x_cd * y_ab;
+  const v2 z_ac = __builtin_shufflevector(z_ab, z_cd, 0, 2), z_bd = __builtin_shufflevector(z_ab, z_cd, 1, 3);
+  const v2 z_ca = __builtin_shufflevector(z_ac, z_ac, 1, 0), z_db = __builtin_shufflevector(z_bd, z_bd, 1, 0);
+  const v2 minus_plus = {-1.0, 1.0};
+  // abc = (aez·bc − bez·ac) + cez·ab,  cda = (cez·da + dez·ac) + aez·cd
+  const v2 abc_cda =
+      (z_ac * bc_da + (z_bd * minus_plus) * __builtin_shufflevector(ac_bd, ac_bd, 0, 0)) + z_ca * ab_cd;
+  // bcd = (bez·cd − cez·bd) + dez·bc,  dab = (dez·ab + aez·bd) + bez·da
+  const v2 bcd_dab = (z_bd * __builtin_shufflevector(ab_cd, ab_cd, 1, 0) +
+                      (z_ca * minus_plus) * __builtin_shufflevector(ac_bd, ac_bd, 1, 1)) +
+                     z_db * bc_da;
+  // alift = (aex·aex + aey·aey) + aez·aez, ...
+  const v2 lift_ac = (x_ac * x_ac + y_ac * y_ac) + z_ac * z_ac;
+  const v2 lift_bd = (x_bd * x_bd + y_bd * y_bd) + z_bd * z_bd;
+  // det = (dlift·abc − clift·dab) + (blift·cda − alift·bcd)
+  const v2 halves =
+      __builtin_shufflevector(lift_bd, lift_bd, 1, 0) * abc_cda -
+      __builtin_shufflevector(lift_ac, lift_ac, 1, 0) * __builtin_shufflevector(bcd_dab, bcd_dab, 1, 0);
+  return halves[0] + halves[1];
+}
+#endif
+
 /// Stage A of `lifted_incircle` (coplanar in-circle on axes (i, j), lifted with all three).
 [[gnu::always_inline]] inline bool lifted_incircle_a(const double* a, const double* b, const double* c,
                                                      const double* d, int i, int j, double& det) noexcept {
@@ -416,8 +474,12 @@ struct AdaptiveT {
   /// insphere with the static filter, as orient3d above.
   static Sign insphere(const double* a, const double* b, const double* c, const double* d, const double* e,
                        const StaticFilter& f) noexcept {
+#ifdef MOLAR_INSPHERE_PAIRS
+    const double det = adaptive_detail::insphere_det_pairs(a, b, c, d, e);
+#else
     double det, unused, unused_bound;
     adaptive_detail::insphere_terms<false>(a, b, c, d, e, det, unused, unused_bound);
+#endif
     if (std::abs(det) - f.insphere >= 0.0) [[likely]] {
       const Sign s = -sign_of(det);
       record(stats(), Predicate::insphere, adaptive_detail::stage_static, s);
