@@ -755,17 +755,18 @@ class Watson {
   enum class LinkResult { linked, inconsistent, too_many_vertices };
   static constexpr int edge_table_side = 64;
 
-  /// The usual case: the cavity boundary has at most 63 vertices. Each gets a small local number
-  /// (the ghost is 0), and a (side × side) table indexed by the local numbers of a *directed* edge
+  /// The usual case: the cavity boundary has at most 63 vertices (the ghost included). Each gets a
+  /// small local number, and a (side × side) table indexed by the local numbers of a *directed* edge
   /// pairs the new faces (after HXT's computeAdjacenciesFast, Marot et al. 2019). The boundary is a
   /// consistently oriented closed surface, so a face's edge a→b is b→a in its partner: a first pass
   /// writes each face's three directed edges, a second reads each edge's reverse. No entry is
-  /// cleared: a stale one is caught by the check that every pairing is mutual.
-  /// The local numbers live in a byte per vertex id (local_of_, 0 = none), cleared after each
-  /// insertion through the list of the vertices numbered. The boundary's vertices are the cavity's,
-  /// whose coordinates the conflict tests have just read, and their bytes are 24 times denser than
-  /// those: a 128-entry hash table cost more (its probe loop mispredicted). Parallel workers share
-  /// the bytes because a worker's cavity vertices are all in its own slab.
+  /// cleared between insertions.
+  /// The local numbers live in a byte per vertex id (local_of_, 0 = none) and, for the ghost, in a
+  /// byte of the instance's (ghost_local_), cleared after each insertion through the list of the
+  /// vertices numbered. The boundary's vertices are the cavity's, whose coordinates the conflict
+  /// tests have just read, and their bytes are 24 times denser than those: a 128-entry hash table
+  /// cost more (its probe loop mispredicted). Parallel workers share local_of_: a worker's cavity
+  /// vertices are all in its own slab, and the ghost, which is everyone's, has a byte per worker.
   LinkResult link_by_edge_table() {
     if (edge_table_.empty()) edge_table_.assign(edge_table_side * edge_table_side, 0);
     const std::size_t nb = boundary_.size();
@@ -774,19 +775,20 @@ class Watson {
     // Branch-free: whether a vertex is met for the first time is a coin toss the branch predictor
     // loses. A number past the table's side is caught after the face (count > edge_table_side).
     std::uint8_t* const number = local_of_.data();
+    std::uint8_t* const ghost = &ghost_local_;
     Index* const vertex_of = local_used_.data();
     auto local = [&](Index v) -> std::uint32_t {
-      if (v == infinite_vertex) return 0;
-      const int n = number[v];
+      std::uint8_t* const slot = v == infinite_vertex ? ghost : number + v;  // a select, not a branch
+      const int n = *slot;
       const int fresh = n == 0;
       const int l = n | (count & -fresh);  // n = 0 when fresh
-      number[v] = static_cast<std::uint8_t>(l);
+      *slot = static_cast<std::uint8_t>(l);
       vertex_of[count] = v;  // kept only when fresh: the next number overwrites it otherwise
       count += fresh;
       return static_cast<std::uint32_t>(l);
     };
     auto clear_numbers = [&] {
-      for (int i = 1; i < count; ++i) number[vertex_of[i]] = 0;
+      for (int i = 1; i < count; ++i) *(vertex_of[i] == infinite_vertex ? ghost : number + vertex_of[i]) = 0;
     };
     Index* const links = links_.data();
     Index* const edges = edge_table_.data();
@@ -810,28 +812,45 @@ class Watson {
       locals[k] = la | lb << 8 | lc << 16;
     }
     clear_numbers();
-    // Pass 2: each face's partner holds the reverse edge. A closed, consistently oriented boundary
-    // pairs every face with one that pairs back; anything else (an edge on one face or on three,
-    // both faces of an edge giving it the same direction: inexact predicates) leaves some pairing
-    // not mutual or out of range. links_[4·nb] is a spare entry for out-of-range partners.
+    const std::size_t vertices = static_cast<std::size_t>(count - 1);
+    // Pass 2: each face's partner holds the reverse edge.
+    //
+    // With an exact backend and symbolic ties the cavity is the conflict region of the unique
+    // perturbed Delaunay tetrahedralization, star-shaped from p: its boundary is a sphere, every
+    // entry read was written by this insertion, and Euler's V − E + F = 2 (E = 3F/2) is checked as
+    // a guard. Otherwise (inexact predicates, or ties a strategy decides) the boundary may be open,
+    // or meet itself along an edge (four faces on it) or at a vertex, and the sphere's count can
+    // hold by accident: there every pairing must also be mutual and in range (links_[4·nb] is a
+    // spare entry for stale partners out of range).
     const Index spare = static_cast<Index>(4 * nb);
+    constexpr bool sphere = B::is_exact && OrderIndependentStrategy<S>;
     for (std::size_t k = 0; k < nb; ++k) {
       const int f = static_cast<int>(boundary_[k] & 3u);
       const std::uint8_t* s = oriented_face_slots[f];
       const std::uint32_t la = locals[k] & 0xFFu, lb = locals[k] >> 8 & 0xFFu, lc = locals[k] >> 16;
       const Index code = static_cast<Index>(4 * k);
-      links[code + s[2]] = std::min(edges[lb * side + la], spare);
-      links[code + s[0]] = std::min(edges[lc * side + lb], spare);
-      links[code + s[1]] = std::min(edges[la * side + lc], spare);
+      if constexpr (sphere) {
+        links[code + s[2]] = edges[lb * side + la];
+        links[code + s[0]] = edges[lc * side + lb];
+        links[code + s[1]] = edges[la * side + lc];
+      } else {
+        links[code + s[2]] = std::min(edges[lb * side + la], spare);
+        links[code + s[0]] = std::min(edges[lc * side + lb], spare);
+        links[code + s[1]] = std::min(edges[la * side + lc], spare);
+      }
     }
-    bool mutual = true;
-    for (std::size_t k = 0; k < nb; ++k) {
-      const int f = static_cast<int>(boundary_[k] & 3u);
-      const std::uint8_t* s = oriented_face_slots[f];
-      const Index code = static_cast<Index>(4 * k);
-      for (int j = 0; j < 3; ++j) mutual &= links[links[code + s[j]]] == code + s[j];
+    if (2 * vertices != nb + 4) return LinkResult::inconsistent;
+    if constexpr (!sphere) {
+      bool mutual = true;
+      for (std::size_t k = 0; k < nb; ++k) {
+        const int f = static_cast<int>(boundary_[k] & 3u);
+        const std::uint8_t* s = oriented_face_slots[f];
+        const Index code = static_cast<Index>(4 * k);
+        for (int j = 0; j < 3; ++j) mutual &= links[links[code + s[j]]] == code + s[j];
+      }
+      if (!mutual) return LinkResult::inconsistent;
     }
-    return mutual ? LinkResult::linked : LinkResult::inconsistent;
+    return LinkResult::linked;
   }
 
   /// The three slots other than f in the cyclic order of the face's orientation as part of the
@@ -1229,6 +1248,7 @@ class Watson {
   /// The vertex of each local number of this insertion (entry `count` is scratch, written by every
   /// lookup: see link_by_edge_table), for clearing local_of_.
   std::array<Index, edge_table_side + 4> local_used_{};
+  std::uint8_t ghost_local_ = 0;  ///< the ghost's local number (link_by_edge_table), 0 outside it
 
  public:
   bool degenerate_input() const noexcept { return degenerate_input_; }
