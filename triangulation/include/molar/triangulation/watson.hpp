@@ -19,10 +19,12 @@
 /// - re-triangulation: each boundary face (c, f) becomes c with vertex f replaced *in place* by p
 ///   (positively oriented because p sees the face from c's side); the new tetrahedra are linked
 ///   to each other through the cavity-boundary edges they share, found in a table indexed by
-///   local numbers of the boundary vertices (or, for huge cavities, by turning around each edge
+///   the local numbers of a directed edge's ends (or, for huge cavities, by turning around each edge
 ///   inside the old cavity). Everything is computed into reused buffers first and committed only if
-///   consistent and accepted by the strategy, so an inexact backend can make the core refuse a point but
-///   never corrupt the mesh.
+///   the boundary is a closed surface whose every edge pairs two faces, and accepted by the
+///   strategy: an inexact backend makes the core refuse such a point rather than fill a cavity
+///   that would break the manifold (it can still commit inverted tetrahedra: the checker's
+///   finding, strategies_test).
 /// - refusal path (DESIGN.md's `recover` hook; taken only when `accept` or the consistency check
 ///   refuses): a strategy with `recover` answers defer (the point joins a deferred queue processed in
 ///   rounds after the main loop), retry (it has moved the point), steiner (it has appended points to
