@@ -101,6 +101,19 @@ TEST(ParallelInsertion, TheParallelMeshPassesTheExactChecker) {
   EXPECT_EQ(check.outcome, triangulation::Outcome::valid_delaunay);
 }
 
+// Catches: rounds cut across the planes of stacked rings again and again. Slabs across the rings
+// insert almost nothing (thousands of rollbacks per point inserted, where another axis inserts 95%
+// of a round), so the rounds skip an axis once it rolled back more than three times what it
+// inserted. Measured at 133 320 points on two threads: 142 341 rollbacks before, 28 142 after.
+TEST(ParallelInsertion, RoundsSkipTheAxesThatOnlyRollBack) {
+  const PointSet points = experiments::family("rings", 100000, 1);
+  const DelaunayResult many = build(points, "adaptive", 2);
+  const DelaunayResult one = build(points, "adaptive", 1);
+  ASSERT_GT(many.stats.parallel_rounds, 1u);
+  EXPECT_LT(many.stats.ownership_aborts, points.size() / 2);
+  EXPECT_TRUE(io::canonical_tets(many.tets) == io::canonical_tets(one.tets));
+}
+
 TEST(ParallelInsertion, OrderDependentSetupsStaySequential) {
   const PointSet points = experiments::uniform_cube(5000, 3);
   for (const std::string strategy : {"none", "reject", "perturb", "steiner"})

@@ -1085,6 +1085,8 @@ class Watson {
       std::vector<predicates::PredicateStats> counts(T);
       std::vector<std::string> failures(T);
       std::vector<double> x;
+      std::array<bool, 3> bad_axis{};
+      std::size_t axis_turn = 0;
       for (std::size_t round = 0; round < 64; ++round) {
         // A round inserts what the last one carried over and as many new points as the mesh has
         // vertices (the BRIO rounds' doubling): a point rolled back near a slab boundary is retried
@@ -1096,8 +1098,14 @@ class Watson {
         next += slice;
         if (pending.size() < min_parallel_batch && next == order.size()) break;
         // Slabs at quantiles of the round's points along the round's axis (x, y, z in turn: a point
-        // rolled back near one round's boundary is inside a slab in the next).
-        partition_.axis = static_cast<int>(round % 3);
+        // rolled back near one round's boundary is inside a slab in the next), skipping the axes
+        // along which a round rolled back more than it inserted three times over. Stacked contours
+        // or rings cut across their planes insert almost nothing (tens of thousands of rollbacks per
+        // point inserted) while another axis inserts 95% of the round; the points of a sphere
+        // fail along every axis (their tetrahedra all span the inside), and are left to one thread.
+        if (bad_axis[0] && bad_axis[1] && bad_axis[2]) break;
+        while (bad_axis[axis_turn % 3]) ++axis_turn;
+        partition_.axis = static_cast<int>(axis_turn++ % 3);
         partition_.cuts = T - 1;
         x.resize(pending.size());
         for (std::size_t i = 0; i < pending.size(); ++i) x[i] = pt(pending[i])[partition_.axis];
@@ -1127,6 +1135,8 @@ class Watson {
           w.bump_end_ = w.bump_ + static_cast<Index>(more);
         }
         const std::size_t before = pending.size();
+        std::size_t aborts_before = 0;
+        for (const auto& w : workers) aborts_before += w->stats_.ownership_aborts;
         auto work = [&](unsigned k) {
           Watson& w = *workers[k];
           const predicates::StatsScope<B> scope;
@@ -1176,6 +1186,9 @@ class Watson {
         vertices_provisional_ += before - pending.size();
         // Fewer than a quarter went in: finish on one thread.
         if (next == order.size() && pending.size() * 4 > before * 3) break;
+        std::size_t aborts = 0;
+        for (const auto& w : workers) aborts += w->stats_.ownership_aborts;
+        if (aborts - aborts_before > 3 * (before - pending.size())) bad_axis[partition_.axis] = true;
       }
       stats_.vertices -= vertices_provisional_;
       vertices_provisional_ = 0;
