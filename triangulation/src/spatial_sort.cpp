@@ -156,18 +156,23 @@ void parallel_sort(std::uint64_t* words, std::size_t n, unsigned threads,
   if (from != words) std::copy(from, from + n, words);
 }
 
-void sort_range(const HilbertKeys& keys, std::span<Index> indices, std::vector<std::uint64_t>& words,
-                std::vector<std::uint64_t>& buffer, unsigned threads = 1) {
+/// words[j] = the key word of indices[j]. The indices may be in any order (a caller's subset):
+/// the point a few steps ahead is prefetched, in case each is a cache miss.
+void key_words(const HilbertKeys& keys, std::span<const Index> indices, std::vector<std::uint64_t>& words,
+               unsigned threads) {
   words.resize(indices.size());
   in_blocks(threads, indices.size(), [&](unsigned, std::size_t begin, std::size_t end) {
-    // The indices are shuffled: prefetch the point a few steps ahead (a cache miss per point).
     constexpr std::size_t ahead = 16;
     for (std::size_t j = begin; j < end; ++j) {
       if (j + ahead < end) keys.prefetch(indices[j + ahead]);
       words[j] = keys.word(indices[j]);
     }
   });
-  parallel_sort(words.data(), words.size(), threads, buffer);
+}
+
+/// indices[j] = the index packed in words[j].
+void indices_of(const HilbertKeys& keys, const std::vector<std::uint64_t>& words, std::span<Index> indices,
+                unsigned threads) {
   in_blocks(threads, indices.size(), [&](unsigned, std::size_t begin, std::size_t end) {
     for (std::size_t j = begin; j < end; ++j) indices[j] = keys.index(words[j]);
   });
@@ -179,7 +184,9 @@ void hilbert_sort(const PointSet& points, std::span<Index> indices, unsigned thr
   if (indices.size() < 2) return;
   const HilbertKeys keys(points, indices, threads);
   std::vector<std::uint64_t> words, buffer;
-  sort_range(keys, indices, words, buffer, threads);
+  key_words(keys, indices, words, threads);
+  parallel_sort(words.data(), words.size(), threads, buffer);
+  indices_of(keys, words, indices, threads);
 }
 
 std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order, std::uint64_t seed,
@@ -206,10 +213,8 @@ void order_indices(const PointSet& points, std::span<Index> idx, InsertionOrder 
   // words themselves are shuffled and sorted round by round: the swaps depend only on the size,
   // so this is the order of shuffling the indices and keying each round.
   const HilbertKeys keys(points, idx, threads);
-  std::vector<std::uint64_t> words(idx.size()), buffer;
-  in_blocks(threads, idx.size(), [&](unsigned, std::size_t begin, std::size_t end) {
-    for (std::size_t j = begin; j < end; ++j) words[j] = keys.word(idx[j]);
-  });
+  std::vector<std::uint64_t> words, buffer;
+  key_words(keys, idx, words, threads);
   SplitMix64 rng(seed);
   shuffle(std::span<std::uint64_t>(words), rng);
   constexpr std::size_t threshold = 64;
@@ -219,9 +224,7 @@ void order_indices(const PointSet& points, std::span<Index> idx, InsertionOrder 
     parallel_sort(words.data() + begin, end - begin, threads, buffer);
     end = begin;
   }
-  in_blocks(threads, idx.size(), [&](unsigned, std::size_t begin, std::size_t end) {
-    for (std::size_t j = begin; j < end; ++j) idx[j] = keys.index(words[j]);
-  });
+  indices_of(keys, words, idx, threads);
 }
 
 }  // namespace molar::triangulation
