@@ -322,7 +322,7 @@ static Verdict orient3d_stages(const double* a, const double* b, const double* c
   const Tail cdx = diff(c[0], d[0]), cdy = diff(c[1], d[1]), cdz = diff(c[2], d[2]);
   const bool exact_differences = adx.t == 0.0 && ady.t == 0.0 && adz.t == 0.0 && bdx.t == 0.0 &&
                                  bdy.t == 0.0 && bdz.t == 0.0 && cdx.t == 0.0 && cdy.t == 0.0 && cdz.t == 0.0;
-  if (exact_differences && small_integers<16>(adx, ady, adz, bdx, bdy, bdz, cdx, cdy, cdz)) {
+  if (exact_differences && small_integers<exact_bits_orient3d>(adx, ady, adz, bdx, bdy, bdz, cdx, cdy, cdz)) {
     return verdict(sign_of(det::orient3d<double>(a, b, c, d)), stage_b_double);
   }
   if (exact_differences && small_integers<41>(adx, ady, adz, bdx, bdy, bdz, cdx, cdy, cdz)) {
@@ -395,7 +395,8 @@ static Verdict insphere_stages(const double* a, const double* b, const double* c
   const bool exact_differences = aex.t == 0.0 && aey.t == 0.0 && aez.t == 0.0 && bex.t == 0.0 &&
                                  bey.t == 0.0 && bez.t == 0.0 && cex.t == 0.0 && cey.t == 0.0 &&
                                  cez.t == 0.0 && dex.t == 0.0 && dey.t == 0.0 && dez.t == 0.0;
-  if (exact_differences && small_integers<9>(aex, aey, aez, bex, bey, bez, cex, cey, cez, dex, dey, dez)) {
+  if (exact_differences &&
+      small_integers<exact_bits_insphere>(aex, aey, aez, bex, bey, bez, cex, cey, cez, dex, dey, dez)) {
     return verdict(sign_of(det::insphere<double>(a, b, c, d, e)), stage_b_double);
   }
   if (exact_differences && small_integers<24>(aex, aey, aez, bex, bey, bez, cex, cey, cez, dex, dey, dez)) {
@@ -633,9 +634,21 @@ MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double
       insphere_stages(s.point(0), s.point(1), s.point(2), s.point(3), s.point(4), p, double_word));
 }
 
-Sign lifted_incircle_exact(const double* a, const double* b, const double* c, const double* d, int i, int j) {
-  // Rare path (coplanar points on a hull face): the GMP evaluation of the same formula.
-  return exact_detail::lifted_incircle(a, b, c, d, i, j);
+Verdict lifted_incircle_adapt(const double* a, const double* b, const double* c, const double* d, int i,
+                              int j) {
+  // Rare path (coplanar points on a hull face), but on a grid's flat hull every cocircular
+  // quadruple of a face comes here. With differences below 2^12 in magnitude, minors are below
+  // 2M², lifts below 3M² and the sum below 18M⁴ < 2^53 (M = 2^12): the double formula is exact.
+  const int k = 3 - i - j;
+  const Tail adx = diff(a[i], d[i]), ady = diff(a[j], d[j]), adz = diff(a[k], d[k]);
+  const Tail bdx = diff(b[i], d[i]), bdy = diff(b[j], d[j]), bdz = diff(b[k], d[k]);
+  const Tail cdx = diff(c[i], d[i]), cdy = diff(c[j], d[j]), cdz = diff(c[k], d[k]);
+  const bool exact_differences = adx.t == 0.0 && ady.t == 0.0 && adz.t == 0.0 && bdx.t == 0.0 &&
+                                 bdy.t == 0.0 && bdz.t == 0.0 && cdx.t == 0.0 && cdy.t == 0.0 && cdz.t == 0.0;
+  if (exact_differences && small_integers<12>(adx, ady, adz, bdx, bdy, bdz, cdx, cdy, cdz))
+    return verdict(sign_of(det::lifted_incircle<double>(a, b, c, d, i, j)), stage_b_double);
+  // Otherwise the GMP evaluation of the same formula.
+  return verdict(exact_detail::lifted_incircle(a, b, c, d, i, j), stage_gmp);
 }
 
 }  // namespace molar::predicates::adaptive_detail

@@ -185,4 +185,35 @@ TEST(PredicateStatistics, ShortcutsHaveTheirOwnStages) {
   EXPECT_EQ(s[1], 0u);
 }
 
+// Catches: the coplanar in-circle's small-integer shortcut taken where the double formula is not
+// exact, or giving another sign than GMP. Four cocircular points of a tilted plane (c + i·u + j·v
+// with u ⟂ v, |u| = |v|, (i, j) on the circle i² + j² = 25), and one off the circle, at scales s:
+// differences below 2^12 take "B-double", larger ones GMP, and both agree with Exact.
+TEST(PredicateStatistics, CoplanarInCircleOfSmallIntegersIsExactInDoubles) {
+  if (!MOLAR_STATS) GTEST_SKIP() << "statistics compiled out";
+  const int circle[4][2] = {{5, 0}, {3, 4}, {-4, 3}, {0, -5}};
+  const double u[3] = {1, 2, 2}, v[3] = {2, 1, -2}, c[3] = {7, -3, 11};
+  for (const double scale : {1.0, 16.0, 64.0, 1024.0, 65536.0}) {
+    for (const int off : {0, 1}) {
+      double p[4][3];
+      for (int q = 0; q < 4; ++q) {
+        const double i = circle[q][0] + (q == 3 ? off : 0), j = circle[q][1];
+        for (int k = 0; k < 3; ++k) p[q][k] = c[k] + scale * (i * u[k] + j * v[k]);
+      }
+      StatsScope<Adaptive> run;
+      const Sign a = Adaptive::lifted_incircle(p[0], p[1], p[2], p[3], 0, 1);
+      EXPECT_EQ(a, Exact::lifted_incircle(p[0], p[1], p[2], p[3], 0, 1)) << scale << " " << off;
+      if (off == 0) {
+        EXPECT_EQ(a, Sign::zero) << scale;
+      }
+      const auto& s = run.counts().stage[static_cast<int>(lifted_incircle_kind)];
+      if (off == 0) {  // an exact zero always falls through stage A; differences reach 36·scale
+        const bool small = 36 * scale < 4096;
+        EXPECT_EQ(s[5], small ? 1u : 0u) << scale;
+        EXPECT_EQ(s[8], small ? 0u : 1u) << scale;
+      }
+    }
+  }
+}
+
 }  // namespace

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "molar/degeneracy/cure_support.hpp"
+#include "molar/degeneracy/symbolic.hpp"
 #include "molar/experiments/families.hpp"
 #include "molar/predicates/backends.hpp"
 #include "molar/predicates/exact.hpp"
@@ -220,6 +221,69 @@ TEST(StaticFilter, NonFiniteExtentsPassNothing) {
   }
 }
 
+// Catches: the exact case of the filter (integer coordinates) granted past the extents where
+// stage A's double tree stays exact (2^9 for insphere, 2^16 for orient3d, adaptive.hpp), or
+// granted without the integer flag.
+TEST(StaticFilter, IntegerBoxesBelowTheExactBitsHaveABoundOfZero) {
+  const auto f = Adaptive::static_filter(511, 511, 511, true);
+  EXPECT_EQ(f.insphere, 0.0);
+  EXPECT_EQ(f.orient3d, 0.0);
+  const auto g = Adaptive::static_filter(1, 512, 1, true);
+  EXPECT_EQ(g.insphere, ad::insphere_static_bound(1, 512, 1));
+  EXPECT_GT(g.insphere, 0.0);
+  EXPECT_EQ(g.orient3d, 0.0);
+  const auto h = Adaptive::static_filter(65535, 3, 65535, true);
+  EXPECT_EQ(h.orient3d, 0.0);
+  EXPECT_EQ(Adaptive::static_filter(3, 3, 65536, true).orient3d, ad::orient3d_static_bound(3, 3, 65536));
+  const auto fractional = Adaptive::static_filter(511, 511, 511, false);
+  EXPECT_EQ(fractional.insphere, ad::insphere_static_bound(511, 511, 511));
+  EXPECT_EQ(fractional.orient3d, ad::orient3d_static_bound(511, 511, 511));
+  for (const double nan_or_inf :
+       {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+    const auto n = Adaptive::static_filter(nan_or_inf, 1, 1, true);
+    EXPECT_FALSE(std::isfinite(n.insphere));
+    EXPECT_FALSE(std::isfinite(n.orient3d));
+  }
+}
+
+// Catches: an exact-case answer other than the exact sign, zeros above all. Integer points in a
+// box of extents 511 (far from the origin: only the differences must be small), a third of the
+// calls exactly cospherical (five points of the lattice sphere x² + y² + z² = 2925, shifted)
+// or coplanar; every call is answered by the filter and agrees with Exact.
+TEST(StaticFilter, IntegerCallsInASmallBoxAreExactZerosIncluded) {
+  triangulation::SplitMix64 rng(17);
+  const auto sphere = experiments::lattice_sphere(3 * 3 * 5 * 5 * 13);  // radius ≈ 54: extents < 110
+  ASSERT_GT(sphere.size(), 50u);
+  const double origin[3] = {1e9, -4e6, 255};
+  const auto f = Adaptive::static_filter(511, 511, 511, true);
+  int zeros = 0;
+  for (int i = 0; i < 30000; ++i) {
+    double x[15];
+    for (int q = 0; q < 5; ++q) {
+      if (i % 3 == 0) {
+        const double* p = sphere[rng.below(sphere.size())];
+        for (int k = 0; k < 3; ++k) x[3 * q + k] = origin[k] + p[k];
+      } else {
+        for (int k = 0; k < 3; ++k) x[3 * q + k] = origin[k] + static_cast<double>(rng.below(512));
+        if (i % 3 == 1) x[3 * q + 2] = origin[2];  // coplanar: orient3d zero
+      }
+    }
+    predicates::StatsScope<Adaptive> scope;
+    const Sign s = Adaptive::insphere(x, x + 3, x + 6, x + 9, x + 12, f);
+    const Sign o = Adaptive::orient3d(x, x + 3, x + 6, x + 9, f);
+    ASSERT_EQ(s, predicates::Exact::insphere(x, x + 3, x + 6, x + 9, x + 12)) << i;
+    ASSERT_EQ(o, predicates::Exact::orient3d(x, x + 3, x + 6, x + 9)) << i;
+    if (MOLAR_STATS) {
+      ASSERT_EQ(scope.counts().stage[static_cast<int>(predicates::Predicate::insphere)][ad::stage_static],
+                1u);
+      ASSERT_EQ(scope.counts().stage[static_cast<int>(predicates::Predicate::orient3d)][ad::stage_static],
+                1u);
+    }
+    zeros += (s == Sign::zero) + (o == Sign::zero);
+  }
+  EXPECT_GT(zeros, 5000);  // ties and flat calls, not merely generic ones
+}
+
 /// A strategy whose recover moves the refused point far outside the input's box, then appends a
 /// Steiner point outside it on the other side: the core's box must follow both.
 /// Ties as `none` (cure::PlainTies).
@@ -270,6 +334,34 @@ TEST(StaticFilter, TheCoresBoxHoldsMovedAndAppendedPoints) {
   const auto f = Adaptive::static_filter(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
   EXPECT_EQ(core.static_filter().insphere, f.insphere);
   EXPECT_EQ(core.static_filter().orient3d, f.orient3d);
+}
+
+// Catches: the core not tracking whether its points are integers (on a grid every call, the
+// exact zeros included, is answered by the filter), or keeping the exact case when one point is
+// not an integer.
+TEST(StaticFilter, TheCoreIsExactOnSmallIntegerGridsOnly) {
+  for (const bool fractional : {false, true}) {
+    auto input = experiments::grid(12);
+    if (fractional) input.xyz.insert(input.xyz.end(), {5.5, 5.25, 5.125});
+    std::vector<double> coords = input.xyz;
+    degeneracy::SymbolicStrategy strategy;
+    triangulation::DelaunayOptions options;
+    predicates::StatsScope<Adaptive> scope;
+    triangulation::Watson<Adaptive, degeneracy::SymbolicStrategy> core(coords, strategy, options);
+    std::vector<triangulation::Index> order(input.size()), rest;
+    std::iota(order.begin(), order.end(), triangulation::Index{0});
+    ASSERT_TRUE(core.start(order, order.size(), rest));
+    ASSERT_TRUE(core.insert_batch(rest));
+    EXPECT_EQ(core.static_filter().insphere == 0.0, !fractional);
+    if (!MOLAR_STATS) continue;
+    const int k = static_cast<int>(predicates::Predicate::insphere);
+    const auto& s = scope.counts();
+    EXPECT_GT(strategy.sphere_ties, 1000u);
+    if (fractional)
+      EXPECT_LT(s.stage[k][ad::stage_static], s.calls[k]);
+    else
+      EXPECT_EQ(s.stage[k][ad::stage_static], s.calls[k]);
+  }
 }
 
 // Catches: the core not using the filter at all (the overloads never chosen): on uniform points

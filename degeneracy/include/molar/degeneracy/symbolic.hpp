@@ -31,10 +31,23 @@
 namespace molar::degeneracy {
 
 /// Lexicographic order of coordinates: the perturbation's ranking (CGAL's Perturbation_order).
+/// Branch-free: on a grid most ties have equal x or y, and the usual cascade of branches
+/// mispredicted (the insertion sort of five points it served was 13% of a 1M grid build, perf).
 inline bool lexicographically_less(const double* a, const double* b) noexcept {
-  if (a[0] != b[0]) return a[0] < b[0];
-  if (a[1] != b[1]) return a[1] < b[1];
-  return a[2] < b[2];
+  return (a[0] < b[0]) | ((a[0] == b[0]) & ((a[1] < b[1]) | ((a[1] == b[1]) & (a[2] < b[2]))));
+}
+
+/// Index of the lexicographically largest of `pts` whose bit in `taken` is clear: the next
+/// coefficient of the expansion (largest point first). Of equal points the last, where a stable
+/// ascending sort would put it (only an inexact backend can bring equal points to a tie).
+template <int n>
+int largest_remaining(const double* const (&pts)[n], unsigned taken) noexcept {
+  int m = -1;
+  for (int i = 0; i < n; ++i) {
+    if (taken >> i & 1u) continue;
+    if (m < 0 || !lexicographically_less(pts[i], pts[m])) m = i;
+  }
+  return m;
 }
 
 struct SymbolicStrategy : triangulation::StrategyBase {
@@ -51,21 +64,18 @@ struct SymbolicStrategy : triangulation::StrategyBase {
     using predicates::Sign;
     ++sphere_ties;
     const double* pts[5] = {p0, p1, p2, p3, p};
-    std::sort(pts, pts + 5, lexicographically_less);
-    for (int i = 4; i > 2; --i) {
+    unsigned taken = 0;
+    for (int k = 0; k < 2; ++k) {
       // The coefficient of the largest remaining point: if it is the query, its lifted term alone
-      // decides, and it places p outside.
-      if (pts[i] == p) return false;
-      Sign o = Sign::zero;
-      if (pts[i] == p3)
-        o = B::orient3d(p0, p1, p2, p);
-      else if (pts[i] == p2)
-        o = B::orient3d(p0, p1, p, p3);
-      else if (pts[i] == p1)
-        o = B::orient3d(p0, p, p2, p3);
-      else if (pts[i] == p0)
-        o = B::orient3d(p, p1, p2, p3);
+      // decides, and it places p outside; otherwise it is the orientation with that point replaced
+      // by the query.
+      const int m = largest_remaining(pts, taken);
+      if (m == 4) return false;
+      const double* q[4] = {p0, p1, p2, p3};
+      q[m] = p;
+      const Sign o = B::orient3d(q[0], q[1], q[2], q[3]);
       if (o != Sign::zero) return o == Sign::positive;
+      taken |= 1u << m;
     }
     ++unresolved_ties;
     return false;
@@ -78,18 +88,16 @@ struct SymbolicStrategy : triangulation::StrategyBase {
     using predicates::Sign;
     ++circle_ties;
     const double* pts[4] = {p0, p1, p2, p};
-    std::sort(pts, pts + 4, lexicographically_less);
     const Sign local = coplanar_orientation<B>(p0, p1, p2);
-    for (int i = 3; i > 0; --i) {
-      if (pts[i] == p) return false;
-      Sign o = Sign::zero;
-      if (pts[i] == p2)
-        o = coplanar_orientation<B>(p0, p1, p);
-      else if (pts[i] == p1)
-        o = coplanar_orientation<B>(p0, p, p2);
-      else if (pts[i] == p0)
-        o = coplanar_orientation<B>(p, p1, p2);
+    unsigned taken = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int m = largest_remaining(pts, taken);
+      if (m == 3) return false;
+      const double* q[3] = {p0, p1, p2};
+      q[m] = p;
+      const Sign o = coplanar_orientation<B>(q[0], q[1], q[2]);
       if (o != Sign::zero) return o * local == Sign::positive;
+      taken |= 1u << m;
     }
     // Only the query's own coefficient is left; it is −local (CGAL's final case).
     return -local == Sign::positive;

@@ -48,6 +48,7 @@
 /// The filter's extra terms cost 3–12% of stage A on uniform inputs (measured with `molar
 /// predicates bench`; adaptive stays within 1.3× of floating).
 #include <cmath>
+#include <cstdint>
 
 #include "molar/predicates/backend.hpp"
 #include "molar/predicates/sign.hpp"
@@ -242,6 +243,12 @@ template <bool WithPermanent = true>
   return insphere_terms<true>(a, b, c, d, e, det, permanent, bound);
 }
 
+/// Stage B's small-integer shortcut (adaptive.cpp, small_integers) and the static filter's exact
+/// case: when every difference of a call is an integer below 2^k in magnitude, k = 16 for
+/// orient3d and 9 for insphere, every intermediate of stage A's tree is an integer below 2^53.
+inline constexpr int exact_bits_orient3d = 16;
+inline constexpr int exact_bits_insphere = 9;
+
 // ---- the static filter: stage A's bound at the run's largest differences -------------------------
 // Stage A certifies a sign when fl(|det| − bound) ≥ 0, that is when |det| ≥ bound, and `bound` is a
 // floating-point expression of + and × in the absolute values of the call's rounded differences
@@ -371,8 +378,10 @@ typedef double insphere_pair __attribute__((vector_size(16)));
                                   const double* d) noexcept;
 [[gnu::pure]] Sign insphere_exact(const double* a, const double* b, const double* c, const double* d,
                                   const double* e) noexcept;
-/// The coplanar in-circle's exact path: GMP rationals (exact at every magnitude).
-Sign lifted_incircle_exact(const double* a, const double* b, const double* c, const double* d, int i, int j);
+/// The coplanar in-circle's exact path: the double evaluation when the differences are small
+/// integers (stage "B-double"), else GMP rationals (exact at every magnitude, stage "gmp").
+Verdict lifted_incircle_adapt(const double* a, const double* b, const double* c, const double* d, int i,
+                              int j);
 }  // namespace adaptive_detail
 
 /// The adaptive backend; `DoubleWord` chooses whether stage W is tried (see the file comment).
@@ -451,10 +460,23 @@ struct AdaptiveT {
   }
 
   /// The static filter for points whose coordinates lie in a box of extents x, y, z (each the
-  /// rounded max − min of an axis; see "the static filter" above).
-  static StaticFilter static_filter(double x, double y, double z) noexcept {
-    return {.orient3d = adaptive_detail::orient3d_static_bound(x, y, z),
-            .insphere = adaptive_detail::insphere_static_bound(x, y, z)};
+  /// rounded max − min of an axis; see "the static filter" above). With `integers` (every
+  /// coordinate of those points is an integer) and extents below 2^k, every difference is an exact
+  /// integer below 2^k, and k = exact_bits_insphere (orient3d: exact_bits_orient3d) keeps every
+  /// intermediate of stage A's tree an integer below 2^53 (the argument of stage B's "B-double"
+  /// shortcut, adaptive.cpp): the double determinant is exact, its sign — zero included — is the
+  /// answer, and the bound is 0. A 100³ grid sends a third of its insphere calls, the exact zeros,
+  /// through stage A and B-double otherwise.
+  static StaticFilter static_filter(double x, double y, double z, bool integers = false) noexcept {
+    constexpr double o3d = 0x1p16, isp = 0x1p9;
+    static_assert(o3d == double(std::int64_t{1} << adaptive_detail::exact_bits_orient3d) &&
+                  isp == double(std::int64_t{1} << adaptive_detail::exact_bits_insphere));
+    return {.orient3d = integers && x < o3d && y < o3d && z < o3d
+                            ? 0.0
+                            : adaptive_detail::orient3d_static_bound(x, y, z),
+            .insphere = integers && x < isp && y < isp && z < isp
+                            ? 0.0
+                            : adaptive_detail::insphere_static_bound(x, y, z)};
   }
 
   /// orient3d of points inside the box `f` was made for: the determinant alone against the static
@@ -503,8 +525,8 @@ struct AdaptiveT {
 
  public:
   /// See coplanar.hpp and det::lifted_incircle. A floating filter with the sound bound
-  /// `liftederrboundA` (adaptive_bounds), else the GMP evaluation (a rare path: only for points in
-  /// the plane of a hull face). Counted as lifted_incircle_kind, stage A or gmp.
+  /// `liftederrboundA` (adaptive_bounds), else the exact evaluation (a rare path: only for points
+  /// in the plane of a hull face). Counted as lifted_incircle_kind, stage A, B-double or gmp.
   static Sign lifted_incircle(const double* a, const double* b, const double* c, const double* d, int i,
                               int j) {
     double det;
@@ -513,8 +535,9 @@ struct AdaptiveT {
       record(stats(), lifted_incircle_kind, adaptive_detail::stage_a, s);
       return s;
     }
-    const Sign s = adaptive_detail::lifted_incircle_exact(a, b, c, d, i, j);
-    record(stats(), lifted_incircle_kind, adaptive_detail::stage_gmp, s);
+    const auto v = adaptive_detail::lifted_incircle_adapt(a, b, c, d, i, j);
+    const Sign s = adaptive_detail::verdict_sign(v);
+    record(stats(), lifted_incircle_kind, adaptive_detail::verdict_stage(v), s);
     return s;
   }
 };

@@ -16,8 +16,9 @@
 ///   exact for every finite input), `stage_names` (a `StageNames` constant);
 /// - `stats()`: this thread's statistics sink, `PredicateStats&` (stats.hpp).
 ///
-/// Optionally (`StaticallyFiltered`), a backend offers a static filter: `static_filter(x, y, z)`
-/// makes a `StaticFilter` for points inside a box of extents x, y, z, and `orient3d(a, b, c, d, f)`
+/// Optionally (`StaticallyFiltered`), a backend offers a static filter: `static_filter(x, y, z,
+/// integers)` makes a `StaticFilter` for points inside a box of extents x, y, z (`integers`: all
+/// their coordinates are integers), and `orient3d(a, b, c, d, f)`
 /// and `insphere(a, b, c, d, e, f)` take it and return the sign the plain calls return, for points
 /// inside that box, usually sooner. The Watson core keeps one per run (watson.hpp).
 ///
@@ -77,8 +78,8 @@ concept PredicateBackend = requires {
 
 template <class B>
 concept StaticallyFiltered = PredicateBackend<B> &&
-    requires(const double* p, double x, const StaticFilter& f) {
-  { B::static_filter(x, x, x) } -> std::same_as<StaticFilter>;
+    requires(const double* p, double x, bool integers, const StaticFilter& f) {
+  { B::static_filter(x, x, x, integers) } -> std::same_as<StaticFilter>;
   { B::orient3d(p, p, p, p, f) } -> std::same_as<Sign>;
   { B::insphere(p, p, p, p, p, f) } -> std::same_as<Sign>;
 };

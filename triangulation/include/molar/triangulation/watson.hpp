@@ -117,6 +117,7 @@ class Watson {
     mesh_.clear();
     lo_.fill(std::numeric_limits<double>::infinity());
     hi_.fill(-std::numeric_limits<double>::infinity());
+    integers_ = true;
     covered_ids_ = 0;
     cover_new_points();
     // Slots at the high-water mark: about 6.7 finite tetrahedra per point for points in general
@@ -353,8 +354,10 @@ class Watson {
   /// bound is only valid inside it (adaptive.hpp, "the static filter").
   void cover(Index v) noexcept {
     for (int k = 0; k < 3; ++k) {
-      lo_[k] = std::min(lo_[k], pt(v)[k]);
-      hi_[k] = std::max(hi_[k], pt(v)[k]);
+      const double x = pt(v)[k];
+      lo_[k] = std::min(lo_[k], x);
+      hi_[k] = std::max(hi_[k], x);
+      integers_ &= std::trunc(x) == x;  // false for NaN; ±∞ leaves an infinite extent
     }
   }
   void cover_new_points() noexcept {
@@ -374,7 +377,7 @@ class Watson {
         filter_ = predicates::StaticFilter{};
         return;
       }
-      filter_ = B::static_filter(hi_[0] - lo_[0], hi_[1] - lo_[1], hi_[2] - lo_[2]);
+      filter_ = B::static_filter(hi_[0] - lo_[0], hi_[1] - lo_[1], hi_[2] - lo_[2], integers_);
     }
   }
 
@@ -1245,9 +1248,11 @@ class Watson {
   std::size_t vertices_provisional_ = 0;
   Index hint_ = 0;
   /// The static filter and the box it holds for: every coordinate of ids below covered_ids_ (and
-  /// every point a strategy moved) is inside [lo_, hi_].
+  /// every point a strategy moved) is inside [lo_, hi_]; integers_: all those coordinates are
+  /// integers (the filter is then exact for small extents, adaptive.hpp).
   predicates::StaticFilter filter_{};
   std::array<double, 3> lo_{}, hi_{};
+  bool integers_ = true;
   std::size_t covered_ids_ = 0;
   Index first_[4] = {no_index, no_index, no_index, no_index};  ///< the first tetrahedron's vertices
   std::string failure_;
