@@ -63,10 +63,75 @@ inline Tail diff(double a, double b) noexcept {
 // most 129u² · (1 + 15u) · permanent (the factor also covers stage A's rounded permanent), and
 // |hi| ≥ 2^-97 · permanent = 512u² · permanent certifies the sign of hi + lo with room to spare.
 // Like every stage, it assumes no underflow (here of the low words) or overflow.
-using ex::DoubleWord;
-using DW = DoubleWord;
-inline DW to_dw(Tail x) noexcept { return {x.v, x.t}; }
 inline constexpr double dwerrbound = 0x1p-97;  // 512u², see above
+
+// Stage W's cost is its double-word products, and their cost is the exact product of the high
+// words: Dekker's splitting takes 17 operations, a fused multiply-add 2, and both give the same
+// exact error term, so the results are identical bit for bit. Each stage W is therefore a template
+// on `Fma`, compiled twice: plainly, and in a function for targets with FMA instructions, chosen
+// once per process from the CPU's features (a Debian binary cannot assume them). On a 1M-point
+// sphere, where 70% of insphere calls reach stage W, it was 38% of the build (perf).
+#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
+#define MOLAR_FMA_DISPATCH 1
+const bool cpu_has_fma = [] {
+  __builtin_cpu_init();  // needed before constructors have run
+  return __builtin_cpu_supports("fma") != 0;
+}();
+#define MOLAR_TARGET_FMA [[gnu::target("fma")]]
+#else
+#define MOLAR_FMA_DISPATCH 0
+const bool cpu_has_fma = false;
+#endif
+
+/// Stage W's value for incircle on the exact differences d = (adx, ady, bdx, bdy, cdx, cdy) (see
+/// above): depth 5.
+template <bool Fma>
+[[gnu::always_inline]] inline StageW incircle_w(const Tail (&d)[6]) noexcept {
+  using DW = ex::DoubleWordT<Fma>;
+  const auto dw = [](Tail x) { return DW{x.v, x.t}; };
+  const DW ax = dw(d[0]), ay = dw(d[1]), bx = dw(d[2]), by = dw(d[3]), cx = dw(d[4]), cy = dw(d[5]);
+  const DW al = ax * ax + ay * ay, bl = bx * bx + by * by, cl = cx * cx + cy * cy;
+  const DW w = (al * (bx * cy - cx * by) + bl * (cx * ay - ax * cy)) + cl * (ax * by - bx * ay);
+  return {w.hi, w.lo};
+}
+
+/// Stage W's value for insphere on the exact differences (aex, aey, aez, bex, ..., dez): stage A's
+/// tree in double-words; depth 8.
+template <bool Fma>
+[[gnu::always_inline]] inline StageW insphere_w(const Tail (&d)[12]) noexcept {
+  using DW = ex::DoubleWordT<Fma>;
+  const auto dw = [](Tail x) { return DW{x.v, x.t}; };
+  const DW ax = dw(d[0]), ay = dw(d[1]), az = dw(d[2]), bx = dw(d[3]), by = dw(d[4]), bz = dw(d[5]),
+           cx = dw(d[6]), cy = dw(d[7]), cz = dw(d[8]), dx = dw(d[9]), dy = dw(d[10]), dz = dw(d[11]);
+  const DW ab = ax * by - bx * ay, bc = bx * cy - cx * by, cd = cx * dy - dx * cy;
+  const DW da = dx * ay - ax * dy, ac = ax * cy - cx * ay, bd = bx * dy - dx * by;
+  const DW abc = (az * bc - bz * ac) + cz * ab;
+  const DW bcd = (bz * cd - cz * bd) + dz * bc;
+  const DW cda = (cz * da + dz * ac) + az * cd;
+  const DW dab = (dz * ab + az * bd) + bz * da;
+  const DW al = (ax * ax + ay * ay) + az * az, bl = (bx * bx + by * by) + bz * bz;
+  const DW cl = (cx * cx + cy * cy) + cz * cz, dl = (dx * dx + dy * dy) + dz * dz;
+  const DW w = (dl * abc - cl * dab) + (bl * cda - al * bcd);
+  return {w.hi, w.lo};
+}
+
+#if MOLAR_FMA_DISPATCH
+MOLAR_TARGET_FMA StageW incircle_w_fma(const Tail (&d)[6]) noexcept { return incircle_w<true>(d); }
+MOLAR_TARGET_FMA StageW insphere_w_fma(const Tail (&d)[12]) noexcept { return insphere_w<true>(d); }
+#endif
+
+StageW incircle_stage_w(const Tail (&d)[6], bool fma) noexcept {
+#if MOLAR_FMA_DISPATCH
+  if (fma) return incircle_w_fma(d);
+#endif
+  return incircle_w<false>(d);
+}
+StageW insphere_stage_w(const Tail (&d)[12], bool fma) noexcept {
+#if MOLAR_FMA_DISPATCH
+  if (fma) return insphere_w_fma(d);
+#endif
+  return insphere_w<false>(d);
+}
 
 /// Stage B's shortcuts for integer differences. When every difference is an integer below 2^k in
 /// magnitude, every intermediate of the formula (determinants.hpp, the same tree as stage A) is an
@@ -269,11 +334,7 @@ static Verdict incircle_stages(const double* a, const double* b, const double* c
     return verdict(sign_of_int128(det::incircle<Int128>(t.p[0], t.p[1], t.p[2], t.origin)), stage_b_int128);
   }
   if (double_word) {
-    // Stage W (see above): stage A's tree in double-words; depth 5.
-    const DW ax = to_dw(adx), ay = to_dw(ady), bx = to_dw(bdx), by = to_dw(bdy), cx = to_dw(cdx),
-             cy = to_dw(cdy);
-    const DW al = ax * ax + ay * ay, bl = bx * bx + by * by, cl = cx * cx + cy * cy;
-    const DW w = (al * (bx * cy - cx * by) + bl * (cx * ay - ax * cy)) + cl * (ax * by - bx * ay);
+    const StageW w = incircle_stage_w({adx, ady, bdx, bdy, cdx, cdy}, cpu_has_fma);
     if (std::abs(w.hi) >= dwerrbound * permanent) return verdict(sign_of(w.hi), stage_w);
   }
   // Stage B: Σ (x² + y²)·minor over the rounded differences, exactly.
@@ -406,19 +467,8 @@ static Verdict insphere_stages(const double* a, const double* b, const double* c
                    stage_b_int128);
   }
   if (double_word) {
-    // Stage W (see above): stage A's tree in double-words; depth 8.
-    const DW ax = to_dw(aex), ay = to_dw(aey), az = to_dw(aez), bx = to_dw(bex), by = to_dw(bey),
-             bz = to_dw(bez), cx = to_dw(cex), cy = to_dw(cey), cz = to_dw(cez), dx = to_dw(dex),
-             dy = to_dw(dey), dz = to_dw(dez);
-    const DW ab = ax * by - bx * ay, bc = bx * cy - cx * by, cd = cx * dy - dx * cy;
-    const DW da = dx * ay - ax * dy, ac = ax * cy - cx * ay, bd = bx * dy - dx * by;
-    const DW abc = (az * bc - bz * ac) + cz * ab;
-    const DW bcd = (bz * cd - cz * bd) + dz * bc;
-    const DW cda = (cz * da + dz * ac) + az * cd;
-    const DW dab = (dz * ab + az * bd) + bz * da;
-    const DW al = (ax * ax + ay * ay) + az * az, bl = (bx * bx + by * by) + bz * bz;
-    const DW cl = (cx * cx + cy * cy) + cz * cz, dl = (dx * dx + dy * dy) + dz * dz;
-    const DW w = (dl * abc - cl * dab) + (bl * cda - al * bcd);
+    const StageW w =
+        insphere_stage_w({aex, aey, aez, bex, bey, bez, cex, cey, cez, dex, dey, dez}, cpu_has_fma);
     if (std::abs(w.hi) >= dwerrbound * permanent) return verdict(sign_of(w.hi), stage_w);
   }
   // Stage B: (dlift·abc − clift·dab) + (blift·cda − alift·bcd) over the rounded differences,
@@ -632,6 +682,23 @@ MOLAR_COLD Verdict insphere_adapt(const double* a, const double* b, const double
     return verdict(sign_of(det), stage_scaled);
   return restaged(
       insphere_stages(s.point(0), s.point(1), s.point(2), s.point(3), s.point(4), p, double_word));
+}
+
+bool stage_w_uses_fma() noexcept { return cpu_has_fma; }
+
+StageW insphere_stage_w_value(const double* a, const double* b, const double* c, const double* d,
+                              const double* e, bool fma) noexcept {
+  const Tail t[12] = {diff(a[0], e[0]), diff(a[1], e[1]), diff(a[2], e[2]), diff(b[0], e[0]),
+                      diff(b[1], e[1]), diff(b[2], e[2]), diff(c[0], e[0]), diff(c[1], e[1]),
+                      diff(c[2], e[2]), diff(d[0], e[0]), diff(d[1], e[1]), diff(d[2], e[2])};
+  return insphere_stage_w(t, fma && cpu_has_fma);
+}
+
+StageW incircle_stage_w_value(const double* a, const double* b, const double* c, const double* d,
+                              bool fma) noexcept {
+  const Tail t[6] = {diff(a[0], d[0]), diff(a[1], d[1]), diff(b[0], d[0]),
+                     diff(b[1], d[1]), diff(c[0], d[0]), diff(c[1], d[1])};
+  return incircle_stage_w(t, fma && cpu_has_fma);
 }
 
 Verdict lifted_incircle_adapt(const double* a, const double* b, const double* c, const double* d, int i,

@@ -7,9 +7,14 @@
 //   StatsScope gives a run its own counts and merges them back into the thread's.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <random>
 #include <string_view>
 #include <thread>
 
+#include "molar/predicates/adaptive.hpp"
 #include "molar/predicates/backend.hpp"
 #include "molar/predicates/backends.hpp"
 #include "molar/predicates/coplanar.hpp"
@@ -183,6 +188,47 @@ TEST(PredicateStatistics, ShortcutsHaveTheirOwnStages) {
   EXPECT_EQ(s[5], 1u);
   EXPECT_EQ(s[6], 1u);
   EXPECT_EQ(s[1], 0u);
+}
+
+// Catches: stage W's FMA build (adaptive.cpp) computing anything but the plain build's value bit
+// for bit — a contracted cross product, another order of evaluation, a wrong error term. Points a
+// few ulps from a common sphere or circle (where stage W decides), with and without exact
+// differences, at the magnitudes stage W is run at; hi and lo both compared.
+TEST(StageW, TheFmaBuildIsThePlainOneBitForBit) {
+  if (!adaptive_detail::stage_w_uses_fma()) GTEST_SKIP() << "this CPU has no FMA: one build only";
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  int compared = 0, nonzero = 0;
+  // The calls that reach stage W: coordinates 0 or in [2^-156, 2^195) (adaptive.cpp's safe range
+  // for insphere; outside it Dekker's products are not exact, and the call is rescaled first).
+  for (int scale = -150; scale <= 190; scale += 8) {
+    for (int i = 0; i < 400; ++i) {
+      double x[15];
+      const double centre[3] = {2 + unit(rng), 2 + unit(rng), 2 + unit(rng)};  // coordinates in [1, 4)
+      const double radius = i % 4 == 0 ? 1e-6 : 1.0;  // close points: exact differences
+      for (int q = 0; q < 5; ++q) {
+        const double t = 6.283185307179586 * unit(rng), u = 2 * unit(rng) - 1, r = std::sqrt(1 - u * u);
+        const double p[3] = {r * std::cos(t), r * std::sin(t), i % 2 ? u : 0.0};
+        for (int k = 0; k < 3; ++k) {
+          x[3 * q + k] = std::ldexp(centre[k] + radius * p[k], scale);
+          if (unit(rng) < 0.5) x[3 * q + k] = std::nextafter(x[3 * q + k], 0.0);
+        }
+      }
+      const auto plain = adaptive_detail::insphere_stage_w_value(x, x + 3, x + 6, x + 9, x + 12, false);
+      const auto fused = adaptive_detail::insphere_stage_w_value(x, x + 3, x + 6, x + 9, x + 12, true);
+      ASSERT_EQ(bits(plain.hi), bits(fused.hi)) << scale << " " << i;
+      ASSERT_EQ(bits(plain.lo), bits(fused.lo)) << scale << " " << i;
+      const auto plain2 = adaptive_detail::incircle_stage_w_value(x, x + 3, x + 6, x + 9, false);
+      const auto fused2 = adaptive_detail::incircle_stage_w_value(x, x + 3, x + 6, x + 9, true);
+      ASSERT_EQ(bits(plain2.hi), bits(fused2.hi)) << scale << " " << i;
+      ASSERT_EQ(bits(plain2.lo), bits(fused2.lo)) << scale << " " << i;
+      ++compared;
+      nonzero += plain.lo != 0.0;
+    }
+  }
+  EXPECT_GT(compared, 15000);
+  EXPECT_GT(nonzero, 7500);  // the low words carry information: not a trivially equal zero
 }
 
 // Catches: the coplanar in-circle's small-integer shortcut taken where the double formula is not

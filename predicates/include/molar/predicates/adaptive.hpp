@@ -20,7 +20,8 @@
 ///   double-word arithmetic on the exact differences, with a rigorous bound (adaptive.cpp). It
 ///   answers almost every nondegenerate input that A cannot — a few ulps from cocircular or
 ///   cospherical, or close points on a sphere whose differences are exact — at a fraction of B's
-///   cost; what it cannot decide (in practice, exact zeros) goes on to B, C, D unchanged.
+///   cost; what it cannot decide (in practice, exact zeros) goes on to B, C, D unchanged. Its
+///   products use FMA instructions where the CPU has them (chosen at run time; the same bits).
 ///   `AdaptiveT<false>` (alias `AdaptiveShewchuk`, for tests and stage tables) leaves W out and is
 ///   Shewchuk's four stages exactly; `Adaptive = AdaptiveT<true>` is the backend.
 ///
@@ -378,6 +379,18 @@ typedef double insphere_pair __attribute__((vector_size(16)));
                                   const double* d) noexcept;
 [[gnu::pure]] Sign insphere_exact(const double* a, const double* b, const double* c, const double* d,
                                   const double* e) noexcept;
+/// Stage W's double-word value (adaptive.cpp).
+struct StageW {
+  double hi, lo;
+};
+/// Whether this process runs stage W's FMA build (the CPU has FMA instructions; adaptive.cpp).
+bool stage_w_uses_fma() noexcept;
+/// Stage W's value of insphere (a..e) or incircle (a..d), by the plain build or, with `fma` and
+/// where stage_w_uses_fma(), by the FMA build (for tests: the two must agree bit for bit).
+StageW insphere_stage_w_value(const double* a, const double* b, const double* c, const double* d,
+                              const double* e, bool fma) noexcept;
+StageW incircle_stage_w_value(const double* a, const double* b, const double* c, const double* d,
+                              bool fma) noexcept;
 /// The coplanar in-circle's exact path: the double evaluation when the differences are small
 /// integers (stage "B-double"), else GMP rationals (exact at every magnitude, stage "gmp").
 Verdict lifted_incircle_adapt(const double* a, const double* b, const double* c, const double* d, int i,

@@ -264,12 +264,18 @@ inline int sign(int elen, const double* e) noexcept {
 /// double-word arithmetic", ACM TOMS 44(2)). Not exact: each operation returns its exact result
 /// times (1 + δ), with |δ| bounded below in units of u² (u = 2^-53). Used by the adaptive
 /// predicates' stage W, whose error bound rests on those two bounds.
-struct DoubleWord {
+/// `Fma`: the exact product of the high words through a fused multiply-add (two_product_fma)
+/// rather than Dekker's splitting; both give the exact error term, so every result is the same bit
+/// for bit, and only code compiled for a target with FMA instructions should choose it (adaptive.cpp).
+template <bool Fma>
+struct DoubleWordT {
   double hi, lo;
 };
+using DoubleWord = DoubleWordT<false>;
 
 /// AccurateDWPlusDW (ibid., Algorithm 6): relative error ≤ 3u² + 13u³, cancellation included.
-inline DoubleWord operator+(DoubleWord x, DoubleWord y) noexcept {
+template <bool F>
+inline DoubleWordT<F> operator+(DoubleWordT<F> x, DoubleWordT<F> y) noexcept {
   double sh, sl, th, tl, vh, vl, zh, zl;
   two_sum(x.hi, y.hi, sh, sl);
   two_sum(x.lo, y.lo, th, tl);
@@ -279,16 +285,23 @@ inline DoubleWord operator+(DoubleWord x, DoubleWord y) noexcept {
   fast_two_sum(vh, w, zh, zl);
   return {zh, zl};
 }
-inline DoubleWord operator-(DoubleWord x, DoubleWord y) noexcept { return x + DoubleWord{-y.hi, -y.lo}; }
+template <bool F>
+inline DoubleWordT<F> operator-(DoubleWordT<F> x, DoubleWordT<F> y) noexcept {
+  return x + DoubleWordT<F>{-y.hi, -y.lo};
+}
 
-/// Double-word product without FMA: the high words' product exactly (Dekker), the two cross
+/// Double-word product: the high words' product exactly (Dekker, or the FMA), the two cross
 /// products and their sum rounded, the low·low product dropped, one Fast-Two-Sum. Counting those
 /// four roundings (u²·|xy| each for the cross products, 2u² for their sum, 3u² for adding them to
 /// the exact tail) and the dropped term (u²) gives a relative error ≤ 8u²(1 + 3u); the
 /// -ffp-contract=off build keeps the cross products from being fused, which the count assumes.
-inline DoubleWord operator*(DoubleWord x, DoubleWord y) noexcept {
+template <bool F>
+inline DoubleWordT<F> operator*(DoubleWordT<F> x, DoubleWordT<F> y) noexcept {
   double ch, cl1, zh, zl;
-  two_product(x.hi, y.hi, ch, cl1);
+  if constexpr (F)
+    two_product_fma(x.hi, y.hi, ch, cl1);
+  else
+    two_product(x.hi, y.hi, ch, cl1);
   const double cl2 = x.hi * y.lo + x.lo * y.hi;
   const double cl3 = cl1 + cl2;
   fast_two_sum(ch, cl3, zh, zl);
