@@ -520,7 +520,7 @@ struct AdaptiveT {
       record(stats(), Predicate::insphere, adaptive_detail::stage_static, s);
       return s;
     }
-    return insphere_unfiltered(a, b, c, d, e);
+    return insphere_unfiltered(a, b, c, d, e, det);
   }
 
  private:
@@ -531,9 +531,23 @@ struct AdaptiveT {
                                                     const double* d) noexcept {
     return orient3d(a, b, c, d);
   }
+  // insphere's is stage A without a second determinant: `det` is the call's (the filter's, stage A's
+  // bit for bit), so only the permanent is computed (the determinant's half of insphere_terms is
+  // dead code here). Where the static bound fails on most calls (a sphere's points: all of them;
+  // stacked contours: 83%) this was a sixth of their predicate work.
   [[gnu::noinline]] static Sign insphere_unfiltered(const double* a, const double* b, const double* c,
-                                                    const double* d, const double* e) noexcept {
-    return insphere(a, b, c, d, e);
+                                                    const double* d, const double* e, double det) noexcept {
+    double recomputed, permanent, bound;
+    adaptive_detail::insphere_terms<true>(a, b, c, d, e, recomputed, permanent, bound);
+    if (std::abs(det) - bound >= 0.0) {
+      const Sign s = -sign_of(det);
+      record(stats(), Predicate::insphere, adaptive_detail::stage_a, s);
+      return s;
+    }
+    const auto v = adaptive_detail::insphere_adapt(a, b, c, d, e, permanent, DoubleWord);
+    const Sign s = -adaptive_detail::verdict_sign(v);
+    record(stats(), Predicate::insphere, adaptive_detail::verdict_stage(v), s);
+    return s;
   }
 
  public:
