@@ -19,11 +19,33 @@
 #include <cstdint>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "molar/triangulation/mesh_data.hpp"
 
 namespace molar::triangulation {
 
 inline constexpr Index infinite_vertex = 0xFFFFFFFEu;
+
+/// Slot of the ghost vertex among a tetrahedron's four, or 4 for a finite one. Every conflict test
+/// and walk step asks: with SSE2 one compare of the four words and a mask (the chain of four
+/// compares and branches was 2% of a uniform build's instructions, cachegrind).
+inline int ghost_slot_of(const Index* v) noexcept {
+#if defined(__SSE2__)
+  const __m128i words = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v));
+  const __m128i ghost = _mm_set1_epi32(static_cast<int>(infinite_vertex));
+  const int mask = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(words, ghost)));
+  return mask == 0 ? 4 : __builtin_ctz(static_cast<unsigned>(mask));
+#else
+  return v[0] == infinite_vertex   ? 0
+         : v[1] == infinite_vertex ? 1
+         : v[2] == infinite_vertex ? 2
+         : v[3] == infinite_vertex ? 3
+                                   : 4;
+#endif
+}
 
 class TetMesh {
  public:
@@ -51,14 +73,7 @@ class TetMesh {
   bool is_dead(Index t) const noexcept { return v_[t][0] == no_index; }
 
   /// Slot of the ghost vertex in t, or 4 for a finite tetrahedron.
-  int ghost_slot(Index t) const noexcept {
-    const Index* v = vertices(t);
-    return v[0] == infinite_vertex   ? 0
-           : v[1] == infinite_vertex ? 1
-           : v[2] == infinite_vertex ? 2
-           : v[3] == infinite_vertex ? 3
-                                     : 4;
-  }
+  int ghost_slot(Index t) const noexcept { return ghost_slot_of(vertices(t)); }
   bool is_ghost(Index t) const noexcept { return ghost_slot(t) != 4; }
 
   /// A fresh slot (reused if one is free). Its contents are undefined until written.

@@ -385,11 +385,7 @@ class Watson {
   [[gnu::always_inline]] bool in_conflict(Index t, const double* p) {
     ++stats_.conflict_tests;
     const Index* v = mesh_.vertices(t);
-    const int g = v[0] == infinite_vertex   ? 0
-                  : v[1] == infinite_vertex ? 1
-                  : v[2] == infinite_vertex ? 2
-                  : v[3] == infinite_vertex ? 3
-                                            : 4;
+    const int g = ghost_slot_of(v);
     if (g == 4) {
       const Sign s = insphere(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p);
       if (s != Sign::zero) return s == Sign::positive;
@@ -496,13 +492,17 @@ class Watson {
       for (Index t = 0; t < mesh_.slots(); ++t)
         if (!mesh_.is_dead(t) && in_conflict(t, p)) add_to_cavity(t);
     }
+    bool next_fetched = false;
     for (std::size_t i = 0; i < cavity_.size(); ++i) {
       const Index c = cavity_[i];
       // The four neighbours are independent cache misses: start them all before waiting on one, and
       // those of the next cavity tetrahedron too (its neighbour row was fetched when it joined the
       // cavity), so that their latency overlaps this one's conflict tests.
-      for (int f = 0; f < 4; ++f) __builtin_prefetch(mesh_.vertices(mesh_.neighbour(c, f) >> 2));
-      if (i + 1 < cavity_.size()) {
+      // (Each only once: c's were started as the next one's unless c joined after that.)
+      if (!next_fetched)
+        for (int f = 0; f < 4; ++f) __builtin_prefetch(mesh_.vertices(mesh_.neighbour(c, f) >> 2));
+      next_fetched = i + 1 < cavity_.size();
+      if (next_fetched) {
         const Index d = cavity_[i + 1];
         for (int f = 0; f < 4; ++f) __builtin_prefetch(mesh_.vertices(mesh_.neighbour(d, f) >> 2));
       }
