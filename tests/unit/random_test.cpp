@@ -22,8 +22,12 @@ TEST(Random, BelowStaysInRangeAndCoversIt) {
       ASSERT_LT(x, bound);
       largest = std::max(largest, x);
     }
-    if (bound <= 7) EXPECT_EQ(largest, bound - 1);
-    if (bound > 1000) EXPECT_GT(largest, bound / 2);
+    if (bound <= 7) {
+      EXPECT_EQ(largest, bound - 1);
+    }
+    if (bound > 1000) {
+      EXPECT_GT(largest, bound / 2);
+    }
   }
 }
 

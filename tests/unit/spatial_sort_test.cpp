@@ -127,7 +127,7 @@ TEST(SpatialSort, ParallelOrdersAreTheSequentialPermutation) {
 TEST(SpatialSort, BatchOrderOnThreadsIsTheSequentialOne) {
   const auto points = experiments::family("uniform", 400000, 9);
   std::vector<Index> a(points.size() / 2), b;
-  std::iota(a.begin(), a.end(), Index{points.size() / 4});  // a batch of indices into the points
+  std::iota(a.begin(), a.end(), static_cast<Index>(points.size() / 4));  // a batch of indices into the points
   b = a;
   triangulation::order_indices(points, a, InsertionOrder::brio, 5, 1);
   triangulation::order_indices(points, b, InsertionOrder::brio, 5, 3);
