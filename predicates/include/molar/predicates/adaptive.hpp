@@ -461,15 +461,8 @@ struct AdaptiveT {
   static Sign insphere(const double* a, const double* b, const double* c, const double* d,
                        const double* e) noexcept {
     double det, permanent;
-    if (adaptive_detail::insphere_a(a, b, c, d, e, det, permanent)) [[likely]] {
-      const Sign s = -sign_of(det);
-      record(stats(), Predicate::insphere, adaptive_detail::stage_a, s);
-      return s;
-    }
-    const auto v = adaptive_detail::insphere_adapt(a, b, c, d, e, permanent, DoubleWord);
-    const Sign s = -adaptive_detail::verdict_sign(v);
-    record(stats(), Predicate::insphere, adaptive_detail::verdict_stage(v), s);
-    return s;
+    const bool certified = adaptive_detail::insphere_a(a, b, c, d, e, det, permanent);
+    return insphere_after_a(a, b, c, d, e, certified, det, permanent);
   }
 
   /// The static filter for points whose coordinates lie in a box of extents x, y, z (each the
@@ -539,7 +532,13 @@ struct AdaptiveT {
                                                     const double* d, const double* e, double det) noexcept {
     double recomputed, permanent, bound;
     adaptive_detail::insphere_terms<true>(a, b, c, d, e, recomputed, permanent, bound);
-    if (std::abs(det) - bound >= 0.0) {
+    return insphere_after_a(a, b, c, d, e, std::abs(det) - bound >= 0.0, det, permanent);
+  }
+  /// Stage A's sign when it certified one, else the later stages' (the two forms' common end).
+  [[gnu::always_inline]] static Sign insphere_after_a(const double* a, const double* b, const double* c,
+                                                      const double* d, const double* e, bool certified,
+                                                      double det, double permanent) noexcept {
+    if (certified) [[likely]] {
       const Sign s = -sign_of(det);
       record(stats(), Predicate::insphere, adaptive_detail::stage_a, s);
       return s;
