@@ -101,17 +101,61 @@ TEST(ParallelInsertion, TheParallelMeshPassesTheExactChecker) {
   EXPECT_EQ(check.outcome, triangulation::Outcome::valid_delaunay);
 }
 
+struct OneAndTwo {
+  DelaunayResult one, two;
+};
+
+/// Builds `points` (adaptive/symbolic) on one and on two threads and expects the same mesh.
+OneAndTwo on_one_and_two_threads(const PointSet& points) {
+  OneAndTwo r{build(points, "adaptive", 1), build(points, "adaptive", 2)};
+  EXPECT_TRUE(io::canonical_tets(r.two.tets) == io::canonical_tets(r.one.tets));
+  EXPECT_EQ(r.two.duplicate_of, r.one.duplicate_of);
+  return r;
+}
+
 // Catches: rounds cut across the planes of stacked rings again and again. Slabs across the rings
 // insert almost nothing (thousands of rollbacks per point inserted, where another axis inserts 95%
-// of a round), so the rounds skip an axis once it rolled back more than three times what it
-// inserted. Measured at 133 320 points on two threads: 142 341 rollbacks before, 28 142 after.
+// of a round), so the rounds skip an axis once a round along it inserted too little (session 10:
+// less than a quarter). Measured at 133 320 points on two threads: 142 341 rollbacks before, 28 142
+// after.
 TEST(ParallelInsertion, RoundsSkipTheAxesThatOnlyRollBack) {
   const PointSet points = experiments::family("rings", 100000, 1);
-  const DelaunayResult many = build(points, "adaptive", 2);
-  const DelaunayResult one = build(points, "adaptive", 1);
-  ASSERT_GT(many.stats.parallel_rounds, 1u);
-  EXPECT_LT(many.stats.ownership_aborts, points.size() / 2);
-  EXPECT_TRUE(io::canonical_tets(many.tets) == io::canonical_tets(one.tets));
+  const auto [one, two] = on_one_and_two_threads(points);
+  ASSERT_GT(two.stats.parallel_rounds, 1u);
+  EXPECT_LT(two.stats.ownership_aborts, points.size() / 2);
+}
+
+// Catches: rounds that go on while they insert less than one thread would. A sphere's tetrahedra
+// span its inside, so every slab boundary cuts most cavities: on two threads a round along any axis
+// inserts a third to two fifths of its points. Each axis is dropped once a round along it inserts
+// less than 1/min(T, 4) of its points (before, only below a quarter). Measured at 30 000 points on
+// two threads: 41 772 rollbacks in 8 rounds before, 3 669 in 3 after (at 1M: 277 920 in 6 rounds,
+// 40 510 in 3).
+TEST(ParallelInsertion, RoundsStopWhenTheyInsertLessThanOneThreadWould) {
+  const PointSet points = experiments::family("sphere", 30000, 1);
+  const auto [one, two] = on_one_and_two_threads(points);
+  ASSERT_GT(two.stats.parallel_rounds, 0u);
+  EXPECT_LE(two.stats.parallel_rounds, 4u);
+  EXPECT_LT(two.stats.ownership_aborts, points.size() / 4);
+}
+
+// Catches: workers handed 8 slots per point of their lists, as before; a 1M uniform build used
+// 6.74, but the pages of the rest were touched (7.34M slots on two threads against 6.75M on one).
+// Now the last round's use per point plus a sixteenth. Measured at 100 000 uniform points: 707 555
+// slots on two threads against 672 640 on one with 8 per point (+5.2%), 685 705 now (+1.9%).
+TEST(ParallelInsertion, WorkersAreHandedTheSlotsTheyUse) {
+  const auto [one, two] = on_one_and_two_threads(experiments::uniform_cube(100000, 1));
+  ASSERT_GT(two.stats.parallel_rounds, 1u);
+  EXPECT_LE(double(two.stats.mesh_slots), 1.03 * double(one.stats.mesh_slots));
+}
+
+// A worker that runs out of slots carries the rest of its list to the next round, and the margin
+// doubles. Stacked contours use 6.3 to 13.4 slots per point from round to round, so at 100 000
+// points one worker runs short (if none does, this case no longer covers the path: pick another).
+TEST(ParallelInsertion, AWorkerShortOfSlotsCarriesItsRest) {
+  const auto [one, two] = on_one_and_two_threads(experiments::family("contours", 100000, 1));
+  EXPECT_GT(two.stats.slot_shortfalls, 0u);
+  EXPECT_EQ(one.stats.slot_shortfalls, 0u);
 }
 
 TEST(ParallelInsertion, OrderDependentSetupsStaySequential) {

@@ -474,9 +474,8 @@ struct AdaptiveT {
   /// answer, and the bound is 0. A 100³ grid sends a third of its insphere calls, the exact zeros,
   /// through stage A and B-double otherwise.
   static StaticFilter static_filter(double x, double y, double z, bool integers = false) noexcept {
-    constexpr double o3d = 0x1p16, isp = 0x1p9;
-    static_assert(o3d == double(std::int64_t{1} << adaptive_detail::exact_bits_orient3d) &&
-                  isp == double(std::int64_t{1} << adaptive_detail::exact_bits_insphere));
+    constexpr double o3d = double(std::int64_t{1} << adaptive_detail::exact_bits_orient3d);
+    constexpr double isp = double(std::int64_t{1} << adaptive_detail::exact_bits_insphere);
     return {.orient3d = integers && x < o3d && y < o3d && z < o3d
                             ? 0.0
                             : adaptive_detail::orient3d_static_bound(x, y, z),

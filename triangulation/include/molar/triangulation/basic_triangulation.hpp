@@ -580,8 +580,10 @@ class BasicTriangulation final : public Triangulation {
     r.stats.threads = cs.threads;
     r.stats.parallel_rounds = cs.parallel_rounds;
     r.stats.ownership_aborts = cs.ownership_aborts;
+    r.stats.slot_shortfalls = cs.slot_shortfalls;
     r.stats.steiner_points = steiner_.size();
     r.stats.mesh_bytes = core_.mesh().bytes() + core_.buffer_bytes();
+    r.stats.mesh_slots = core_.mesh().slots();
     r.predicate_stats = predicates::to_json(predicate_stats_, B::name, B::stage_names);
     r.strategy_stats = strategy_.stats();
     if (failed()) {

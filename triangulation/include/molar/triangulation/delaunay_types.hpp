@@ -76,11 +76,13 @@ struct DelaunayStats {
   std::size_t threads = 1;           ///< insertion threads actually used (1: a sequential setup)
   std::size_t parallel_rounds = 0;   ///< rounds of parallel insertion
   std::size_t ownership_aborts = 0;  ///< parallel attempts rolled back on a foreign tetrahedron (retried)
+  std::size_t slot_shortfalls = 0;   ///< parallel rounds' workers that ran out of slots (rest carried)
   double seconds_order = 0;
   double seconds_insert = 0;
   double cpu_seconds_build = 0;  ///< CPU time of ordering + insertion (robust on a busy machine)
   double seconds_extract = 0;
   std::size_t mesh_bytes = 0;
+  std::size_t mesh_slots = 0;  ///< slots the mesh grew to (live, ghost and free)
 };
 
 struct DelaunayResult {
@@ -114,6 +116,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(DelaunayStats, points, vertices,
                                                 unresolved, walk_steps, conflict_tests, cavity_tets,
                                                 max_cavity, huge_cavities, inconsistent_cavities, refused,
                                                 deferred, steiner_points, box_lost_points, threads,
-                                                parallel_rounds, ownership_aborts, mesh_bytes)
+                                                parallel_rounds, ownership_aborts, slot_shortfalls,
+                                                mesh_bytes, mesh_slots)
 
 }  // namespace molar::triangulation

@@ -1090,6 +1090,15 @@ class Watson {
       std::vector<double> x;
       std::array<bool, 3> bad_axis{};
       std::size_t axis_turn = 0;
+      // Slots handed to a worker per point of its list: 8 in the first round, then the most any
+      // worker used per point it inserted in the last round, plus a sixteenth — doubled after each
+      // round in which a worker ran out (it carries the rest of its list). What is left goes back
+      // to the free list, but its pages were touched: with 8 per point a 1M uniform build on two
+      // threads grew to 7.34M slots (one thread: 6.75M; 6.74 used per point), now 6.95M, and its
+      // peak fell from 301 to 284 MB. Stacked contours use 6.3 to 13.4 per point from round to
+      // round, so the margin has to grow there.
+      double slots_per_point = 8, margin = 1.0 / 16;
+      std::vector<std::ptrdiff_t> handed(T);
       for (std::size_t round = 0; round < 64; ++round) {
         // A round inserts what the last one carried over and as many new points as the mesh has
         // vertices (the BRIO rounds' doubling): a point rolled back near a slab boundary is retried
@@ -1102,10 +1111,10 @@ class Watson {
         if (pending.size() < min_parallel_batch && next == order.size()) break;
         // Slabs at quantiles of the round's points along the round's axis (x, y, z in turn: a point
         // rolled back near one round's boundary is inside a slab in the next), skipping the axes
-        // along which a round rolled back more than it inserted three times over. Stacked contours
-        // or rings cut across their planes insert almost nothing (tens of thousands of rollbacks per
-        // point inserted) while another axis inserts 95% of the round; the points of a sphere
-        // fail along every axis (their tetrahedra all span the inside), and are left to one thread.
+        // along which a round inserted too little (below). Stacked contours or rings cut across
+        // their planes insert almost nothing (tens of thousands of rollbacks per point inserted)
+        // while another axis inserts 95% of the round; the points of a sphere fail along every axis
+        // (their tetrahedra all span the inside), and are left to one thread after three rounds.
         if (bad_axis[0] && bad_axis[1] && bad_axis[2]) break;
         while (bad_axis[axis_turn % 3]) ++axis_turn;
         partition_.axis = static_cast<int>(axis_turn++ % 3);
@@ -1129,17 +1138,17 @@ class Watson {
           w.slab_table_ = slab_storage_.data();
           w.aborted_ = w.exhausted_ = false;
           w.own_free_.clear();
+          handed[k] = 0;
           if (lists[k].empty()) continue;
           hints[k] = owned_start(w, pt(lists[k].front()));
-          const std::size_t need = 8 * lists[k].size() + 1024;
+          const std::size_t need = static_cast<std::size_t>(slots_per_point * double(lists[k].size())) + 1024;
+          handed[k] = static_cast<std::ptrdiff_t>(need);
           mesh_.take_free(need, w.own_free_);
           const std::size_t more = need - std::min(need, w.own_free_.size());
           w.bump_ = mesh_.append_dead(more);
           w.bump_end_ = w.bump_ + static_cast<Index>(more);
         }
         const std::size_t before = pending.size();
-        std::size_t aborts_before = 0;
-        for (const auto& w : workers) aborts_before += w->stats_.ownership_aborts;
         auto work = [&](unsigned k) {
           Watson& w = *workers[k];
           const predicates::StatsScope<B> scope;
@@ -1168,12 +1177,21 @@ class Watson {
         }
         ++stats_.parallel_rounds;
         pending.clear();
+        double most_per_point = 0;
+        bool ran_out = false;
         for (unsigned k = 0; k < T; ++k) {
           Watson& w = *workers[k];
           if (!failures[k].empty()) {
             failure_ = failures[k];
             return false;
           }
+          const std::size_t inserted_k = lists[k].size() - carried[k].size();
+          const std::ptrdiff_t used_k =
+              handed[k] - static_cast<std::ptrdiff_t>(w.own_free_.size() + (w.bump_end_ - w.bump_));
+          ran_out = ran_out || w.exhausted_;
+          stats_.slot_shortfalls += w.exhausted_ ? 1 : 0;
+          if (inserted_k >= 256)
+            most_per_point = std::max(most_per_point, double(used_k) / double(inserted_k));
           B::stats() += counts[k];  // the workers' predicate calls count in this thread's run
           for (Index t : w.own_free_) mesh_.add_free(t);
           w.own_free_.clear();
@@ -1182,6 +1200,8 @@ class Watson {
           if (hints[k] != no_index && !mesh_.is_dead(w.hint_)) hint_ = w.hint_;
           pending.insert(pending.end(), carried[k].begin(), carried[k].end());
         }
+        if (ran_out) margin = std::min(2 * margin, 1.0);
+        if (most_per_point > 0) slots_per_point = std::clamp(most_per_point * (1 + margin), 1.0, 64.0);
         std::sort(pending.begin(), pending.end());  // insertion order
         done += before - pending.size();
         if (options_.progress) options_.progress(done, total);
@@ -1189,9 +1209,12 @@ class Watson {
         vertices_provisional_ += before - pending.size();
         // Fewer than a quarter went in: finish on one thread.
         if (next == order.size() && pending.size() * 4 > before * 3) break;
-        std::size_t aborts = 0;
-        for (const auto& w : workers) aborts += w->stats_.ownership_aborts;
-        if (aborts - aborts_before > 3 * (before - pending.size())) bad_axis[partition_.axis] = true;
+        // An axis is dropped when its round inserted less than one thread would have in the same time
+        // or less than a quarter of its points. A rollback costs about an insertion, so T workers that
+        // insert a fraction e of a round go e·T times as fast as one thread: a sphere's rounds insert
+        // e = 0.33–0.43 on two threads and made two threads slower than one (0.9×) until they stopped.
+        const std::size_t inserted = before - pending.size();
+        if (inserted * std::min<std::size_t>(T, 4) < before) bad_axis[partition_.axis] = true;
       }
       stats_.vertices -= vertices_provisional_;
       vertices_provisional_ = 0;
