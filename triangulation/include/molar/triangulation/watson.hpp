@@ -1203,17 +1203,17 @@ class Watson {
         if (ran_out) margin = std::min(2 * margin, 1.0);
         if (most_per_point > 0) slots_per_point = std::clamp(most_per_point * (1 + margin), 1.0, 64.0);
         std::sort(pending.begin(), pending.end());  // insertion order
-        done += before - pending.size();
+        const std::size_t inserted = before - pending.size();
+        done += inserted;
         if (options_.progress) options_.progress(done, total);
-        stats_.vertices += before - pending.size();  // provisional (merge_stats counts the workers' own)
-        vertices_provisional_ += before - pending.size();
+        stats_.vertices += inserted;  // provisional (merge_stats counts the workers' own)
+        vertices_provisional_ += inserted;
         // Fewer than a quarter went in: finish on one thread.
-        if (next == order.size() && pending.size() * 4 > before * 3) break;
+        if (next == order.size() && inserted * 4 < before) break;
         // An axis is dropped when its round inserted less than one thread would have in the same time
         // or less than a quarter of its points. A rollback costs about an insertion, so T workers that
         // insert a fraction e of a round go e·T times as fast as one thread: a sphere's rounds insert
         // e = 0.33–0.43 on two threads and made two threads slower than one (0.9×) until they stopped.
-        const std::size_t inserted = before - pending.size();
         if (inserted * std::min<std::size_t>(T, 4) < before) bad_axis[partition_.axis] = true;
       }
       stats_.vertices -= vertices_provisional_;
