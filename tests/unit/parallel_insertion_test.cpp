@@ -149,6 +149,24 @@ TEST(ParallelInsertion, WorkersAreHandedTheSlotsTheyUse) {
   EXPECT_LE(double(two.stats.mesh_slots), 1.03 * double(one.stats.mesh_slots));
 }
 
+// Catches: worker 0's predicate calls counted twice. It runs on the calling thread, whose counts its
+// StatsScope already holds when the round adds the workers' counts: 1M uniform points on two
+// threads recorded 65.6 insphere calls per point against 43.3 on one thread, while the core's own
+// conflict tests (every insertion's, rolled-back ones included) were 43.9. Two threads make the
+// one-thread calls plus those of the rolled-back attempts (about 7% of the points, each stopped
+// before its cavity was complete) and of a different insertion order within each slab.
+TEST(ParallelInsertion, PredicateCallsAreCountedOnce) {
+  const auto [one, two] = on_one_and_two_threads(experiments::uniform_cube(100000, 1));
+  ASSERT_GT(two.stats.parallel_rounds, 1u);
+  if (!one.predicate_stats.value("enabled", false)) GTEST_SKIP() << "built with MOLAR_STATS=OFF";
+  const auto calls = [](const DelaunayResult& r, const char* p) {
+    return r.predicate_stats[p]["calls"].get<double>();
+  };
+  EXPECT_NEAR(calls(two, "insphere") / calls(one, "insphere"), 1.0, 0.1);
+  // The worker's own count of its conflict tests, merged separately, says the same.
+  EXPECT_NEAR(calls(two, "insphere") / double(two.stats.conflict_tests), 1.0, 0.02);
+}
+
 // A worker that runs out of slots carries the rest of its list to the next round, and the margin
 // doubles. Stacked contours use 6.3 to 13.4 slots per point from round to round, so at 100 000
 // points one worker runs short (if none does, this case no longer covers the path: pick another).

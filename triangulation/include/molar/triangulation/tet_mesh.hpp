@@ -16,6 +16,7 @@
 ///   (watson.hpp, `VisitTable`), so a slot is its 4 vertices and 4 neighbour codes, 32 bytes.
 #include <algorithm>
 #include <cassert>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -28,6 +29,12 @@
 namespace molar::triangulation {
 
 inline constexpr Index infinite_vertex = 0xFFFFFFFEu;
+
+/// Makes the pages holding [begin, begin + bytes) resident and writable, split over `threads`
+/// threads (Linux `madvise(MADV_POPULATE_WRITE)`, 5.14 and later; elsewhere, or where the kernel
+/// refuses, nothing: the first write faults a page in as before). The memory must be allocated
+/// (private anonymous memory, as the heap's); no byte of it, or of the pages' other bytes, changes.
+void prefault_for_writing(void* begin, std::size_t bytes, unsigned threads) noexcept;
 
 /// Slot of the ghost vertex among a tetrahedron's four, or 4 for a finite one. Every conflict test
 /// and walk step asks: with SSE2 one compare of the four words and a mask (the chain of four
@@ -61,6 +68,7 @@ class TetMesh {
 
   std::size_t slots() const noexcept { return v_.size(); }
   std::size_t alive() const noexcept { return v_.size() - free_.size(); }
+  std::size_t free_slots() const noexcept { return free_.size(); }
 
   Index vertex(Index t, int i) const noexcept { return v_[t][i]; }
   Index& vertex(Index t, int i) noexcept { return v_[t][i]; }
@@ -101,10 +109,25 @@ class TetMesh {
   /// Appends `count` dead slots (not on the free list) and returns the first.
   Index append_dead(std::size_t count) {
     const Index first = static_cast<Index>(v_.size());
+    if (!v_resident_.covers(v_, count)) prefault(std::max<std::size_t>(count, prefault_block), 1);
     v_.resize(v_.size() + count, Tet{no_index, no_index, no_index, no_index});
     n_.resize(n_.size() + 4 * count, no_index);
     return first;
   }
+  /// Makes the pages of the next `count` slots beyond slots() resident, on `threads` threads (nothing
+  /// when they are beyond the reserved capacity). append_dead does it a block ahead on one thread; the
+  /// parallel rounds call it on their threads for the workers' blocks. Why: a first write to a
+  /// fresh page costs a fault per 4 KiB page, one populate call per block costs about 60% of that
+  /// (224 MB, the arrays of a 1M-point mesh: 0.113 s of faults, 0.065 s populated on this machine),
+  /// and two threads populate in about half the time. Before, the rounds' blocks were faulted in
+  /// by the thread that appends them, 85% of the rounds' serial part (1M uniform, two threads).
+  void prefault(std::size_t count, unsigned threads) noexcept {
+    v_resident_.extend(v_, count, threads);
+    n_resident_.extend(n_, 4 * count, threads);
+  }
+  /// Slots append_dead makes resident at a time: 256 KiB of vertex words, 1 MiB of neighbour codes.
+  static constexpr std::size_t prefault_block = 16384;
+
   /// Puts a dead slot (back) on the free list.
   void add_free(Index t) { free_.push_back(t); }
   /// Takes up to `count` slots off the free list into `out`.
@@ -126,6 +149,31 @@ class TetMesh {
   std::vector<Tet> v_;
   std::vector<Index> n_;
   std::vector<Index> free_;
+
+  /// How far an array's allocation is resident: its first `end` elements (prefault).
+  struct Resident {
+    const void* base = nullptr;  ///< the allocation `end` is about; another one starts at its size()
+    std::size_t end = 0;
+    template <class T>
+    bool covers(const std::vector<T>& a, std::size_t count) const noexcept {
+      return a.data() == base && a.size() + count <= end;
+    }
+    template <class T>
+    void extend(std::vector<T>& a, std::size_t count, unsigned threads) noexcept {
+      if (a.data() != base) {
+        base = a.data();
+        end = a.size();
+      }
+      // Beyond the capacity the append reallocates (and the copy writes the new allocation's
+      // pages), so populating the old one's tail would be wasted.
+      if (a.size() + count > a.capacity()) return;
+      const std::size_t from = std::max(end, a.size()), to = a.size() + count;
+      if (to <= from) return;
+      prefault_for_writing(a.data() + from, (to - from) * sizeof(T), threads);
+      end = to;
+    }
+  };
+  Resident v_resident_, n_resident_;
 };
 
 }  // namespace molar::triangulation

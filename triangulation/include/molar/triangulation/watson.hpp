@@ -994,10 +994,15 @@ class Watson {
   /// it): a worker asks about 45 tetrahedra per insertion, and the table spares it a coordinate
   /// load and the comparison with each cut per vertex.
   bool owned(Index t) noexcept {
+    // The pointers and the owner in locals: GCC reloads members after each atomic load (a quarter
+    // of the workers' insert samples were in this loop, 1M uniform points, two threads).
+    const Index* const v = mesh_.vertices(t);
+    const std::uint8_t* const slab = slab_table_;
+    const unsigned me = owner_;
     for (int i = 0; i < 4; ++i) {
-      const Index v = __atomic_load_n(&mesh_.vertex(t, i), __ATOMIC_RELAXED);
-      if (v == infinite_vertex) continue;
-      if (v == no_index || slab_table_[v] != owner_) return false;
+      const Index x = __atomic_load_n(&v[i], __ATOMIC_RELAXED);
+      if (x == infinite_vertex) continue;
+      if (x == no_index || slab[x] != me) return false;
     }
     return true;
   }
@@ -1131,7 +1136,16 @@ class Watson {
         fill_slab_table(T);
         for (auto& l : lists) l.clear();
         for (Index pi : pending) lists[slab_storage_[pi]].push_back(pi);
-        // Hints and slots, handed out on this thread.
+        // Hints and slots, handed out on this thread; the pages of the appended slots are made
+        // resident first, on the round's threads (TetMesh::prefault).
+        const auto slots_for = [&](unsigned k) {
+          return lists[k].empty()
+                     ? std::size_t{0}
+                     : static_cast<std::size_t>(slots_per_point * double(lists[k].size())) + 1024;
+        };
+        std::size_t appended = 0;
+        for (unsigned k = 0; k < T; ++k) appended += slots_for(k);
+        mesh_.prefault(appended - std::min(appended, mesh_.free_slots()), T);
         std::vector<Index> hints(T, no_index);
         for (unsigned k = 0; k < T; ++k) {
           Watson& w = *workers[k];
@@ -1141,7 +1155,7 @@ class Watson {
           handed[k] = 0;
           if (lists[k].empty()) continue;
           hints[k] = owned_start(w, pt(lists[k].front()));
-          const std::size_t need = static_cast<std::size_t>(slots_per_point * double(lists[k].size())) + 1024;
+          const std::size_t need = slots_for(k);
           handed[k] = static_cast<std::ptrdiff_t>(need);
           mesh_.take_free(need, w.own_free_);
           const std::size_t more = need - std::min(need, w.own_free_.size());
@@ -1192,7 +1206,11 @@ class Watson {
           stats_.slot_shortfalls += w.exhausted_ ? 1 : 0;
           if (inserted_k >= 256)
             most_per_point = std::max(most_per_point, double(used_k) / double(inserted_k));
-          B::stats() += counts[k];  // the workers' predicate calls count in this thread's run
+          // The other threads' predicate calls count in this thread's run. Worker 0 runs on this
+          // thread, and its StatsScope already put its calls back into this thread's counts (adding
+          // them again counted them twice: 65.6 insphere calls per point on 1M uniform points on two
+          // threads, 43.9 in fact).
+          if (k != 0) B::stats() += counts[k];
           for (Index t : w.own_free_) mesh_.add_free(t);
           w.own_free_.clear();
           for (Index t = w.bump_; t < w.bump_end_; ++t) mesh_.add_free(t);

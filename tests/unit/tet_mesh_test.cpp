@@ -1,0 +1,100 @@
+// TetMesh's arrays (tet_mesh.hpp): prefault makes the pages of the slots about to be appended
+// resident without changing what the slots hold, so the parallel rounds' blocks are faulted in on
+// the round's threads instead of by the thread that appends them.
+#include <gtest/gtest.h>
+
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "molar/triangulation/tet_mesh.hpp"
+
+namespace {
+
+using namespace molar::triangulation;
+
+/// Share of the whole pages inside [begin, begin + bytes) that are resident (mincore).
+double resident_share(const void* begin, std::size_t bytes) {
+  const std::uintptr_t page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const std::uintptr_t first = (reinterpret_cast<std::uintptr_t>(begin) + page - 1) / page;
+  const std::uintptr_t last = (reinterpret_cast<std::uintptr_t>(begin) + bytes) / page;
+  if (last <= first) return 1.0;
+  std::vector<unsigned char> in(last - first);
+  if (mincore(reinterpret_cast<void*>(first * page), (last - first) * page, in.data()) != 0) return -1.0;
+  std::size_t n = 0;
+  for (unsigned char c : in) n += c & 1u;
+  return double(n) / double(in.size());
+}
+
+bool kernel_populates() {
+#if defined(MADV_POPULATE_WRITE)
+  void* p = mmap(nullptr, 4096, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  const bool ok = p != MAP_FAILED && madvise(p, 4096, MADV_POPULATE_WRITE) == 0;
+  if (p != MAP_FAILED) munmap(p, 4096);
+  return ok;
+#else
+  return false;
+#endif
+}
+
+// Catches: prefault doing nothing (the rounds' blocks faulted in serially again), or populating
+// beyond what it was asked for (resident memory that the mesh never uses counts in the peak).
+TEST(TetMesh, PrefaultMakesTheNextSlotsResidentAndNoMore) {
+  if (!kernel_populates()) GTEST_SKIP() << "the kernel has no MADV_POPULATE_WRITE (Linux 5.14+)";
+  constexpr std::size_t reserved = std::size_t{1} << 22;  // 64 MiB per array: fresh mappings
+  TetMesh mesh;
+  mesh.reserve(reserved);
+  const Tet* v = mesh.vertex_array().data();
+  const Index* n = mesh.neighbour_array().data();
+  // (Not the first pages: an allocator may write there, as ASan fills the first 4 KiB.)
+  const std::size_t later = std::size_t{1} << 20;
+  ASSERT_EQ(resident_share(v + later, (reserved - later) * sizeof(Tet)), 0.0) << "the reservation is not fresh";
+
+  // append_dead populates one block ahead on its thread.
+  const Index first = mesh.append_dead(TetMesh::grow_block);
+  EXPECT_EQ(first, 0u);
+  EXPECT_EQ(resident_share(v, TetMesh::prefault_block * sizeof(Tet)), 1.0);
+  EXPECT_EQ(resident_share(n, 4 * TetMesh::prefault_block * sizeof(Index)), 1.0);
+  EXPECT_EQ(resident_share(v + later, later * sizeof(Tet)), 0.0);
+
+  // The rounds' call: a million slots on two threads, resident before they are appended.
+  mesh.prefault(later, 2);
+  const std::size_t from = mesh.slots();
+  EXPECT_EQ(resident_share(v + from, later * sizeof(Tet)), 1.0);
+  EXPECT_EQ(resident_share(n + 4 * from, 4 * later * sizeof(Index)), 1.0);
+  EXPECT_EQ(resident_share(v + from + later + 1024, later * sizeof(Tet)), 0.0);
+  EXPECT_EQ(resident_share(n + 4 * (from + later + 1024), 4 * later * sizeof(Index)), 0.0);
+
+  // Appending afterwards gives dead slots, as without it.
+  const Index t = mesh.append_dead(later);
+  EXPECT_EQ(t, from);
+  EXPECT_TRUE(mesh.is_dead(t));
+  EXPECT_TRUE(mesh.is_dead(static_cast<Index>(from + later - 1)));
+  EXPECT_EQ(mesh.neighbour(static_cast<Index>(from + later - 1), 3), no_index);
+}
+
+// Asking beyond the reservation populates nothing: the append reallocates, and the copy writes the
+// new allocation's pages. The new allocation is populated from its size on.
+TEST(TetMesh, PrefaultLeavesAnOutgrownAllocationAlone) {
+  if (!kernel_populates()) GTEST_SKIP() << "the kernel has no MADV_POPULATE_WRITE (Linux 5.14+)";
+  const std::size_t reserved = std::size_t{1} << 22, later = std::size_t{1} << 20;
+  TetMesh mesh;
+  mesh.reserve(reserved);
+  const Tet* old = mesh.vertex_array().data();
+  mesh.prefault(reserved + 1, 2);
+  EXPECT_EQ(resident_share(old + later, (reserved - later) * sizeof(Tet)), 0.0);
+  mesh.append_dead(reserved);
+  mesh.append_dead(1);  // reallocates, to twice the size (libstdc++ and libc++ both)
+  ASSERT_EQ(mesh.slots(), reserved + 1);
+  EXPECT_TRUE(mesh.is_dead(static_cast<Index>(reserved)));
+  const auto& v = mesh.vertex_array();
+  ASSERT_NE(v.data(), old);
+  ASSERT_GE(v.capacity(), reserved + 1 + 2 * later);
+  mesh.prefault(later, 2);
+  EXPECT_EQ(resident_share(v.data() + reserved + 1, later * sizeof(Tet)), 1.0);
+  EXPECT_EQ(resident_share(v.data() + reserved + 1 + later + 1024, later * sizeof(Tet)), 0.0);
+}
+
+}  // namespace

@@ -1,0 +1,49 @@
+// Populating the mesh arrays' pages ahead of their first write (tet_mesh.hpp, TetMesh::prefault).
+#include "molar/triangulation/tet_mesh.hpp"
+
+#include <atomic>
+#include <cstdint>
+#include <thread>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
+namespace molar::triangulation {
+
+void prefault_for_writing(void* begin, std::size_t bytes, unsigned threads) noexcept {
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+  // Once the kernel has refused (EINVAL before 5.14, or a policy), the pages fault in on first write.
+  static std::atomic<bool> refused{false};
+  if (refused.load(std::memory_order_relaxed) || bytes == 0) return;
+  static const std::uintptr_t page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  // The pages that hold any of the bytes: a page at either end may also hold other data, which a
+  // populate leaves as it is (it faults the page in as a write would, without writing), so the
+  // page shared by two consecutive calls is not left out by both.
+  const std::uintptr_t first = reinterpret_cast<std::uintptr_t>(begin) / page;
+  const std::uintptr_t last = (reinterpret_cast<std::uintptr_t>(begin) + bytes + page - 1) / page;
+  const std::uintptr_t pages = last - first;
+  const auto populate = [&](std::uintptr_t a, std::uintptr_t b) {
+    if (b > a && madvise(reinterpret_cast<void*>(a * page), (b - a) * page, MADV_POPULATE_WRITE) != 0)
+      refused.store(true, std::memory_order_relaxed);
+  };
+  // A thread is worth its start (tens of microseconds) from a few MiB on.
+  const std::uintptr_t parts = std::min<std::uintptr_t>(std::max(threads, 1u), std::max<std::uintptr_t>(1, pages / 1024));
+  if (parts == 1) return populate(first, last);
+  std::vector<std::thread> helpers;
+  try {
+    for (std::uintptr_t k = 1; k < parts; ++k)
+      helpers.emplace_back(populate, first + pages * k / parts, first + pages * (k + 1) / parts);
+  } catch (...) {  // no thread: the rest is populated here
+    populate(first + pages * (helpers.size() + 1) / parts, last);
+  }
+  populate(first, first + pages / parts);
+  for (auto& h : helpers) h.join();
+#else
+  (void)begin, (void)bytes, (void)threads;
+#endif
+}
+
+}  // namespace molar::triangulation
