@@ -1,15 +1,14 @@
 // TetMesh's arrays (tet_mesh.hpp): prefault makes the pages of the slots about to be appended
 // resident without changing what the slots hold, so the parallel rounds' blocks are faulted in on
 // the round's threads instead of by the thread that appends them.
-#include <gtest/gtest.h>
+#include "molar/triangulation/tet_mesh.hpp"
 
+#include <gtest/gtest.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
 #include <cstdint>
 #include <vector>
-
-#include "molar/triangulation/tet_mesh.hpp"
 
 namespace {
 
@@ -50,7 +49,8 @@ TEST(TetMesh, PrefaultMakesTheNextSlotsResidentAndNoMore) {
   const Index* n = mesh.neighbour_array().data();
   // (Not the first pages: an allocator may write there, as ASan fills the first 4 KiB.)
   const std::size_t later = std::size_t{1} << 20;
-  ASSERT_EQ(resident_share(v + later, (reserved - later) * sizeof(Tet)), 0.0) << "the reservation is not fresh";
+  ASSERT_EQ(resident_share(v + later, (reserved - later) * sizeof(Tet)), 0.0)
+      << "the reservation is not fresh";
 
   // append_dead populates one block ahead on its thread.
   const Index first = mesh.append_dead(TetMesh::grow_block);

@@ -30,7 +30,8 @@ void prefault_for_writing(void* begin, std::size_t bytes, unsigned threads) noex
       refused.store(true, std::memory_order_relaxed);
   };
   // A thread is worth its start (tens of microseconds) from a few MiB on.
-  const std::uintptr_t parts = std::min<std::uintptr_t>(std::max(threads, 1u), std::max<std::uintptr_t>(1, pages / 1024));
+  const std::uintptr_t parts =
+      std::min<std::uintptr_t>(std::max(threads, 1u), std::max<std::uintptr_t>(1, pages / 1024));
   if (parts == 1) return populate(first, last);
   std::vector<std::thread> helpers;
   try {
