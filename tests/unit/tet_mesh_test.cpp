@@ -27,6 +27,10 @@ double resident_share(const void* begin, std::size_t bytes) {
   return double(n) / double(in.size());
 }
 
+/// Slots in 2 MiB: the checks for "not resident" start this far beyond a populated range, since
+/// with transparent huge pages set to `always` a fault may bring in the whole 2 MiB page around it.
+constexpr std::size_t huge_page_slots = (std::size_t{2} << 20) / sizeof(Tet);
+
 bool kernel_populates() {
 #if defined(MADV_POPULATE_WRITE)
   void* p = mmap(nullptr, 4096, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
@@ -64,8 +68,8 @@ TEST(TetMesh, PrefaultMakesTheNextSlotsResidentAndNoMore) {
   const std::size_t from = mesh.slots();
   EXPECT_EQ(resident_share(v + from, later * sizeof(Tet)), 1.0);
   EXPECT_EQ(resident_share(n + 4 * from, 4 * later * sizeof(Index)), 1.0);
-  EXPECT_EQ(resident_share(v + from + later + 1024, later * sizeof(Tet)), 0.0);
-  EXPECT_EQ(resident_share(n + 4 * (from + later + 1024), 4 * later * sizeof(Index)), 0.0);
+  EXPECT_EQ(resident_share(v + from + later + huge_page_slots, later * sizeof(Tet)), 0.0);
+  EXPECT_EQ(resident_share(n + 4 * (from + later + huge_page_slots), 4 * later * sizeof(Index)), 0.0);
 
   // Appending afterwards gives dead slots, as without it.
   const Index t = mesh.append_dead(later);
@@ -94,7 +98,7 @@ TEST(TetMesh, PrefaultLeavesAnOutgrownAllocationAlone) {
   ASSERT_GE(v.capacity(), reserved + 1 + 2 * later);
   mesh.prefault(later, 2);
   EXPECT_EQ(resident_share(v.data() + reserved + 1, later * sizeof(Tet)), 1.0);
-  EXPECT_EQ(resident_share(v.data() + reserved + 1 + later + 1024, later * sizeof(Tet)), 0.0);
+  EXPECT_EQ(resident_share(v.data() + reserved + 1 + later + huge_page_slots, later * sizeof(Tet)), 0.0);
 }
 
 }  // namespace
