@@ -68,7 +68,6 @@ class TetMesh {
 
   std::size_t slots() const noexcept { return v_.size(); }
   std::size_t alive() const noexcept { return v_.size() - free_.size(); }
-  std::size_t free_slots() const noexcept { return free_.size(); }
 
   Index vertex(Index t, int i) const noexcept { return v_[t][i]; }
   Index& vertex(Index t, int i) noexcept { return v_[t][i]; }

@@ -46,6 +46,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <span>
 #include <string>
 #include <thread>
@@ -1103,7 +1104,6 @@ class Watson {
       // peak fell from 301 to 284 MB. Stacked contours use 6.3 to 13.4 per point from round to
       // round, so the margin has to grow there.
       double slots_per_point = 8, margin = 1.0 / 16;
-      std::vector<std::ptrdiff_t> handed(T);
       for (std::size_t round = 0; round < 64; ++round) {
         // A round inserts what the last one carried over and as many new points as the mesh has
         // vertices (the BRIO rounds' doubling): a point rolled back near a slab boundary is retried
@@ -1136,31 +1136,32 @@ class Watson {
         fill_slab_table(T);
         for (auto& l : lists) l.clear();
         for (Index pi : pending) lists[slab_storage_[pi]].push_back(pi);
-        // Hints and slots, handed out on this thread; the pages of the appended slots are made
-        // resident first, on the round's threads (TetMesh::prefault).
-        const auto slots_for = [&](unsigned k) {
+        // Hints and slots, handed out on this thread: a share of the free list, then dead slots
+        // appended, whose pages are made resident first on the round's threads (TetMesh::prefault).
+        const auto slots_for = [&](unsigned k) {  // also what a worker's use is counted against
           return lists[k].empty()
                      ? std::size_t{0}
                      : static_cast<std::size_t>(slots_per_point * double(lists[k].size())) + 1024;
         };
-        std::size_t appended = 0;
-        for (unsigned k = 0; k < T; ++k) appended += slots_for(k);
-        mesh_.prefault(appended - std::min(appended, mesh_.free_slots()), T);
         std::vector<Index> hints(T, no_index);
+        std::vector<std::size_t> more(T, 0);
         for (unsigned k = 0; k < T; ++k) {
           Watson& w = *workers[k];
           w.slab_table_ = slab_storage_.data();
           w.aborted_ = w.exhausted_ = false;
           w.own_free_.clear();
-          handed[k] = 0;
           if (lists[k].empty()) continue;
           hints[k] = owned_start(w, pt(lists[k].front()));
           const std::size_t need = slots_for(k);
-          handed[k] = static_cast<std::ptrdiff_t>(need);
           mesh_.take_free(need, w.own_free_);
-          const std::size_t more = need - std::min(need, w.own_free_.size());
-          w.bump_ = mesh_.append_dead(more);
-          w.bump_end_ = w.bump_ + static_cast<Index>(more);
+          more[k] = need - std::min(need, w.own_free_.size());
+        }
+        mesh_.prefault(std::accumulate(more.begin(), more.end(), std::size_t{0}), T);
+        for (unsigned k = 0; k < T; ++k) {
+          if (more[k] == 0) continue;
+          Watson& w = *workers[k];
+          w.bump_ = mesh_.append_dead(more[k]);
+          w.bump_end_ = w.bump_ + static_cast<Index>(more[k]);
         }
         const std::size_t before = pending.size();
         auto work = [&](unsigned k) {
@@ -1201,7 +1202,8 @@ class Watson {
           }
           const std::size_t inserted_k = lists[k].size() - carried[k].size();
           const std::ptrdiff_t used_k =
-              handed[k] - static_cast<std::ptrdiff_t>(w.own_free_.size() + (w.bump_end_ - w.bump_));
+              static_cast<std::ptrdiff_t>(slots_for(k)) -
+              static_cast<std::ptrdiff_t>(w.own_free_.size() + (w.bump_end_ - w.bump_));
           ran_out = ran_out || w.exhausted_;
           stats_.slot_shortfalls += w.exhausted_ ? 1 : 0;
           if (inserted_k >= 256)
