@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <numeric>
 #include <vector>
 
@@ -56,6 +57,22 @@ TEST(Random, ShuffleIsAReproduciblePermutation) {
   int fixed = 0;
   for (int i = 0; i < 1000; ++i) fixed += a[i] == i;
   EXPECT_LT(fixed, 10);  // a uniform permutation fixes about one element
+}
+
+// Catches: the shuffle's draws made ahead (for the prefetch) taken in another order, or one too
+// many or too few near the window's size, which changes the permutation, hence every BRIO order and
+// every order-dependent mesh, from one version to the next.
+TEST(Random, ShuffleIsFisherYatesWithTheGeneratorsDraws) {
+  for (const std::size_t n : {0, 1, 2, 3, 15, 16, 17, 18, 33, 1000}) {
+    std::vector<std::uint64_t> a(n), b(n);
+    std::iota(a.begin(), a.end(), 0);
+    std::iota(b.begin(), b.end(), 0);
+    SplitMix64 ra(11), rb(11);
+    molar::triangulation::shuffle(std::span(a), ra);
+    for (std::size_t i = n; i > 1; --i) std::swap(b[i - 1], b[rb.below(i)]);
+    EXPECT_EQ(a, b) << n << " items";
+    EXPECT_EQ(ra(), rb()) << n << " items: the generator is left where the plain shuffle leaves it";
+  }
 }
 
 }  // namespace

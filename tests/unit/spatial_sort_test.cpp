@@ -124,6 +124,21 @@ TEST(SpatialSort, ParallelOrdersAreTheSequentialPermutation) {
   }
 }
 
+// Catches: a block of the parallel gather written at another block's place, or a point skipped at
+// a block boundary.
+TEST(SpatialSort, GatherInOrderCopiesEachPointToItsRank) {
+  const auto points = experiments::family("uniform", 200000, 4);
+  const std::vector<Index> order = triangulation::insertion_order(points, InsertionOrder::brio, 3, 1);
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    std::vector<double> out(3 * order.size(), -1.0);
+    triangulation::gather_in_order(points, order, out.data(), threads);
+    std::size_t wrong = 0;
+    for (std::size_t k = 0; k < order.size(); ++k)
+      for (int c = 0; c < 3; ++c) wrong += out[3 * k + c] != points[order[k]][c];
+    EXPECT_EQ(wrong, 0u) << threads << " threads";
+  }
+}
+
 TEST(SpatialSort, BatchOrderOnThreadsIsTheSequentialOne) {
   const auto points = experiments::family("uniform", 400000, 9);
   std::vector<Index> a(points.size() / 2), b;

@@ -189,6 +189,16 @@ void hilbert_sort(const PointSet& points, std::span<Index> indices, unsigned thr
   indices_of(keys, words, indices, threads);
 }
 
+void gather_in_order(const PointSet& points, std::span<const Index> order, double* out, unsigned threads) {
+  in_blocks(threads, order.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+    constexpr std::size_t ahead = 16;
+    for (std::size_t k = begin; k < end; ++k) {
+      if (k + ahead < end) __builtin_prefetch(points[order[k + ahead]]);
+      std::copy_n(points[order[k]], 3, out + 3 * k);
+    }
+  });
+}
+
 std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order, std::uint64_t seed,
                                    unsigned threads) {
   std::vector<Index> idx(points.size());

@@ -21,6 +21,7 @@
 #include "molar/triangulation/clock.hpp"
 #include "molar/triangulation/spatial_sort.hpp"
 #include "molar/triangulation/strategy.hpp"
+#include "molar/triangulation/tet_mesh.hpp"
 #include "molar/triangulation/triangulation.hpp"
 #include "molar/triangulation/watson.hpp"
 
@@ -115,8 +116,12 @@ class BasicTriangulation final : public Triangulation {
       // The copy in insertion order replaces the caller's buffer, which goes now, before the mesh
       // grows (so the build's peak has one copy); take() puts the points back in input order in
       // place. The order is the names.
+      // Its pages populated on the insertion's threads first: resize then zeroes resident pages
+      // (10M points: 240 MB, whose first writes took a tenth of a second on one thread).
+      local_.reserve(3 * n);
+      prefault_for_writing(local_.data(), 3 * n * sizeof(double), core_.thread_count());
       local_.resize(3 * n);
-      for (std::size_t k = 0; k < n; ++k) std::copy_n(input[order[k]], 3, local_.data() + 3 * k);
+      gather_in_order(input, order, local_.data(), core_.thread_count());
       std::vector<double>().swap(*owned);
       name_ = std::move(order);
     } else {

@@ -63,10 +63,22 @@ class SplitMix64 {
 };
 
 /// Fisher–Yates shuffle with SplitMix64::below: the same permutation on every platform.
+/// The draws are made `ahead` swaps early (the same draws in the same order) so that the item each
+/// swap reads at random is prefetched: on 10M words (BRIO's shuffle) the swaps were cache misses
+/// one after another, 0.14 s, and 0.09 s with the prefetch.
 template <class T>
 void shuffle(std::span<T> items, SplitMix64& rng) noexcept {
-  for (std::size_t i = items.size(); i > 1; --i) {
-    const std::size_t j = static_cast<std::size_t>(rng.below(i));
+  constexpr std::size_t ahead = 16;
+  std::size_t drawn[ahead];
+  std::size_t next = items.size();  // the i of the next draw
+  const auto draw = [&](std::size_t slot) {
+    drawn[slot] = static_cast<std::size_t>(rng.below(next--));
+    __builtin_prefetch(&items[drawn[slot]], 1);
+  };
+  for (std::size_t k = 0; k < ahead && next > 1; ++k) draw(k);
+  for (std::size_t i = items.size(), slot = 0; i > 1; --i, slot = (slot + 1) % ahead) {
+    const std::size_t j = drawn[slot];
+    if (next > 1) draw(slot);
     std::swap(items[i - 1], items[j]);
   }
 }

@@ -43,4 +43,9 @@ std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order,
 void order_indices(const PointSet& points, std::span<Index> indices, InsertionOrder order, std::uint64_t seed,
                    unsigned threads = 1);
 
+/// Writes the coordinates of points[order[k]] to out[3k .. 3k+2] for every k, on `threads`
+/// threads (blocks of at least 2^15 points), prefetching a few points ahead: the order is
+/// scattered over the input, so each read is a likely cache miss. `out` holds 3·order.size().
+void gather_in_order(const PointSet& points, std::span<const Index> order, double* out, unsigned threads = 1);
+
 }  // namespace molar::triangulation

@@ -18,6 +18,7 @@
 #include <cassert>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -109,8 +110,15 @@ class TetMesh {
   Index append_dead(std::size_t count) {
     const Index first = static_cast<Index>(v_.size());
     if (!v_resident_.covers(v_, count)) prefault(std::max<std::size_t>(count, prefault_block), 1);
-    v_.resize(v_.size() + count, Tet{no_index, no_index, no_index, no_index});
-    n_.resize(n_.size() + 4 * count, no_index);
+    // Zeroed by resize, then every byte set, since no_index is all ones. resize(n, Tet{no_index, …})
+    // compiled (GCC 12, -O2) to a loop that rebuilt part of the value on the stack for each slot
+    // and read it back whole, a store-forwarding stall per 16 bytes: 2–3.6 GB/s, 3% of a one-thread
+    // build's samples (10M uniform points) and 0.6 s of the serial part of the rounds on two threads.
+    static_assert(no_index == ~Index{0});
+    v_.resize(v_.size() + count);
+    n_.resize(n_.size() + 4 * count);
+    std::memset(static_cast<void*>(v_.data() + first), 0xFF, count * sizeof(Tet));
+    std::memset(n_.data() + 4 * std::size_t(first), 0xFF, 4 * count * sizeof(Index));
     return first;
   }
   /// Makes the pages of the next `count` slots beyond slots() resident, on `threads` threads (nothing
