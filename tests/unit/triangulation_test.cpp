@@ -26,6 +26,10 @@ using triangulation::Index;
 using triangulation::Location;
 using triangulation::PointSet;
 
+std::string o_name(triangulation::HullMode hull) {
+  return hull == triangulation::HullMode::box ? "box hull" : "infinite hull";
+}
+
 PointSet slice(const PointSet& p, std::size_t first, std::size_t last) {
   PointSet s;
   s.xyz.assign(p.xyz.begin() + 3 * std::ptrdiff_t(first), p.xyz.begin() + 3 * std::ptrdiff_t(last));
@@ -149,27 +153,79 @@ TEST(TriangulationObject, BorrowingTheCoordinatesChangesNothing) {
   }
 }
 
+// Catches: take()'s compaction on threads (each part compacted to its front, then moved down to its
+// ranks) losing, repeating or misplacing a part, or renumbering a neighbour across parts wrongly.
+// The strategies and hull chosen here insert on one thread whatever the thread count, so the mesh's
+// slots are the same and the arrays taken must be too — for the borrowing path (reject, infinite
+// hull, with a duplicate group) and the copying one (box hull). 60k points: about 400k slots, three
+// parts on three threads.
+TEST(TriangulationObject, TakeOnThreadsHandsBackTheOneThreadArrays) {
+  PointSet points = experiments::uniform_cube(60000, 12);
+  for (std::size_t i = 0; i < 60000; i += 997) points.push_back(points[i][0], points[i][1], points[i][2]);
+  for (const auto hull : {triangulation::HullMode::infinite, triangulation::HullMode::box}) {
+    std::vector<triangulation::DelaunayResult> runs;
+    for (const unsigned threads : {1u, 2u, 3u}) {
+      DelaunayOptions o;
+      o.predicates = "adaptive";
+      o.strategy = hull == triangulation::HullMode::box ? "symbolic" : "reject";
+      o.hull = hull;
+      o.threads = threads;
+      auto t = degeneracy::make_triangulation(o);
+      PointSet lent = points;
+      ASSERT_TRUE(t->build(std::move(lent)));
+      runs.push_back(t->take());
+      ASSERT_EQ(runs.back().stats.threads, 1u) << "the insertion is sequential here";
+    }
+    const auto& one = runs.front();
+    EXPECT_GT(one.stats.duplicates, 50u);
+    for (std::size_t k = 1; k < runs.size(); ++k) {
+      const std::string what = std::to_string(k + 1) + " threads, " + o_name(hull);
+      EXPECT_EQ(runs[k].tets, one.tets) << what;
+      EXPECT_EQ(runs[k].neighbours, one.neighbours) << what;
+      EXPECT_EQ(runs[k].duplicate_of, one.duplicate_of) << what;
+      EXPECT_EQ(runs[k].input_xyz, one.input_xyz) << what;
+    }
+    // And the arrays are a mesh: every neighbour code names a tetrahedron whose face is this one's.
+    std::size_t wrong = 0;
+    for (std::size_t t = 0; t < one.tets.size(); ++t)
+      for (int f = 0; f < 4; ++f) {
+        const Index code = one.neighbours[4 * t + f];
+        if (code == triangulation::no_index) continue;
+        wrong += one.neighbours[code] != 4 * t + f;
+      }
+    EXPECT_EQ(wrong, 0u) << o_name(hull);
+  }
+}
+
 // Catches: the in-place permutation of take() after borrowing leaving a record short of its
 // destination or overwriting one — in the one-block case and in the two-pass one (more than 2^14
-// records: blocks, then cycles within each), for random, reversed and identity permutations.
+// records: blocks, then cycles within each), for random, reversed and identity permutations, and
+// with the cycles within blocks on 1 to 3 threads (262144 records: 16 blocks, so two or three parts;
+// 1M: 62 blocks).
 TEST(TriangulationObject, RecordsReachTheirDestinationsInPlace) {
   std::mt19937 rng(11);
-  for (const std::size_t n : {0, 1, 7, 16384, 16385, 100003, 262144}) {
+  for (const std::size_t n : {0, 1, 7, 16384, 16385, 100003, 262144, 1000000}) {
     for (int kind = 0; kind < 3; ++kind) {
-      std::vector<Index> to(n);
-      std::iota(to.begin(), to.end(), Index{0});
-      if (kind == 0) std::shuffle(to.begin(), to.end(), rng);
-      if (kind == 1) std::reverse(to.begin(), to.end());
-      std::vector<std::uint64_t> payload(n);
-      for (std::size_t i = 0; i < n; ++i) payload[i] = 1000000007ull * i + 3;
-      std::vector<std::uint64_t> expected(n);
-      for (std::size_t i = 0; i < n; ++i) expected[to[i]] = payload[i];
-      triangulation::permute_to_destinations(std::span<Index>(to), [&](std::size_t i, std::size_t j) {
-        std::swap(to[i], to[j]);
-        std::swap(payload[i], payload[j]);
-      });
-      EXPECT_EQ(payload, expected) << n << " " << kind;
-      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(to[i], i) << n << " " << kind;
+      for (const unsigned threads : {1u, 2u, 3u}) {
+        std::vector<Index> to(n);
+        std::iota(to.begin(), to.end(), Index{0});
+        if (kind == 0) std::shuffle(to.begin(), to.end(), rng);
+        if (kind == 1) std::reverse(to.begin(), to.end());
+        std::vector<std::uint64_t> payload(n);
+        for (std::size_t i = 0; i < n; ++i) payload[i] = 1000000007ull * i + 3;
+        std::vector<std::uint64_t> expected(n);
+        for (std::size_t i = 0; i < n; ++i) expected[to[i]] = payload[i];
+        triangulation::permute_to_destinations(
+            std::span<Index>(to),
+            [&](std::size_t i, std::size_t j) {
+              std::swap(to[i], to[j]);
+              std::swap(payload[i], payload[j]);
+            },
+            threads);
+        EXPECT_EQ(payload, expected) << n << " " << kind << " " << threads << " threads";
+        for (std::size_t i = 0; i < n; ++i)
+          ASSERT_EQ(to[i], i) << n << " " << kind << " " << threads << " threads";
+      }
     }
   }
 }

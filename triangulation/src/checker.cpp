@@ -44,6 +44,8 @@
 #include <utility>
 #include <vector>
 
+#include "molar/triangulation/in_parallel.hpp"
+
 namespace molar::triangulation {
 namespace {
 
@@ -81,33 +83,6 @@ inline Face face_of(const Tet& t, int f) {
 }
 
 int sign_of(CGAL::Sign s) { return static_cast<int>(s); }
-
-/// Runs body(k, begin, end) for k = 0 .. parts-1 on the contiguous ranges [begin, end) that split
-/// [0, n) evenly, one thread per part (part 0 on the calling thread). An exception in any part is
-/// rethrown here after every thread has finished.
-template <class Body>
-void in_parallel(unsigned parts, std::size_t n, const Body& body) {
-  const auto bound = [&](unsigned k) { return n * k / parts; };
-  if (parts <= 1) {
-    body(0u, std::size_t{0}, n);
-    return;
-  }
-  std::vector<std::exception_ptr> errors(parts);
-  std::vector<std::thread> pool;
-  pool.reserve(parts - 1);
-  const auto guarded = [&](unsigned k) {
-    try {
-      body(k, bound(k), bound(k + 1));
-    } catch (...) {
-      errors[k] = std::current_exception();
-    }
-  };
-  for (unsigned k = 1; k < parts; ++k) pool.emplace_back(guarded, k);
-  guarded(0);
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
-}
 
 /// Runs body(c, begin, end) for the `chunks` contiguous ranges that split [0, n) evenly, claimed by
 /// `threads` threads in turn (an atomic counter): for passes whose cost per element varies along

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "molar/triangulation/bounding_box.hpp"
+#include "molar/triangulation/in_parallel.hpp"
 #include "molar/triangulation/random.hpp"
 
 namespace molar::triangulation {
@@ -58,20 +59,11 @@ namespace {
 /// The smallest block worth a thread: starting one costs about as much as keying 2^15 points.
 constexpr std::size_t min_block = std::size_t(1) << 15;
 
-/// Runs body(k, begin, end) for `parts` contiguous blocks of [0, n) on `parts` threads (block 0 on
-/// this one). Every step below writes only its own block, so the result is that of one thread.
+/// Runs body(k, begin, end) for up to `parts` contiguous blocks of [0, n), one thread each (block 0
+/// on this one). Every step below writes only its own block, so the result is that of one thread.
 template <class Body>
 void in_blocks(unsigned parts, std::size_t n, const Body& body) {
-  parts = static_cast<unsigned>(std::clamp<std::size_t>(n / min_block, 1, std::max(1u, parts)));
-  if (parts <= 1) {
-    body(0u, std::size_t{0}, n);
-    return;
-  }
-  std::vector<std::thread> threads;
-  for (unsigned k = 1; k < parts; ++k)
-    threads.emplace_back([&, k] { body(k, n * k / parts, n * (k + 1) / parts); });
-  body(0u, std::size_t{0}, n / parts);
-  for (auto& t : threads) t.join();
+  in_parallel(parts_for(n, parts, min_block), n, body);
 }
 
 /// Hilbert keys on one grid over the bounding box of `indices`, packed with the index into one
@@ -126,8 +118,7 @@ class HilbertKeys {
 /// bits), so the sorted sequence, hence the order, is the same for every thread count.
 void parallel_sort(std::uint64_t* words, std::size_t n, unsigned threads,
                    std::vector<std::uint64_t>& buffer) {
-  const unsigned parts =
-      static_cast<unsigned>(std::clamp<std::size_t>(n / min_block, 1, std::max(1u, threads)));
+  const unsigned parts = parts_for(n, threads, min_block);
   if (parts <= 1) {
     std::sort(words, words + n);
     return;

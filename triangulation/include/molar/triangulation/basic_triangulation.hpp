@@ -9,6 +9,7 @@
 #include <malloc.h>
 #endif
 #include <bit>
+#include <cstring>
 #include <numeric>
 #include <span>
 #include <stdexcept>
@@ -19,6 +20,7 @@
 #include "molar/predicates/stats.hpp"
 #include "molar/triangulation/bounding_box.hpp"
 #include "molar/triangulation/clock.hpp"
+#include "molar/triangulation/in_parallel.hpp"
 #include "molar/triangulation/spatial_sort.hpp"
 #include "molar/triangulation/strategy.hpp"
 #include "molar/triangulation/tet_mesh.hpp"
@@ -42,9 +44,11 @@ inline void append_box(std::vector<double>& coords, const BoundingBox& box, doub
 /// Following the permutation's cycles directly would chase one cache miss after another (a random
 /// permutation of 10M points: seconds); instead a first pass moves every record into its target's
 /// block of `block` positions (American flag sort: one write stream per block, the blocks' fronts stay
-/// in cache), and a second pass cycles within each block, which fits in the L2 cache.
+/// in cache), and a second pass cycles within each block, which fits in the L2 cache. The second
+/// pass runs on `threads` threads, each on whole blocks (a swap then stays inside one thread's
+/// blocks); the first one, whose swaps cross the blocks, on this one.
 template <class Swap>
-void permute_to_destinations(std::span<Index> to, Swap&& swap) {
+void permute_to_destinations(std::span<Index> to, Swap&& swap, unsigned threads = 1) {
   constexpr std::size_t block_bits = 14, block = std::size_t(1) << block_bits;
   const std::size_t n = to.size(), blocks = (n + block - 1) / block;
   const auto place_within = [&](std::size_t begin, std::size_t end) {
@@ -65,7 +69,9 @@ void permute_to_destinations(std::span<Index> to, Swap&& swap) {
       }
     }
   }
-  for (std::size_t b = 0; b < blocks; ++b) place_within(b * block, std::min(n, (b + 1) * block));
+  in_parallel(parts_for(blocks, threads, 4), blocks, [&](unsigned, std::size_t first, std::size_t last) {
+    for (std::size_t b = first; b < last; ++b) place_within(b * block, std::min(n, (b + 1) * block));
+  });
 }
 
 template <class B, class S>
@@ -399,11 +405,14 @@ class BasicTriangulation final : public Triangulation {
     // Local id k is input point name_[k]: the duplicate table and the coordinates go there.
     local_.resize(3 * inputs_);
     double* xyz = local_.data();
-    permute_to_destinations(std::span<Index>(name_), [&](std::size_t i, std::size_t j) {
-      std::swap(name_[i], name_[j]);
-      std::swap(dup[i], dup[j]);
-      std::swap_ranges(xyz + 3 * i, xyz + 3 * i + 3, xyz + 3 * j);
-    });
+    permute_to_destinations(
+        std::span<Index>(name_),
+        [&](std::size_t i, std::size_t j) {
+          std::swap(name_[i], name_[j]);
+          std::swap(dup[i], dup[j]);
+          std::swap_ranges(xyz + 3 * i, xyz + 3 * i + 3, xyz + 3 * j);
+        },
+        core_.thread_count());
     r.duplicate_of = std::move(dup);
     dup.clear();
     r.input_xyz = std::move(local_);
@@ -414,27 +423,48 @@ class BasicTriangulation final : public Triangulation {
   /// Compacts the finite tetrahedra in place (the old → new index map is a rank over a bit per
   /// slot, 12 bytes per 64 slots), renames their vertices by `final_of` and hands the arrays to r
   /// without a copy: peak memory stays that of the mesh. Returns the tetrahedra kept.
+  /// On the core's threads: each takes a part of the slots (whole 64-slot words of the map) and
+  /// compacts it to the part's own front, where it reads only its own slots and the (read-only)
+  /// names and map; the parts then move down to their ranks in turn. The renaming's loads of
+  /// names are cache misses at 10M points (40 MB of names): extraction took 2.4 s on one thread.
   template <class Final>
   Index compact_into(DelaunayResult& r, const Final& final_of) {
     TetMesh& mesh = core_.mesh();
     auto& tv = mesh.vertex_array();
     auto& tn = mesh.neighbour_array();
-    const std::size_t slots = mesh.slots();
+    const std::size_t slots = mesh.slots(), words = (slots + 63) / 64;
+    const unsigned parts = parts_for(words, core_.thread_count(), 1024);
+    const auto part_begin = [&](unsigned k) { return std::min(slots, 64 * (words * k / parts)); };
     KeptRanks map(slots);
-    for (std::size_t t = 0; t < slots; ++t)
-      if (keep(mesh, t)) map.set(t);
+    in_parallel(parts, parts, [&](unsigned k, std::size_t, std::size_t) {
+      for (std::size_t t = part_begin(k), end = part_begin(k + 1); t < end; ++t)
+        if (keep(mesh, t)) map.set(t);
+    });
     const Index kept = map.finish();
-    for (std::size_t t = 0; t < slots; ++t) {
-      const Index k = map[t];
-      if (k == no_index) continue;
-      Tet v = tv[t];
-      for (auto& x : v) x = final_of(x);
-      tv[k] = v;
-      for (int f = 0; f < 4; ++f) {
-        const Index code = tn[4 * t + f];
-        const Index u = map[code >> 2];
-        tn[4 * k + f] = u == no_index ? no_index : 4 * u + (code & 3u);
+    std::vector<std::size_t> part_kept(parts, 0);
+    in_parallel(parts, parts, [&](unsigned k, std::size_t, std::size_t) {
+      std::size_t w = part_begin(k);  // the next slot written: never past t, and inside the part
+      for (std::size_t t = w, end = part_begin(k + 1); t < end; ++t) {
+        if (!map.kept(t)) continue;
+        Tet v = tv[t];
+        for (auto& x : v) x = final_of(x);
+        Index n[4];
+        for (int f = 0; f < 4; ++f) {
+          const Index code = tn[4 * t + f];
+          const Index u = map[code >> 2];
+          n[f] = u == no_index ? no_index : 4 * u + (code & 3u);
+        }
+        tv[w] = v;
+        std::copy_n(n, 4, tn.data() + 4 * w);
+        ++w;
       }
+      part_kept[k] = w - part_begin(k);
+    });
+    // Part k's tetrahedra go after those of the parts before it, which are already in place.
+    for (std::size_t k = 1, to = part_kept[0]; k < parts; to += part_kept[k++]) {
+      const std::size_t from = part_begin(static_cast<unsigned>(k));
+      std::memmove(static_cast<void*>(tv.data() + to), tv.data() + from, part_kept[k] * sizeof(Tet));
+      std::memmove(tn.data() + 4 * std::size_t(to), tn.data() + 4 * from, 4 * part_kept[k] * sizeof(Index));
     }
     tv.resize(kept);
     tn.resize(4 * std::size_t(kept));
@@ -461,22 +491,36 @@ class BasicTriangulation final : public Triangulation {
    public:
     explicit KeptRanks(std::size_t slots) : bits_((slots + 63) / 64, 0), before_(bits_.size(), 0) {}
     void set(std::size_t t) noexcept { bits_[t >> 6] |= std::uint64_t(1) << (t & 63); }
+    bool kept(std::size_t t) const noexcept { return (bits_[t >> 6] >> (t & 63)) & 1u; }
     /// Computes the counts; returns the number kept.
     Index finish() noexcept {
       Index n = 0;
       for (std::size_t b = 0; b < bits_.size(); ++b) {
         before_[b] = n;
-        n += static_cast<Index>(std::popcount(bits_[b]));
+        n += ones(bits_[b]);
       }
       return n;
     }
     Index operator[](std::size_t t) const noexcept {
       const std::uint64_t w = bits_[t >> 6], bit = std::uint64_t(1) << (t & 63);
       if (!(w & bit)) return no_index;
-      return before_[t >> 6] + static_cast<Index>(std::popcount(w & (bit - 1)));
+      return before_[t >> 6] + ones(w & (bit - 1));
     }
 
    private:
+    /// std::popcount where the target has the instruction; elsewhere (x86-64 without -mpopcnt) GCC
+    /// calls libgcc's __popcountdi2 for it, 1.3% of a 10M-point run's samples, so the same
+    /// bit-parallel sum is written here, inline.
+    static Index ones(std::uint64_t x) noexcept {
+#if defined(__POPCNT__) || !(defined(__x86_64__) || defined(__i386__))
+      return static_cast<Index>(std::popcount(x));
+#else
+      x -= (x >> 1) & 0x5555555555555555ull;
+      x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
+      x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0full;
+      return static_cast<Index>((x * 0x0101010101010101ull) >> 56);
+#endif
+    }
     std::vector<std::uint64_t> bits_;
     std::vector<Index> before_;
   };
