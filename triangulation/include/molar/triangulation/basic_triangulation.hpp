@@ -376,7 +376,7 @@ class BasicTriangulation final : public Triangulation {
       std::vector<double>().swap(local_);
       r.input_xyz = std::move(returned_xyz_);
       const Naming nm = naming(ids);
-      const Index kept = compact_into(r, [&](Index v) { return nm.final[v]; });
+      const Index kept = compact_into(r, nm.final.data());
       finish_result(r, nm, kept);
     }
     r.stats.seconds_extract = clock.seconds();
@@ -394,7 +394,7 @@ class BasicTriangulation final : public Triangulation {
     Naming nm;
     if (core_.stats().duplicates) nm = naming(inputs_);  // a group is named by its smallest index
     const auto final_of = [&](Index v) { return nm.final.empty() ? name_[v] : nm.final[v]; };
-    const Index kept = compact_into(r, final_of);
+    const Index kept = compact_into(r, nm.final.empty() ? name_.data() : nm.final.data());
     for (Index k : core_.unresolved()) r.unresolved.push_back(name_[k]);
     std::sort(r.unresolved.begin(), r.unresolved.end());
     r.stats.unresolved = r.unresolved.size();
@@ -421,14 +421,13 @@ class BasicTriangulation final : public Triangulation {
   }
 
   /// Compacts the finite tetrahedra in place (the old → new index map is a rank over a bit per
-  /// slot, 12 bytes per 64 slots), renames their vertices by `final_of` and hands the arrays to r
+  /// slot, 12 bytes per 64 slots), renames their vertices by `names` and hands the arrays to r
   /// without a copy: peak memory stays that of the mesh. Returns the tetrahedra kept.
   /// On the core's threads: each takes a part of the slots (whole 64-slot words of the map) and
   /// compacts it to the part's own front, where it reads only its own slots and the (read-only)
   /// names and map; the parts then move down to their ranks in turn. The renaming's loads of
   /// names are cache misses at 10M points (40 MB of names): extraction took 2.4 s on one thread.
-  template <class Final>
-  Index compact_into(DelaunayResult& r, const Final& final_of) {
+  Index compact_into(DelaunayResult& r, const Index* names) {
     TetMesh& mesh = core_.mesh();
     auto& tv = mesh.vertex_array();
     auto& tn = mesh.neighbour_array();
@@ -445,9 +444,15 @@ class BasicTriangulation final : public Triangulation {
     in_parallel(parts, parts, [&](unsigned k, std::size_t, std::size_t) {
       std::size_t w = part_begin(k);  // the next slot written: never past t, and inside the part
       for (std::size_t t = w, end = part_begin(k + 1); t < end; ++t) {
+        // The names and map words a few slots ahead, loaded while this slot is renamed: the slots
+        // were reused in no spatial order, so at 10M points most of these loads were misses.
+        if (constexpr std::size_t ahead = 8; t + ahead < end && map.kept(t + ahead)) {
+          for (int i = 0; i < 4; ++i) __builtin_prefetch(names + tv[t + ahead][i]);
+          for (int f = 0; f < 4; ++f) map.prefetch(tn[4 * (t + ahead) + f] >> 2);
+        }
         if (!map.kept(t)) continue;
         Tet v = tv[t];
-        for (auto& x : v) x = final_of(x);
+        for (auto& x : v) x = names[x];
         Index n[4];
         for (int f = 0; f < 4; ++f) {
           const Index code = tn[4 * t + f];
@@ -492,6 +497,10 @@ class BasicTriangulation final : public Triangulation {
     explicit KeptRanks(std::size_t slots) : bits_((slots + 63) / 64, 0), before_(bits_.size(), 0) {}
     void set(std::size_t t) noexcept { bits_[t >> 6] |= std::uint64_t(1) << (t & 63); }
     bool kept(std::size_t t) const noexcept { return (bits_[t >> 6] >> (t & 63)) & 1u; }
+    void prefetch(std::size_t t) const noexcept {
+      __builtin_prefetch(&bits_[t >> 6]);
+      __builtin_prefetch(&before_[t >> 6]);
+    }
     /// Computes the counts; returns the number kept.
     Index finish() noexcept {
       Index n = 0;
@@ -556,12 +565,14 @@ class BasicTriangulation final : public Triangulation {
     return v[0] == x ? 0 : v[1] == x ? 1 : v[2] == x ? 2 : v[3] == x ? 3 : 4;
   }
 
-  /// A finite cell that is not a box cell.
+  /// A finite cell that is not a box cell. Without a box no vertex is a box corner, and no name is
+  /// read (a cache miss per vertex at 10M points).
   bool keep(const TetMesh& mesh, std::size_t t) const noexcept {
     const Index* v = mesh.vertices(Index(t));
     if (v[0] == no_index) return false;
+    const bool box = options_.hull == HullMode::box;
     for (int i = 0; i < 4; ++i)
-      if (v[i] == infinite_vertex || (name_[v[i]] >= box_vertex && name_[v[i]] < steiner_marker))
+      if (v[i] == infinite_vertex || (box && name_[v[i]] >= box_vertex && name_[v[i]] < steiner_marker))
         return false;
     return true;
   }
