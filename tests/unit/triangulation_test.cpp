@@ -26,7 +26,7 @@ using triangulation::Index;
 using triangulation::Location;
 using triangulation::PointSet;
 
-std::string o_name(triangulation::HullMode hull) {
+std::string hull_name(triangulation::HullMode hull) {
   return hull == triangulation::HullMode::box ? "box hull" : "infinite hull";
 }
 
@@ -179,7 +179,7 @@ TEST(TriangulationObject, TakeOnThreadsHandsBackTheOneThreadArrays) {
     const auto& one = runs.front();
     EXPECT_GT(one.stats.duplicates, 50u);
     for (std::size_t k = 1; k < runs.size(); ++k) {
-      const std::string what = std::to_string(k + 1) + " threads, " + o_name(hull);
+      const std::string what = std::to_string(k + 1) + " threads, " + hull_name(hull);
       EXPECT_EQ(runs[k].tets, one.tets) << what;
       EXPECT_EQ(runs[k].neighbours, one.neighbours) << what;
       EXPECT_EQ(runs[k].duplicate_of, one.duplicate_of) << what;
@@ -193,7 +193,7 @@ TEST(TriangulationObject, TakeOnThreadsHandsBackTheOneThreadArrays) {
         if (code == triangulation::no_index) continue;
         wrong += one.neighbours[code] != 4 * t + f;
       }
-    EXPECT_EQ(wrong, 0u) << o_name(hull);
+    EXPECT_EQ(wrong, 0u) << hull_name(hull);
   }
 }
 

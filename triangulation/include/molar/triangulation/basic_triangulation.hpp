@@ -393,15 +393,15 @@ class BasicTriangulation final : public Triangulation {
     std::vector<Index>& dup = core_.duplicate_table();
     Naming nm;
     if (core_.stats().duplicates) nm = naming(inputs_);  // a group is named by its smallest index
-    const auto final_of = [&](Index v) { return nm.final.empty() ? name_[v] : nm.final[v]; };
-    const Index kept = compact_into(r, nm.final.empty() ? name_.data() : nm.final.data());
+    const Index* names = nm.final.empty() ? name_.data() : nm.final.data();
+    const Index kept = compact_into(r, names);
     for (Index k : core_.unresolved()) r.unresolved.push_back(name_[k]);
     std::sort(r.unresolved.begin(), r.unresolved.end());
     r.stats.unresolved = r.unresolved.size();
     r.stats.tetrahedra = kept;
     dup.resize(inputs_);
     for (Index& d : dup)
-      if (d != no_index) d = final_of(d);
+      if (d != no_index) d = names[d];
     // Local id k is input point name_[k]: the duplicate table and the coordinates go there.
     local_.resize(3 * inputs_);
     double* xyz = local_.data();

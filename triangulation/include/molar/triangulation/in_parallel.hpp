@@ -2,6 +2,7 @@
 // take()'s compaction each write only their own part, so the result is that of one thread.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <exception>
 #include <thread>
@@ -39,9 +40,7 @@ void in_parallel(unsigned parts, std::size_t n, const Body& body) {
 /// The number of parts worth a thread each for n items when a thread's start costs about as much as
 /// `min_part` items' work: between 1 and `threads`.
 inline unsigned parts_for(std::size_t n, unsigned threads, std::size_t min_part) noexcept {
-  const std::size_t most = threads > 0 ? threads : 1;
-  const std::size_t by_size = n / min_part;
-  return static_cast<unsigned>(by_size < 1 ? 1 : by_size < most ? by_size : most);
+  return static_cast<unsigned>(std::clamp<std::size_t>(n / min_part, 1, std::max(1u, threads)));
 }
 
 }  // namespace molar::triangulation

@@ -433,10 +433,10 @@ class Watson {
       bool moved = false;
       for (int k = 0; k < 4; ++k) {
         const int f = static_cast<int>((r + k) & 3u);
-        const Index u = mesh_.neighbour(t, f) >> 2;
+        const Index code = mesh_.neighbour(t, f), u = code >> 2;
         if (u == previous) continue;
         if (side(t, f, p) == Sign::negative) {
-          if (W && !owned_across(mesh_.neighbour(t, f))) return foreign;
+          if (W && !owned_across(code)) return foreign;
           previous = t;
           t = u;
           moved = true;
@@ -509,10 +509,10 @@ class Watson {
       }
       visit_.reserve_for(4);
       for (int f = 0; f < 4; ++f) {
-        const Index u = mesh_.neighbour(c, f) >> 2;
+        const Index code = mesh_.neighbour(c, f), u = code >> 2;
         // A worker tests a tetrahedron only once its vertices say it is the worker's own (the
         // outer ones too: the commit writes their neighbour words).
-        if (W && !owned_across(mesh_.neighbour(c, f))) return abort_insertion();
+        if (W && !owned_across(code)) return abort_insertion();
         const std::uint32_t h = visit_.find(u);
         if (visit_.present(h)) {
           if (visit_.value(h) != 0) continue;  // in the cavity
