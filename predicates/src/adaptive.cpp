@@ -12,6 +12,10 @@
 #include <cstring>
 #include <initializer_list>
 
+#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
+
 #include "molar/predicates/determinants.hpp"
 #include "molar/predicates/exact.hpp"
 #include "molar/predicates/expansion.hpp"
@@ -117,6 +121,93 @@ template <bool Fma>
 
 #if MOLAR_FMA_DISPATCH
 MOLAR_TARGET_FMA StageW incircle_w_fma(const Tail (&d)[6]) noexcept { return incircle_w<true>(d); }
+#endif
+
+#if MOLAR_FMA_DISPATCH && defined(MOLAR_INSPHERE_PAIRS)
+// insphere's stage W, FMA build, two lanes at a time: the lane pairing of insphere_det_pairs
+// (adaptive.hpp) applied to insphere_w's double-word tree, each lane's double-word operation the
+// scalar one (the same IEEE operations on the same operands in the same order: AccurateDWPlusDW,
+// the FMA product), so the value is the scalar build's bit for bit (StageW.
+// TheFmaBuildIsThePlainOneBitForBit compares it with the plain build). Where the two lanes of a
+// sum differ in sign, the subtracted lane's product is negated in both words, which is what the
+// scalar operator− does to its operand. The scalar tree waits on
+// chains of about 20 dependent operations per double-word sum; two lanes halve the instructions.
+// On a 1M-point sphere, where 55% of insphere calls reach stage W, the scalar form was 31% of the
+// build.
+using w_pair = insphere_pair;
+struct DoubleWordPair {
+  w_pair hi, lo;
+};
+#define MOLAR_W_PAIR [[gnu::always_inline, gnu::target("fma")]] inline
+MOLAR_W_PAIR void two_sum2(w_pair a, w_pair b, w_pair& x, w_pair& y) noexcept {
+  x = a + b;
+  const w_pair b_virtual = x - a, a_virtual = x - b_virtual;
+  y = (a - a_virtual) + (b - b_virtual);
+}
+MOLAR_W_PAIR void fast_two_sum2(w_pair a, w_pair b, w_pair& x, w_pair& y) noexcept {
+  x = a + b;
+  y = b - (x - a);
+}
+MOLAR_W_PAIR DoubleWordPair operator+(DoubleWordPair x, DoubleWordPair y) noexcept {
+  w_pair sh, sl, th, tl, vh, vl, zh, zl;
+  two_sum2(x.hi, y.hi, sh, sl);
+  two_sum2(x.lo, y.lo, th, tl);
+  fast_two_sum2(sh, sl + th, vh, vl);
+  fast_two_sum2(vh, tl + vl, zh, zl);
+  return {zh, zl};
+}
+MOLAR_W_PAIR DoubleWordPair operator-(DoubleWordPair x, DoubleWordPair y) noexcept {
+  return x + DoubleWordPair{-y.hi, -y.lo};
+}
+MOLAR_W_PAIR DoubleWordPair operator*(DoubleWordPair x, DoubleWordPair y) noexcept {
+  const w_pair ch = x.hi * y.hi;
+  const w_pair cl1 = _mm_fmsub_pd(x.hi, y.hi, ch);  // fma(x, y, −ch): the exact product's tail
+  const w_pair cl2 = x.hi * y.lo + x.lo * y.hi;
+  w_pair zh, zl;
+  fast_two_sum2(ch, cl1 + cl2, zh, zl);
+  return {zh, zl};
+}
+/// Lanes (i, j) of two pairs, in both words.
+template <int I, int J>
+MOLAR_W_PAIR DoubleWordPair lanes(DoubleWordPair p, DoubleWordPair q) noexcept {
+  return {__builtin_shufflevector(p.hi, q.hi, I, J), __builtin_shufflevector(p.lo, q.lo, I, J)};
+}
+MOLAR_W_PAIR DoubleWordPair swapped(DoubleWordPair p) noexcept { return lanes<1, 0>(p, p); }
+/// The first lane negated in both words (the scalar operator−'s operand), the second unchanged.
+MOLAR_W_PAIR DoubleWordPair minus_first(DoubleWordPair p) noexcept {
+  const w_pair sign = {-1.0, 1.0};
+  return {p.hi * sign, p.lo * sign};
+}
+MOLAR_W_PAIR DoubleWordPair pair_of(Tail x, Tail y) noexcept { return {w_pair{x.v, y.v}, w_pair{x.t, y.t}}; }
+
+MOLAR_TARGET_FMA StageW insphere_w_fma(const Tail (&d)[12]) noexcept {
+  using DWP = DoubleWordPair;
+  const DWP x_ac = pair_of(d[0], d[6]), y_ac = pair_of(d[1], d[7]), z_ac = pair_of(d[2], d[8]);
+  const DWP x_bd = pair_of(d[3], d[9]), y_bd = pair_of(d[4], d[10]), z_bd = pair_of(d[5], d[11]);
+  const DWP x_ab = lanes<0, 2>(x_ac, x_bd), y_ab = lanes<0, 2>(y_ac, y_bd);
+  const DWP x_cd = lanes<1, 3>(x_ac, x_bd), y_cd = lanes<1, 3>(y_ac, y_bd);
+  // [ab cd] = [ax·by − bx·ay, cx·dy − dx·cy]
+  const DWP ab_cd = x_ac * y_bd - x_bd * y_ac;
+  // [bc da] = [bx·cy − cx·by, dx·ay − ax·dy]
+  const DWP bc_da = x_bd * swapped(y_ac) - swapped(x_ac) * y_bd;
+  // [ac bd] = [ax·cy − cx·ay, bx·dy − dx·by]
+  const DWP ac_bd = x_ab * y_cd - x_cd * y_ab;
+  const DWP z_ca = swapped(z_ac), z_db = swapped(z_bd);
+  // [abc cda] = [(az·bc − bz·ac) + cz·ab, (cz·da + dz·ac) + az·cd]
+  const DWP abc_cda = (z_ac * bc_da + minus_first(z_bd * lanes<0, 0>(ac_bd, ac_bd))) + z_ca * ab_cd;
+  // [bcd dab] = [(bz·cd − cz·bd) + dz·bc, (dz·ab + az·bd) + bz·da]
+  const DWP bcd_dab = (z_bd * swapped(ab_cd) + minus_first(z_ca * lanes<1, 1>(ac_bd, ac_bd))) + z_db * bc_da;
+  // [al cl], [bl dl] = (x·x + y·y) + z·z
+  const DWP lift_ac = (x_ac * x_ac + y_ac * y_ac) + z_ac * z_ac;
+  const DWP lift_bd = (x_bd * x_bd + y_bd * y_bd) + z_bd * z_bd;
+  // [dl·abc − cl·dab, bl·cda − al·bcd], whose lanes are added last
+  const DWP halves = swapped(lift_bd) * abc_cda - swapped(lift_ac) * swapped(bcd_dab);
+  using DW = ex::DoubleWordT<true>;
+  const DW w = DW{halves.hi[0], halves.lo[0]} + DW{halves.hi[1], halves.lo[1]};
+  return {w.hi, w.lo};
+}
+#undef MOLAR_W_PAIR
+#elif MOLAR_FMA_DISPATCH
 MOLAR_TARGET_FMA StageW insphere_w_fma(const Tail (&d)[12]) noexcept { return insphere_w<true>(d); }
 #endif
 

@@ -411,6 +411,14 @@ TEST_F(RandomMesh, AdjacencyPathGivesTheMatchingReport) {
   std::vector<Index> doubled_nb = o.neighbours;
   const Index shift = static_cast<Index>(4 * o.tets.size());
   for (Index x : o.neighbours) doubled_nb.push_back(x == no_index ? no_index : x + shift);
+  // Tetrahedra whose faces the pass cannot judge, beside the correct adjacency (it judges faces in
+  // the tetrahedron pass): an index one past the points at the apex of a pair's upper slot, which
+  // the lower slot's in-sphere test would read (ASan catches the read), and an inverted tetrahedron.
+  std::vector<Tet> bad_apex = o.tets;
+  const Index upper = o.neighbours[s1] > s1 ? o.neighbours[s1] : static_cast<Index>(s1);
+  bad_apex[upper / 4][upper % 4] = static_cast<Index>(ps.size());
+  std::vector<Tet> inverted = o.tets;
+  std::swap(inverted[upper / 4][0], inverted[upper / 4][1]);
   struct Case {
     const char* name;
     std::vector<Tet> tets;
@@ -418,6 +426,8 @@ TEST_F(RandomMesh, AdjacencyPathGivesTheMatchingReport) {
     Outcome outcome;
   };
   const std::vector<Case> cases{{"correct", o.tets, o.neighbours, Outcome::valid_delaunay},
+                                {"bad apex", bad_apex, o.neighbours, Outcome::invalid},
+                                {"inverted", inverted, o.neighbours, Outcome::invalid},
                                 {"swapped pairs", o.tets, swapped, Outcome::invalid},
                                 {"unpaired", o.tets, unpaired, Outcome::invalid},
                                 {"one-sided", o.tets, one_sided, Outcome::invalid},

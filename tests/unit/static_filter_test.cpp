@@ -108,12 +108,14 @@ TEST(StaticFilter, EveryCallInTheBoxHasABoundBelowTheStaticOne) {
 }
 
 #ifdef MOLAR_INSPHERE_PAIRS
-// Catches: a two-lane determinant that is not stage A's det bit for bit (an operation in another
-// order, a sign handled differently, a swapped lane): the filter's soundness is about that value.
+// Catches: a two-lane determinant, permanent or bound that is not stage A's bit for bit (an
+// operation in another order, a sign handled differently, a swapped lane): the filter's soundness
+// is about the determinant, and the fallback's stage A certifies by the bound and hands the
+// permanent to the later stages.
 // Random coordinates at every magnitude with zeros, ones and equal coordinates mixed in, signed
 // zeros, near-cospherical calls, and infinities; NaN results must agree on being NaN (a negated
 // NaN operand may flip the result's sign bit: no sign is read from a NaN).
-TEST(StaticFilter, TheTwoLaneDeterminantIsStageAsBitForBit) {
+TEST(StaticFilter, TheTwoLaneDeterminantAndBoundAreStageAsBitForBit) {
   triangulation::SplitMix64 rng(11);
   const auto same = [](double x, double y) {
     return (std::isnan(x) && std::isnan(y)) ||
@@ -146,10 +148,16 @@ TEST(StaticFilter, TheTwoLaneDeterminantIsStageAsBitForBit) {
           x[3 * k + 2] = std::ldexp(h, scale);
         }
       }
-      double det, unused, unused_bound;
-      ad::insphere_terms<false>(x, x + 3, x + 6, x + 9, x + 12, det, unused, unused_bound);
+      double det, permanent, bound;
+      ad::insphere_terms<true>(x, x + 3, x + 6, x + 9, x + 12, det, permanent, bound);
       const double pairs = ad::insphere_det_pairs(x, x + 3, x + 6, x + 9, x + 12);
       ASSERT_TRUE(same(det, pairs)) << scale << " " << i << ": " << det << " vs " << pairs;
+      double pairs_bound;
+      const double pairs_permanent =
+          ad::insphere_permanent_pairs(x, x + 3, x + 6, x + 9, x + 12, pairs_bound);
+      ASSERT_TRUE(same(permanent, pairs_permanent))
+          << scale << " " << i << ": " << permanent << " vs " << pairs_permanent;
+      ASSERT_TRUE(same(bound, pairs_bound)) << scale << " " << i << ": " << bound << " vs " << pairs_bound;
       ++compared;
       nonzero += std::isfinite(det) && det != 0.0;
     }

@@ -6,16 +6,18 @@
 //
 // Cost, for T tetrahedra on n vertices: one orientation per tetrahedron, one in-sphere per interior
 // face, and then either of two ways to pair the faces — no hash maps in either:
-// - the builder's adjacency, when given for a convex-hull mesh: one pass over the face slots checks
-//   that every entry is named back and that the two faces have the same vertices (verify_adjacency);
-//   no extra memory beyond 1 byte per tetrahedron and the boundary list. Used only when it proves
-//   the mesh valid; otherwise, and without an adjacency (`molar check` on a file), face matching:
+// - the builder's adjacency, when given for a convex-hull mesh: the tetrahedron pass (check_tets)
+//   also checks each face slot's entry — named back, the same three vertices — and makes the
+//   pair's in-sphere test while the tetrahedron's points are at hand (a second pass read them all
+//   again, by input id); no extra memory beyond 1 byte per tetrahedron and the boundary list.
+//   Used only when it proves the mesh valid; otherwise, and without an adjacency (`molar check`
+//   on a file), face matching:
 // - a counting sort of the tetrahedra into vertex stars by the smallest rank of each face, and a
 //   sort of each star's face entries in a small buffer (match_faces). Extra memory: 8 bytes per
 //   tetrahedron, 1 per tetrahedron for the orientation, about 36 per vertex (ranks, a copy of the
 //   coordinates in rank order): ≈ 100 bytes per point for a Delaunay mesh.
 //
-// Threads (CheckOptions::threads): the tetrahedron pass, the adjacency pass, the scatter into
+// Threads (CheckOptions::threads): the tetrahedron pass (with the adjacency's faces), the scatter into
 // stars, the bucket pass (matching, overlap and in-sphere tests) and the winding sample's pass split
 // their input into one contiguous range per thread; each thread keeps its own counts and
 // boundary-face list, added and concatenated in range order afterwards. Buckets are sorted on
@@ -136,24 +138,27 @@ class Checker {
     if (tets_.size() > (slot_mask >> 2))
       throw std::length_error("check_mesh: more than 2^28 tetrahedra do not fit 30-bit face slots");
     c_.tetrahedra = tets_.size();
-    check_tets();
-    check_points();
     if (!neighbours_.empty() && neighbours_.size() != 4 * tets_.size()) {
       // An adjacency of the wrong size cannot be compared entry by entry: every entry is suspect.
       c_.asymmetric_neighbours = std::max<std::size_t>(1, 4 * tets_.size());
       neighbours_ = {};
     }
     // The builder's adjacency, when given, replaces face matching if it proves the mesh valid;
-    // anything else is judged again by matching, so the report is the same either way.
-    if (!neighbours_.empty() && options_.use_adjacency && options_.require_convex_hull && !c_.bad_tets &&
-        !c_.flat && !c_.inverted) {
-      const CheckCounts before = c_;
-      if (verify_adjacency()) {
+    // anything else is judged again by matching, so the report is the same either way. Its faces
+    // are judged in the tetrahedron pass, which reads each tetrahedron's points once for both.
+    const bool adjacency = !neighbours_.empty() && options_.use_adjacency && options_.require_convex_hull;
+    CheckCounts faces;
+    const bool verified = check_tets(adjacency ? &faces : nullptr);
+    check_points();
+    if (adjacency) {
+      if (verified && !c_.bad_tets && !c_.flat && !c_.inverted) {
+        const CheckCounts before = c_;
+        add_counts(c_, faces);
         check_boundary();
         check_winding();
         if (outcome() != Outcome::invalid) return {outcome(), c_};
+        c_ = before;
       }
-      c_ = before;
       boundary_.clear();
       sides_.clear();
     }
@@ -169,19 +174,74 @@ class Checker {
     return P3(p[0], p[1], p[2]);
   }
 
-  /// Indices, distinctness and exact orientation of every tetrahedron.
-  void check_tets() {
-    const std::size_t n = points_.size();
+  /// Indices, distinctness and exact orientation of every tetrahedron, and with `faces` the
+  /// builder's adjacency in place of face matching, in the same pass (each tetrahedron's points are
+  /// read once, for its orientation and its faces): every face slot is either a boundary face
+  /// (no_index) or paired with another slot that names it back, whose face has the same three
+  /// vertices and the apex on the other side; each pair's in-sphere test is made by its lower slot,
+  /// into `faces` (boundary, interior and non-Delaunay counts) and boundary_. Returns whether the
+  /// adjacency held at every slot; it proves the faces' pairing only when every tetrahedron is good
+  /// and positive too (run() checks the counts), and after the first slot that fails the pass
+  /// judges tetrahedra alone, leaving the faces to face matching.
+  ///
+  /// Why a passing adjacency proves what matching would: the slots are then perfectly matched
+  /// but for the boundary faces, and the paired faces cancel in the boundary of the chain Σ t, so
+  /// the winding number Σ_t [x ∈ t] changes only across boundary faces. When the boundary tests
+  /// (run afterwards) find them a closed, connected, locally convex surface and the sample's
+  /// winding is 1, the winding is 1 inside the surface and 0 outside: the positive tetrahedra
+  /// cover the hull once, so no vertex triple is a face of three tetrahedra (two would overlap at
+  /// it) and matching would have paired the same slots. run() accepts this path only then.
+  bool check_tets(CheckCounts* faces) {
+    const std::size_t n = points_.size(), slots = 4 * tets_.size();
+    const bool adjacency = faces != nullptr;
     orient_.assign(tets_.size(), bad);
     used_.assign(n, 0);
-    std::vector<CheckCounts> local(threads_);
-    in_parallel(threads_, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
+    const unsigned chunks = this->chunks();
+    std::vector<CheckCounts> local(chunks), local_faces(chunks);
+    std::vector<std::vector<Index>> boundary(chunks);
+    // Cleared by the first slot that fails, in any chunk: the others then judge tetrahedra alone.
+    std::atomic<bool> holds{adjacency};
+    // Slots naming a lower slot, and lower slots whose neighbour names them back: every slot that
+    // names a higher one is checked for that, so the two counts are equal exactly when every
+    // upper slot is named back by its lower one too, without reading the upper slots' partners.
+    std::vector<std::size_t> down(chunks, 0), up(chunks, 0);
+    in_chunks(threads_, chunks, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
       CheckCounts& c = local[k];
+      CheckCounts& cf = local_faces[k];
+      std::size_t named_down = 0, named_up = 0;
+      bool judging_faces = holds.load(std::memory_order_relaxed);
+      const auto fail = [&] {
+        judging_faces = false;
+        holds.store(false, std::memory_order_relaxed);
+      };
+      // The pass is bound by memory latency: the points are indexed by input id, in no order the
+      // tetrahedra follow, and the partner's entry and tetrahedron are far away in the arrays.
+      // Prefetch them a few tetrahedra ahead, the partner's apex (which needs the partner's
+      // tetrahedron) nearer.
+      constexpr std::size_t far = 16, near = 6;
+      const auto prefetch = [](const void* p) { __builtin_prefetch(p, 0, 1); };
       for (std::size_t t = begin; t < end; ++t) {
-        // Points are indexed by input id, in no order the tetrahedra follow: prefetch them.
-        if (t + 16 < end)
-          for (Index i : tets_[t + 16])
-            if (i < n) __builtin_prefetch(points_[i], 0, 1);
+        if (t + far < end) {
+          const std::size_t u = t + far;
+          for (Index i : tets_[u])
+            if (i < n) prefetch(points_[i]);
+          if (judging_faces)
+            for (int f = 0; f < 4; ++f) {
+              const Index o = neighbours_[4 * u + f];
+              if (o != no_index && o > 4 * u + f && o < slots)
+                prefetch(&neighbours_[o]), prefetch(&tets_[o / 4]);
+            }
+        }
+        if (judging_faces && t + near < end) {
+          const std::size_t u = t + near;
+          for (int f = 0; f < 4; ++f) {
+            const Index o = neighbours_[4 * u + f];
+            if (o != no_index && o > 4 * u + f && o < slots) {
+              const Index apex = tets_[o / 4][o % 4];
+              if (apex < n) prefetch(points_[apex]);
+            }
+          }
+        }
         const Tet& v = tets_[t];
         bool ok = true;
         for (int i = 0; i < 4 && ok; ++i) {
@@ -191,19 +251,63 @@ class Checker {
         }
         if (!ok) {
           ++c.bad_tets;
+          if (judging_faces) fail();
           continue;
         }
         // Threads may mark one vertex at once; they all store the same value (a relaxed atomic
         // store: the builtin, since libc++ 14 has no std::atomic_ref).
         for (int i = 0; i < 4; ++i) __atomic_store_n(&used_[v[i]], std::uint8_t{1}, __ATOMIC_RELAXED);
-        const int o = sign_of(CGAL::orientation(point(v[0]), point(v[1]), point(v[2]), point(v[3])));
+        const P3 q[4] = {point(v[0]), point(v[1]), point(v[2]), point(v[3])};
+        const int o = sign_of(CGAL::orientation(q[0], q[1], q[2], q[3]));
         orient_[t] = static_cast<std::int8_t>(o);
         if (o == 0) ++c.flat;
         if (o < 0) ++c.inverted;
+        if (o <= 0 && judging_faces) fail();
+        if (!judging_faces) continue;
+        for (int f = 0; f < 4; ++f) {
+          const Index slot = static_cast<Index>(4 * t + f), other = neighbours_[slot];
+          if (other == no_index) {
+            ++cf.boundary_faces;
+            boundary[k].push_back(slot);
+            continue;
+          }
+          if (other < slot) {
+            ++named_down;  // judged by the lower slot
+            continue;
+          }
+          if (other >= slots || other == slot || neighbours_[other] != slot) {
+            fail();
+            break;
+          }
+          ++named_up;
+          const Face f1 = face_of(v, f), f2 = face_of(tets_[other / 4], static_cast<int>(other % 4));
+          // Both tetrahedra are positive (the partner's own turn checks it, and a pass with a
+          // negative one is not kept): parity is the side of each apex; they must differ.
+          if (f1.a != f2.a || f1.b != f2.b || f1.c != f2.c || f1.parity == f2.parity || f2.apex >= n) {
+            fail();
+            break;
+          }
+          ++cf.interior_faces;
+          // t's points were just read (its apex is q[f]); the partner's apex is the one far point.
+          const P3 pa = point(f1.a), pb = point(f1.b), pc = point(f1.c), apex2 = point(f2.apex);
+          const CGAL::Oriented_side side = f1.parity > 0
+                                               ? CGAL::side_of_oriented_sphere(pa, pb, pc, q[f], apex2)
+                                               : CGAL::side_of_oriented_sphere(pb, pa, pc, q[f], apex2);
+          if (side == CGAL::ON_POSITIVE_SIDE) ++cf.non_delaunay_faces;
+        }
       }
+      down[k] = named_down;
+      up[k] = named_up;
     });
     for (const CheckCounts& c : local) add_counts(c_, c);
     c_.vertices = static_cast<std::size_t>(std::count(used_.begin(), used_.end(), 1));
+    if (!holds.load()) return false;
+    std::size_t named_down = 0, named_up = 0;
+    for (unsigned k = 0; k < chunks; ++k) named_down += down[k], named_up += up[k];
+    if (named_down != named_up) return false;
+    for (const CheckCounts& c : local_faces) add_counts(*faces, c);
+    for (const std::vector<Index>& b : boundary) boundary_.insert(boundary_.end(), b.begin(), b.end());
+    return true;
   }
 
   /// Every input point (below options.input_points) is a vertex or has the exact coordinates of one.
@@ -229,97 +333,6 @@ class Checker {
       else
         ++c_.missing_points;
     }
-  }
-
-  /// The builder's adjacency in place of face matching: one pass over the face slots, each either
-  /// a boundary face (no_index) or paired with another slot that names it back, whose face has the
-  /// same three vertices and the apex on the other side; each pair's in-sphere test is made by its
-  /// lower slot. Needs every tetrahedron good and positive (run() checks). Returns false at the first
-  /// slot that fails, leaving the counts to face matching.
-  ///
-  /// Why a passing adjacency proves what matching would: the slots are then perfectly matched
-  /// but for the boundary faces, and the paired faces cancel in the boundary of the chain Σ t, so
-  /// the winding number Σ_t [x ∈ t] changes only across boundary faces. When the boundary tests
-  /// (run afterwards) find them a closed, connected, locally convex surface and the sample's
-  /// winding is 1, the winding is 1 inside the surface and 0 outside: the positive tetrahedra
-  /// cover the hull once, so no vertex triple is a face of three tetrahedra (two would overlap at
-  /// it) and matching would have paired the same slots. run() accepts this path only then.
-  bool verify_adjacency() {
-    const std::size_t slots = 4 * tets_.size();
-    const unsigned chunks = this->chunks();
-    std::vector<CheckCounts> local(chunks);
-    std::vector<std::vector<Index>> boundary(chunks);
-    std::vector<std::uint8_t> failed(chunks, 0);
-    // Slots naming a lower slot, and lower slots whose neighbour names them back: every slot that
-    // names a higher one is checked for that, so the two counts are equal exactly when every
-    // upper slot is named back by its lower one too, without reading the upper slots' partners.
-    std::vector<std::size_t> down(chunks, 0), up(chunks, 0);
-    in_chunks(threads_, chunks, tets_.size(), [&](unsigned k, std::size_t begin, std::size_t end) {
-      CheckCounts& c = local[k];
-      std::size_t named_down = 0, named_up = 0;
-      // The pass is bound by memory latency: the partner's entry and tetrahedron are far away in
-      // the arrays and the points are indexed by input id. Prefetch them a few tetrahedra ahead,
-      // the partner's apex (which needs the partner's tetrahedron) nearer.
-      constexpr std::size_t far = 16, near = 6;
-      const auto prefetch = [](const void* p) { __builtin_prefetch(p, 0, 1); };
-      for (std::size_t t = begin; t < end; ++t) {
-        if (t + far < end) {
-          const std::size_t u = t + far;
-          for (int i = 0; i < 4; ++i) prefetch(points_[tets_[u][i]]);
-          for (int f = 0; f < 4; ++f) {
-            const Index o = neighbours_[4 * u + f];
-            if (o != no_index && o > 4 * u + f && o < slots)
-              prefetch(&neighbours_[o]), prefetch(&tets_[o / 4]);
-          }
-        }
-        if (t + near < end) {
-          const std::size_t u = t + near;
-          for (int f = 0; f < 4; ++f) {
-            const Index o = neighbours_[4 * u + f];
-            if (o != no_index && o > 4 * u + f && o < slots) prefetch(points_[tets_[o / 4][o % 4]]);
-          }
-        }
-        for (int f = 0; f < 4; ++f) {
-          const Index slot = static_cast<Index>(4 * t + f), other = neighbours_[slot];
-          if (other == no_index) {
-            ++c.boundary_faces;
-            boundary[k].push_back(slot);
-            continue;
-          }
-          if (other < slot) {
-            ++named_down;  // judged by the lower slot
-            continue;
-          }
-          if (other >= slots || other == slot || neighbours_[other] != slot) {
-            failed[k] = 1;
-            return;
-          }
-          ++named_up;
-          const Face f1 = face_of(tets_[t], f), f2 = face_of(tets_[other / 4], static_cast<int>(other % 4));
-          // Both tetrahedra are positive: parity is the side of each apex; they must differ.
-          if (f1.a != f2.a || f1.b != f2.b || f1.c != f2.c || f1.parity == f2.parity) {
-            failed[k] = 1;
-            return;
-          }
-          ++c.interior_faces;
-          const P3 pa = point(f1.a), pb = point(f1.b), pc = point(f1.c);
-          const P3 apex1 = point(f1.apex), apex2 = point(f2.apex);
-          const CGAL::Oriented_side s = f1.parity > 0
-                                            ? CGAL::side_of_oriented_sphere(pa, pb, pc, apex1, apex2)
-                                            : CGAL::side_of_oriented_sphere(pb, pa, pc, apex1, apex2);
-          if (s == CGAL::ON_POSITIVE_SIDE) ++c.non_delaunay_faces;
-        }
-      }
-      down[k] = named_down;
-      up[k] = named_up;
-    });
-    if (std::find(failed.begin(), failed.end(), 1) != failed.end()) return false;
-    std::size_t named_down = 0, named_up = 0;
-    for (unsigned k = 0; k < chunks; ++k) named_down += down[k], named_up += up[k];
-    if (named_down != named_up) return false;
-    for (const CheckCounts& c : local) add_counts(c_, c);
-    for (const std::vector<Index>& b : boundary) boundary_.insert(boundary_.end(), b.begin(), b.end());
-    return true;
   }
 
   /// Groups the face slots 4t+f of all good tetrahedra by their vertex triple. Vertices are first

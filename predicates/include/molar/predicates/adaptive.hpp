@@ -336,6 +336,51 @@ typedef double insphere_pair __attribute__((vector_size(16)));
       __builtin_shufflevector(lift_ac, lift_ac, 1, 0) * __builtin_shufflevector(bcd_dab, bcd_dab, 1, 0);
   return halves[0] + halves[1];
 }
+
+/// Stage A's permanent and bound for insphere (insphere_terms'), bit for bit, in the lanes of
+/// insphere_det_pairs: [ab_ cd_], [bc_ da_], [ac_ bd_] = the six minors' absolute products;
+/// [T1 T3], [T4 T2] = the four terms that multiply dlift, blift, alift, clift; their products with
+/// the lifts, then added in insphere_terms' order (T1·dlift + T2·clift) + T3·blift + T4·alift. The
+/// fallback of the filtered insphere, which has the determinant already (insphere_unfiltered).
+[[gnu::always_inline]] inline double insphere_permanent_pairs(const double* a, const double* b,
+                                                              const double* c, const double* d,
+                                                              const double* e, double& bound) noexcept {
+  using namespace adaptive_bounds;
+  using v2 = insphere_pair;
+  const auto abs2 = [](v2 x) { return v2{std::abs(x[0]), std::abs(x[1])}; };
+  const v2 exy = load_pair(e), ez = {e[2], e[2]};
+  const v2 axy = load_pair(a) - exy, bxy = load_pair(b) - exy;
+  const v2 cxy = load_pair(c) - exy, dxy = load_pair(d) - exy;
+  const v2 z_ab = v2{a[2], b[2]} - ez, z_cd = v2{c[2], d[2]} - ez;
+  const v2 x_ac = __builtin_shufflevector(axy, cxy, 0, 2), y_ac = __builtin_shufflevector(axy, cxy, 1, 3);
+  const v2 x_bd = __builtin_shufflevector(bxy, dxy, 0, 2), y_bd = __builtin_shufflevector(bxy, dxy, 1, 3);
+  const v2 x_ab = __builtin_shufflevector(axy, bxy, 0, 2), y_ab = __builtin_shufflevector(axy, bxy, 1, 3);
+  const v2 x_cd = __builtin_shufflevector(cxy, dxy, 0, 2), y_cd = __builtin_shufflevector(cxy, dxy, 1, 3);
+  // [ab_ cd_] = [|aex·bey| + |bex·aey|, |cex·dey| + |dex·cey|], and so on
+  const v2 ab_cd = abs2(x_ac * y_bd) + abs2(x_bd * y_ac);
+  const v2 bc_da = abs2(x_bd * __builtin_shufflevector(y_ac, y_ac, 1, 0)) +
+                   abs2(__builtin_shufflevector(x_ac, x_ac, 1, 0) * y_bd);
+  const v2 ac_bd = abs2(x_ab * y_cd) + abs2(x_cd * y_ab);
+  const v2 z_ac = __builtin_shufflevector(z_ab, z_cd, 0, 2), z_bd = __builtin_shufflevector(z_ab, z_cd, 1, 3);
+  const v2 za_ac = abs2(z_ac), za_bd = abs2(z_bd);  // [aez_ cez_], [bez_ dez_]
+  const v2 za_ca = __builtin_shufflevector(za_ac, za_ac, 1, 0),
+           za_db = __builtin_shufflevector(za_bd, za_bd, 1, 0);
+  // [T1 T3] = [(aez_·bc_ + bez_·ac_) + cez_·ab_, (cez_·da_ + dez_·ac_) + aez_·cd_]
+  const v2 t13 = (za_ac * bc_da + za_bd * __builtin_shufflevector(ac_bd, ac_bd, 0, 0)) + za_ca * ab_cd;
+  // [T4 T2] = [(bez_·cd_ + cez_·bd_) + dez_·bc_, (dez_·ab_ + aez_·bd_) + bez_·da_]
+  const v2 t42 = (za_bd * __builtin_shufflevector(ab_cd, ab_cd, 1, 0) +
+                  za_ca * __builtin_shufflevector(ac_bd, ac_bd, 1, 1)) +
+                 za_db * bc_da;
+  const v2 lift_ac = (x_ac * x_ac + y_ac * y_ac) + z_ac * z_ac;                 // [alift clift]
+  const v2 lift_bd = (x_bd * x_bd + y_bd * y_bd) + z_bd * z_bd;                 // [blift dlift]
+  const v2 t13_lifted = t13 * __builtin_shufflevector(lift_bd, lift_bd, 1, 0);  // [T1·dlift T3·blift]
+  const v2 t42_lifted = t42 * lift_ac;                                          // [T4·alift T2·clift]
+  const double permanent = ((t13_lifted[0] + t42_lifted[1]) + t13_lifted[1]) + t42_lifted[0];
+  const double lifts = (lift_ac[0] + lift_bd[0]) + (lift_ac[1] + lift_bd[1]);
+  const double zs = (za_ac[0] + za_bd[0]) + (za_ac[1] + za_bd[1]);
+  bound = isperrboundA * permanent + underflow * (lifts * (zs + 1.0) + 1.0);
+  return permanent;
+}
 #endif
 
 /// Stage A of `lifted_incircle` (coplanar in-circle on axes (i, j), lifted with all three).
@@ -529,8 +574,13 @@ struct AdaptiveT {
   // stacked contours: 83%) this was a sixth of their predicate work.
   [[gnu::noinline]] static Sign insphere_unfiltered(const double* a, const double* b, const double* c,
                                                     const double* d, const double* e, double det) noexcept {
+#ifdef MOLAR_INSPHERE_PAIRS
+    double bound;
+    const double permanent = adaptive_detail::insphere_permanent_pairs(a, b, c, d, e, bound);
+#else
     double recomputed, permanent, bound;
     adaptive_detail::insphere_terms<true>(a, b, c, d, e, recomputed, permanent, bound);
+#endif
     return insphere_after_a(a, b, c, d, e, std::abs(det) - bound >= 0.0, det, permanent);
   }
   /// Stage A's sign when it certified one, else the later stages' (the two forms' common end).
