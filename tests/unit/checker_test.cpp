@@ -412,11 +412,11 @@ TEST_F(RandomMesh, AdjacencyPathGivesTheMatchingReport) {
   const Index shift = static_cast<Index>(4 * o.tets.size());
   for (Index x : o.neighbours) doubled_nb.push_back(x == no_index ? no_index : x + shift);
   // Tetrahedra whose faces the pass cannot judge, beside the correct adjacency (it judges faces in
-  // the tetrahedron pass): an index one past the points at the apex of a pair's upper slot, which
-  // the lower slot's in-sphere test would read (ASan catches the read), and an inverted tetrahedron.
+  // the tetrahedron pass): an index far out of range at the apex of a pair's upper slot, which the
+  // lower slot's in-sphere test would read (a crash, 96 GB past the points), and an inverted one.
   std::vector<Tet> bad_apex = o.tets;
   const Index upper = o.neighbours[s1] > s1 ? o.neighbours[s1] : static_cast<Index>(s1);
-  bad_apex[upper / 4][upper % 4] = static_cast<Index>(ps.size());
+  bad_apex[upper / 4][upper % 4] = no_index - 1;
   std::vector<Tet> inverted = o.tets;
   std::swap(inverted[upper / 4][0], inverted[upper / 4][1]);
   struct Case {
