@@ -79,7 +79,7 @@ int run_delaunay(DelaunayArgs& a) {
     for (const std::string& w : report.warnings()) std::cerr << "molar delaunay: warning: " << w << '\n';
     source = a.input;
   }
-  // Without --threads: one thread where the parallel insertion would be slower (thread_policy.hpp).
+  // Without --threads: all cores, but one thread where the slabs would be too thin (thread_policy.hpp).
   if (!a.threads_given) {
     const ThreadChoice choice = choose_insertion_threads(points);
     a.run.delaunay.threads = choice.threads;
@@ -185,13 +185,11 @@ void add_delaunay_command(CLI::App& app, int& exit_code) {
       "strategy symbolic, --hull infinite and --locate walk, where the Delaunay tetrahedralization is "
       "unique and the .tets are byte-identical for every count; strategies none, reject, perturb and "
       "steiner, the box hull and the scan locate insert sequentially whatever N is. Not given: all "
-      "cores, except 1 thread where the slabs of the parallel insertion would make it slower than one "
-      "thread: when half or more of a 4096-point sample of the input are extreme points of its convex "
-      "hull (points on a convex surface, whose tetrahedra cross the interior and so the slab cuts), or "
-      "when the mean point spacing (bounding-box volume / points)^(1/3) is a tenth or more of the "
-      "thinnest slab (the box's shortest side / cores: a thin column). Measured at 1M points, 2 threads "
-      "against 1: uniform 1.40x and grid 1.59x (all cores), sphere 0.86x, rings 0.78x, contours 1.10x "
-      "(1 thread)");
+      "cores, except 1 thread where the slabs of the parallel insertion would be under two point spacings "
+      "thick: the mean point spacing (bounding-box volume / points)^(1/3) is half or more of the "
+      "thinnest slab (the box's shortest side / cores: a thin column), or the box is flat. Measured at "
+      "1M points, 2 threads against 1: uniform 1.7x, grid 1.7x, rings 1.76x, contours 1.45x, sphere "
+      "1.02x");
   threads->default_str("chosen from the input");
   cmd->add_flag("--quiet", args->quiet, "print nothing on success");
   cmd->callback([args, threads, &exit_code] {

@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "box_oracle.hpp"
 #include "cli.hpp"
@@ -81,24 +83,34 @@ TEST_F(DelaunayCli, TwoThreadsWriteTheOneThreadFile) {
   EXPECT_NE(help.out.find("insert sequentially"), std::string::npos) << help.out;
 }
 
-/// Without --threads the policy (thread_policy.hpp) decides: a sphere (every point on the hull) inserts
-/// on one thread, uniform points on every core; --threads N is N whatever the input.
+/// Without --threads the policy (thread_policy.hpp) decides: a sphere and uniform points insert on
+/// every core, a thin column (2 × 2 × 1000, 9000 points: slabs under two spacings thick at any core
+/// count) on one thread; --threads N is N whatever the input.
 TEST_F(DelaunayCli, WithoutThreadsTheInputDecides) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  for (const std::string family : {"sphere", "uniform"}) {
+  const fs::path column = dir_ / "column.xyz";
+  {
+    std::ofstream o(column);
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int i = 0; i < 9000; ++i)
+      o << 2 * unit(rng) << ' ' << 2 * unit(rng) << ' ' << 1000 * unit(rng) << '\n';
+  }
+  const std::vector<std::string> inputs{"--random-points 20000 --family sphere",
+                                        "--random-points 20000 --family uniform", column.string()};
+  for (const std::string& input : inputs) {
     for (const std::string given : {"", " --threads 2"}) {
-      const std::string stats = path(family + "policy.json");
-      const CliRun r =
-          run("delaunay --random-points 20000 --family " + family + given + " --quiet --stats " + stats);
-      ASSERT_EQ(r.code, 0) << family << r.text();
+      const std::string stats = path("policy.json");
+      const CliRun r = run("delaunay " + input + given + " --quiet --stats " + stats);
+      ASSERT_EQ(r.code, 0) << input << r.text();
       const auto j = nlohmann::json::parse(std::ifstream(stats));
-      const unsigned expected = !given.empty() ? 2u : family == "sphere" ? 1u : cores;
-      EXPECT_EQ(j["options"]["threads"], expected) << family << given;
-      EXPECT_EQ(j["threads"], expected) << family << given;
+      const unsigned expected = !given.empty() ? 2u : input == column.string() ? 1u : cores;
+      EXPECT_EQ(j["options"]["threads"], expected) << input << given;
+      EXPECT_EQ(j["threads"], expected) << input << given;
     }
   }
   const CliRun help = run("delaunay --help");
-  EXPECT_NE(help.out.find("convex hull"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("two point spacings"), std::string::npos) << help.out;
 }
 
 TEST_F(DelaunayCli, EveryExactBackendGivesTheSameFile) {
