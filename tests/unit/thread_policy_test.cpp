@@ -43,10 +43,10 @@ TEST(ThreadPolicy, SlabsUnderTwoSpacingsThickGetOneThread) {
 TEST(ThreadPolicy, FlatBoxesOneCoreOrTinyInputsGetOneThread) {
   EXPECT_EQ(choose_insertion_threads(experiments::family("uniform", 100000, 1), 1).threads, 1u);
   EXPECT_EQ(choose_insertion_threads(experiments::family("uniform", 3, 1), 4).threads, 1u);
-  std::vector<double> plane;
+  PointSet plane;
   for (int i = 0; i < 100; ++i)
-    for (int j = 0; j < 100; ++j) plane.insert(plane.end(), {double(i), double(j), 0.0});
-  const auto flat = choose_insertion_threads(PointSet{plane}, 2);
+    for (int j = 0; j < 100; ++j) plane.xyz.insert(plane.xyz.end(), {double(i), double(j), 0.0});
+  const auto flat = choose_insertion_threads(plane, 2);
   EXPECT_EQ(flat.threads, 1u) << flat.reason;
   // Deterministic: the same input, the same choice and share.
   const auto a = choose_insertion_threads(experiments::family("uniform", 50000, 2), 2);

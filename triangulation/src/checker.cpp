@@ -193,14 +193,13 @@ class Checker {
   /// it) and matching would have paired the same slots. run() accepts this path only then.
   bool check_tets(CheckCounts* faces) {
     const std::size_t n = points_.size(), slots = 4 * tets_.size();
-    const bool adjacency = faces != nullptr;
     orient_.assign(tets_.size(), bad);
     used_.assign(n, 0);
     const unsigned chunks = this->chunks();
     std::vector<CheckCounts> local(chunks), local_faces(chunks);
     std::vector<std::vector<Index>> boundary(chunks);
     // Cleared by the first slot that fails, in any chunk: the others then judge tetrahedra alone.
-    std::atomic<bool> holds{adjacency};
+    std::atomic<bool> holds{faces != nullptr};
     // Slots naming a lower slot, and lower slots whose neighbour names them back: every slot that
     // names a higher one is checked for that, so the two counts are equal exactly when every
     // upper slot is named back by its lower one too, without reading the upper slots' partners.

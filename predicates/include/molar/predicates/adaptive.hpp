@@ -342,6 +342,10 @@ typedef double insphere_pair __attribute__((vector_size(16)));
 /// [T1 T3], [T4 T2] = the four terms that multiply dlift, blift, alift, clift; their products with
 /// the lifts, then added in insphere_terms' order (T1·dlift + T2·clift) + T3·blift + T4·alift. The
 /// fallback of the filtered insphere, which has the determinant already (insphere_unfiltered).
+/// Its first lines repeat insphere_det_pairs' loads and shuffles on purpose: with both taking them
+/// from one shared function, GCC allocated the determinant's registers differently and the 1M
+/// uniform build (whose 43M filtered calls run that determinant) was 0.7-1% slower, in 12 of 14
+/// interleaved pairs.
 [[gnu::always_inline]] inline double insphere_permanent_pairs(const double* a, const double* b,
                                                               const double* c, const double* d,
                                                               const double* e, double& bound) noexcept {

@@ -9,7 +9,7 @@
 /// thick (a thin column cut lengthwise), detected by the mean spacing (bounding-box volume /
 /// points)^(1/3) against the thinnest slab (the bounding box's shortest side / threads), which the
 /// rounds cut along every axis in turn. Measured at 2 cores (1M points, 2 threads against 1,
-/// session 16): uniform 1.7x, grid 1.7x, integer rings 1.76x (spacing 0.26 of the thinnest slab;
+/// session 16): uniform 1.7x, grid 1.7x, integer rings 1.76x (spacing 0.24 of the thinnest slab;
 /// 1.6x at 300k, the same wall time at 100k), stacked contours 1.45x, a sphere 1.02x (the rounds
 /// stop early: the same CPU time as one thread). Points on a convex surface used to get one thread
 /// (sphere 0.86x, contours 1.10x, rings 0.78x at session 8); they no longer lose.
@@ -29,7 +29,7 @@ struct ThreadChoice {
 };
 
 /// The policy's limit: a mean spacing at or above `max_spacing_share` of the thinnest slab (a slab
-/// under two spacings thick) inserts on one thread. Rings at 2 cores, 0.26, gain; nothing thinner
+/// under two spacings thick) inserts on one thread. Rings at 2 cores, 0.24, gain; nothing thinner
 /// was measured to gain.
 inline constexpr double max_spacing_share = 0.5;
 
