@@ -150,6 +150,22 @@ TEST(Watson, OrdersAndLocateModesAgree) {
   }
 }
 
+TEST(Watson, EachWalkStartsOnTheSideOfTheLastStarFacingItsPoint) {
+  // start_towards: the hint left after an insertion is the new tetrahedron nearest the next point.
+  // `molar delaunay --random-points 20000 --threads 1`, walk steps per point: uniform 7.67 → 4.64,
+  // sphere 7.24 → 5.51 (any new tetrahedron as the start, as before, fails both bounds).
+  DelaunayOptions o;
+  o.predicates = "adaptive";
+  o.threads = 1;
+  for (const auto& [name, points, bound] :
+       {std::tuple{"uniform", experiments::uniform_cube(20000, 1), 6.0},
+        std::tuple{"sphere", experiments::random_sphere(20000, 1), 6.5}}) {
+    const auto r = degeneracy::triangulate(points, o);
+    EXPECT_LT(double(r.stats.walk_steps) / double(points.size()), bound) << name;
+    EXPECT_EQ(r.stats.vertices, points.size()) << name;
+  }
+}
+
 TEST(Watson, BoxModeKeepsTheInteriorAndLosesOnlyHullTetrahedra) {
   // Points well inside a convex hull made of a few extreme points: the box does not change the
   // triangulation far from the hull; what it changes is counted, never hidden.

@@ -156,8 +156,8 @@ class Watson {
       if (!insert_parallel(order, rest, done, total)) return false;
       order = rest;
     }
-    for (Index pi : order) {
-      if (!insert(pi, hint_)) return false;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      if (!insert(order[i], hint_, i + 1 < order.size() ? order[i + 1] : no_index)) return false;
       ++done;
       if (options_.progress && done % options_.progress_every == 0) options_.progress(done, total);
     }
@@ -187,7 +187,7 @@ class Watson {
     std::size_t done = 4;
     for (Index pi = 0; pi < ids; ++pi) {
       if (first(pi)) continue;
-      if (!insert(pi, hint_)) return false;
+      if (!insert(pi, hint_, pi + 1 < ids ? pi + 1 : no_index)) return false;
       ++done;
       if (options_.progress && done % options_.progress_every == 0) options_.progress(done, ids);
     }
@@ -453,9 +453,10 @@ class Watson {
 
   /// Inserts vertex pi. `W` = true is a parallel worker's insertion (ownership tests, rollback, its
   /// own slots, atomic vertex words); the sequential path is the `W` = false instance, which pays
-  /// for none of it.
+  /// for none of it. `next`: the vertex to be inserted after pi, if known; the hint left for its
+  /// walk is then a new tetrahedron near it (start_towards) instead of any new one.
   template <bool W = false>
-  bool insert(Index pi, Index& hint) {
+  bool insert(Index pi, Index& hint, Index next = no_index) {
     const double* p = pt(pi);
     // Read once: the search loop's stores could alias the options, so the compiler reloads them.
     const bool walking = options_.locate == LocateMode::walk;
@@ -547,6 +548,7 @@ class Watson {
       return abort_insertion();
     }
     hint = commit<W>();
+    if (next != no_index) hint = start_towards(pt(next));
     duplicate_of_[pi] = pi;
     ++stats_.vertices;
     return true;
@@ -908,6 +910,29 @@ class Watson {
     return true;
   }
 
+  /// After commit: the finite new tetrahedron whose vertex sum is nearest 4·q, among every third
+  /// (the star of the point just inserted, ~27 tetrahedra on 1M uniform points, whose coordinates
+  /// the conflict tests have just read). Consecutive points of the insertion order are close, so
+  /// the next walk starts on the side of the star that faces q instead of at a random one:
+  /// 1M uniform points, one thread, walk steps 7.67M → 4.56M and build −3% (every new tetrahedron
+  /// tested: 3.98M steps but −1.5%, the distances costing most of what the steps saved).
+  Index start_towards(const double* q) const noexcept {
+    const std::size_t nb = boundary_.size();
+    std::size_t best = nb - 1;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < nb; k += 3) {
+      const Index* v = new_v_.data() + 4 * k;
+      if (ghost_slot_of(v) != 4) continue;
+      double d = 0;
+      for (int a = 0; a < 3; ++a) {
+        const double c = pt(v[0])[a] + pt(v[1])[a] + pt(v[2])[a] + pt(v[3])[a] - 4 * q[a];
+        d += c * c;
+      }
+      if (d < nearest) nearest = d, best = k;
+    }
+    return slot_[best];
+  }
+
   /// Replaces the cavity by the new tetrahedra; returns one of them (the next walk's start).
   template <bool W>
   Index commit() {
@@ -1090,7 +1115,7 @@ class Watson {
       // A first sequential share, so that the mesh is fine enough for cavities to stay inside slabs.
       const std::size_t first = std::clamp<std::size_t>(order.size() / 100, 256, 65536);
       for (std::size_t i = 0; i < first && i < order.size(); ++i) {
-        if (!insert(order[i], hint_)) return false;
+        if (!insert(order[i], hint_, i + 1 < order.size() ? order[i + 1] : no_index)) return false;
         ++done;
       }
       std::size_t next = std::min(first, order.size());  // order[next..] not yet handed to a round
@@ -1191,13 +1216,15 @@ class Watson {
           const predicates::StatsScope<B> scope;
           carried[k].clear();
           Index hint = hints[k];
-          for (Index pi : lists[k]) {
+          const std::vector<Index>& list = lists[k];
+          for (std::size_t i = 0; i < list.size(); ++i) {
+            const Index pi = list[i];
             if (hint == no_index || w.exhausted_) {
               carried[k].push_back(pi);
               continue;
             }
             w.aborted_ = false;
-            if (!w.template insert<true>(pi, hint)) {
+            if (!w.template insert<true>(pi, hint, i + 1 < list.size() ? list[i + 1] : no_index)) {
               failures[k] = w.failure_;
               break;
             }
