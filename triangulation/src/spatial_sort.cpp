@@ -1,6 +1,7 @@
 #include "molar/triangulation/spatial_sort.hpp"
 
 #include <algorithm>
+#include <boost/sort/spreadsort/integer_sort.hpp>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -115,18 +116,21 @@ class HilbertKeys {
 
 /// Sorts words[0, n) on `threads` threads: blocks sorted concurrently, then merged pairwise (each
 /// level's merges concurrently) through `buffer`. The keys are distinct (the index is in the low
-/// bits), so the sorted sequence, hence the order, is the same for every thread count.
+/// bits), so the sorted sequence, hence the order, is the same for every thread count — and for
+/// every sorting algorithm: Boost's spreadsort (a radix-based hybrid) rather than std::sort took the
+/// 1M uniform ordering from 0.197 to 0.162 s on one thread (the build 2.61 → 2.51 s), same order.
 void parallel_sort(std::uint64_t* words, std::size_t n, unsigned threads,
                    std::vector<std::uint64_t>& buffer) {
   const unsigned parts = parts_for(n, threads, min_block);
   if (parts <= 1) {
-    std::sort(words, words + n);
+    boost::sort::spreadsort::integer_sort(words, words + n);
     return;
   }
   std::vector<std::size_t> cut(parts + 1);
   for (unsigned k = 0; k <= parts; ++k) cut[k] = n * k / parts;
-  in_blocks(parts, n,
-            [&](unsigned k, std::size_t, std::size_t) { std::sort(words + cut[k], words + cut[k + 1]); });
+  in_blocks(parts, n, [&](unsigned k, std::size_t, std::size_t) {
+    boost::sort::spreadsort::integer_sort(words + cut[k], words + cut[k + 1]);
+  });
   buffer.resize(n);
   std::uint64_t* from = words;
   std::uint64_t* to = buffer.data();
