@@ -41,7 +41,7 @@ std::uint64_t interleaved_bit_by_bit(const std::array<std::uint32_t, 3>& X, int 
 // three apart), at every bit width up to 21.
 TEST(SpatialSort, HilbertIndexIsTheTransposeInterleavedBitByBit) {
   std::uint64_t s = 12345;
-  for (int bits : {1, 2, 5, 13, 20, 21})
+  for (int bits : {1, 2, 5, 13, 14, 20, 21})
     for (int k = 0; k < 20000; ++k) {
       std::uint32_t c[3];
       for (auto& v : c) {

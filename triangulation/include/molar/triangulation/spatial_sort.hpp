@@ -4,9 +4,10 @@
 /// ("Incremental constructions con BRIO", SoCG 2003): points are shuffled, split into rounds of
 /// geometrically growing size (each round half of what remains), and each round is sorted along a
 /// Hilbert curve, so walks are short while the randomisation keeps the expected cost optimal.
-/// The 3D Hilbert index is computed by Skilling's transpose algorithm ("Programming the Hilbert
-/// curve", AIP Conf. Proc. 707, 2004) on a grid over the bounding box, as fine as fits beside the
-/// point index in one 64-bit sort key.
+/// The 3D Hilbert index is Skilling's ("Programming the Hilbert curve", AIP Conf. Proc. 707, 2004),
+/// on a grid over the bounding box, as fine as fits beside the point index in one 64-bit sort key;
+/// hilbert_index_3d runs his transform as a state machine (one table entry per level, spatial_sort.cpp),
+/// and hilbert_transpose_3d is the transform itself, which the tests hold the index to.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -24,7 +25,8 @@ enum class InsertionOrder { brio, hilbert, input };
 std::array<std::uint32_t, 3> hilbert_transpose_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z,
                                                   int bits) noexcept;
 /// 3·bits-bit Hilbert index of a point whose coordinates are already scaled to [0, 2^bits), bits ≤ 21:
-/// the transpose's bits interleaved (X[0]'s the most significant of each triple).
+/// the transpose's bits interleaved (X[0]'s the most significant of each triple), level by level
+/// from a table rather than through the transpose.
 std::uint64_t hilbert_index_3d(std::uint32_t x, std::uint32_t y, std::uint32_t z, int bits = 21) noexcept;
 
 /// `threads` below: the keys, the sorts and the bounding box run on that many threads (blocks of at
