@@ -548,7 +548,7 @@ class Watson {
       return abort_insertion();
     }
     hint = commit<W>();
-    if (next != no_index) hint = start_towards(pt(next));
+    if (walking && next != no_index) hint = start_towards(pt(next));
     duplicate_of_[pi] = pi;
     ++stats_.vertices;
     return true;
@@ -913,7 +913,7 @@ class Watson {
   /// After commit: the finite new tetrahedron whose vertex sum is nearest 4·q, among every third
   /// (the star of the point just inserted, ~27 tetrahedra on 1M uniform points, whose coordinates
   /// the conflict tests have just read). Consecutive points of the insertion order are close, so
-  /// the next walk starts on the side of the star that faces q instead of at a random one:
+  /// the next walk starts on the side of the star that faces q instead of at the last one made:
   /// 1M uniform points, one thread, walk steps 7.67M → 4.56M and build −3% (every new tetrahedron
   /// tested: 3.98M steps but −1.5%, the distances costing most of what the steps saved).
   Index start_towards(const double* q) const noexcept {
