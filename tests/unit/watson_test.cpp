@@ -151,17 +151,23 @@ TEST(Watson, OrdersAndLocateModesAgree) {
 }
 
 TEST(Watson, EachWalkStartsOnTheSideOfTheLastStarFacingItsPoint) {
-  // start_towards: the hint left after an insertion is the new tetrahedron nearest the next point.
-  // `molar delaunay --random-points 20000 --threads 1`, walk steps per point: uniform 7.67 → 4.64,
-  // sphere 7.24 → 5.51 (any new tetrahedron as the start, as before, fails both bounds).
+  // start_towards: the hint left after an insertion is the new tetrahedron nearest the next point,
+  // on one thread and in the parallel rounds (the first share and each worker's list). `molar
+  // delaunay --random-points 20000`, walk steps per point, one thread: uniform 7.67 → 4.64, sphere
+  // 7.24 → 5.51; two threads: uniform 10.99 → 7.52, sphere 8.12 → 6.41 (the last new tetrahedron
+  // as the start, as before, fails every bound).
   DelaunayOptions o;
   o.predicates = "adaptive";
-  o.threads = 1;
-  for (const auto& [name, points, bound] :
-       {std::tuple{"uniform", experiments::uniform_cube(20000, 1), 6.0},
-        std::tuple{"sphere", experiments::random_sphere(20000, 1), 6.5}}) {
+  for (const auto& [threads, name, points, bound] :
+       {std::tuple{1u, "uniform", experiments::uniform_cube(20000, 1), 6.0},
+        std::tuple{1u, "sphere", experiments::random_sphere(20000, 1), 6.5},
+        std::tuple{2u, "uniform", experiments::uniform_cube(20000, 1), 9.0},
+        std::tuple{2u, "sphere", experiments::random_sphere(20000, 1), 7.3}}) {
+    o.threads = threads;
     const auto r = degeneracy::triangulate(points, o);
-    EXPECT_LT(double(r.stats.walk_steps) / double(points.size()), bound) << name;
+    EXPECT_EQ(r.stats.threads, threads) << name;
+    EXPECT_LT(double(r.stats.walk_steps) / double(points.size()), bound)
+        << name << ", " << threads << " threads";
     EXPECT_EQ(r.stats.vertices, points.size()) << name;
   }
 }

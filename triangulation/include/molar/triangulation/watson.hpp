@@ -157,7 +157,7 @@ class Watson {
       order = rest;
     }
     for (std::size_t i = 0; i < order.size(); ++i) {
-      if (!insert(order[i], hint_, i + 1 < order.size() ? order[i + 1] : no_index)) return false;
+      if (!insert(order[i], hint_, after(order, i))) return false;
       ++done;
       if (options_.progress && done % options_.progress_every == 0) options_.progress(done, total);
     }
@@ -454,7 +454,7 @@ class Watson {
   /// Inserts vertex pi. `W` = true is a parallel worker's insertion (ownership tests, rollback, its
   /// own slots, atomic vertex words); the sequential path is the `W` = false instance, which pays
   /// for none of it. `next`: the vertex to be inserted after pi, if known; the hint left for its
-  /// walk is then a new tetrahedron near it (start_towards) instead of any new one.
+  /// walk is then the new tetrahedron nearest it (start_towards) instead of the last one made.
   template <bool W = false>
   bool insert(Index pi, Index& hint, Index next = no_index) {
     const double* p = pt(pi);
@@ -910,6 +910,11 @@ class Watson {
     return true;
   }
 
+  /// The vertex a loop over `list` inserts after list[i] (start_towards' target), or none.
+  static Index after(std::span<const Index> list, std::size_t i) noexcept {
+    return i + 1 < list.size() ? list[i + 1] : no_index;
+  }
+
   /// After commit: the finite new tetrahedron whose vertex sum is nearest 4·q, among every third
   /// (the star of the point just inserted, ~27 tetrahedra on 1M uniform points, whose coordinates
   /// the conflict tests have just read). Consecutive points of the insertion order are close, so
@@ -1115,7 +1120,7 @@ class Watson {
       // A first sequential share, so that the mesh is fine enough for cavities to stay inside slabs.
       const std::size_t first = std::clamp<std::size_t>(order.size() / 100, 256, 65536);
       for (std::size_t i = 0; i < first && i < order.size(); ++i) {
-        if (!insert(order[i], hint_, i + 1 < order.size() ? order[i + 1] : no_index)) return false;
+        if (!insert(order[i], hint_, after(order, i))) return false;
         ++done;
       }
       std::size_t next = std::min(first, order.size());  // order[next..] not yet handed to a round
@@ -1224,7 +1229,7 @@ class Watson {
               continue;
             }
             w.aborted_ = false;
-            if (!w.template insert<true>(pi, hint, i + 1 < list.size() ? list[i + 1] : no_index)) {
+            if (!w.template insert<true>(pi, hint, after(list, i))) {
               failures[k] = w.failure_;
               break;
             }
