@@ -7,6 +7,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -77,6 +78,29 @@ TEST(TetMesh, PrefaultMakesTheNextSlotsResidentAndNoMore) {
   EXPECT_TRUE(mesh.is_dead(t));
   EXPECT_TRUE(mesh.is_dead(static_cast<Index>(from + later - 1)));
   EXPECT_EQ(mesh.neighbour(static_cast<Index>(from + later - 1), 3), no_index);
+}
+
+// prefault_for_writing also writes into the pages wholly inside its range (a zero per page: the
+// first access from user space has its own cost on this VM), on its threads. Catches: a write into
+// a page the range only shares, which may hold someone else's data (the bytes before and after
+// the range here), or pages inside left unpopulated.
+TEST(TetMesh, PrefaultForWritingLeavesTheBytesAroundItsRangeAlone) {
+  if (!kernel_populates()) GTEST_SKIP() << "the kernel has no MADV_POPULATE_WRITE (Linux 5.14+)";
+  const std::size_t page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE)), pages = 4096;
+  void* map = mmap(nullptr, pages * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(map, MAP_FAILED);
+  auto* bytes = static_cast<unsigned char*>(map);
+  // The range starts and ends inside a page; the pages at its ends hold the pattern around it.
+  const std::size_t from = page + 100, to = (pages - 2) * page + 3000;
+  for (std::size_t k : {std::size_t{0}, page}) std::fill(bytes + k, bytes + k + page, 0xAB);
+  for (std::size_t k : {(pages - 2) * page, (pages - 1) * page}) std::fill(bytes + k, bytes + k + page, 0xAB);
+  prefault_for_writing(bytes + from, to - from, 2);
+  std::size_t changed = 0;
+  for (std::size_t k = 0; k < from; ++k) changed += bytes[k] != 0xAB;
+  for (std::size_t k = to; k < pages * page; ++k) changed += bytes[k] != 0xAB;
+  EXPECT_EQ(changed, 0u) << "bytes outside the range changed";
+  EXPECT_EQ(resident_share(bytes + from, to - from), 1.0);
+  munmap(map, pages * page);
 }
 
 // Asking beyond the reservation populates nothing: the append reallocates, and the copy writes the

@@ -9,6 +9,7 @@
 
 #include "molar/triangulation/bounding_box.hpp"
 #include "molar/triangulation/in_parallel.hpp"
+#include "molar/triangulation/prefault.hpp"
 #include "molar/triangulation/random.hpp"
 
 namespace molar::triangulation {
@@ -182,6 +183,7 @@ void parallel_sort(std::uint64_t* words, std::size_t n, unsigned threads,
   in_blocks(parts, n, [&](unsigned k, std::size_t, std::size_t) {
     boost::sort::spreadsort::integer_sort(words + cut[k], words + cut[k + 1]);
   });
+  reserve_resident(buffer, n, threads);
   buffer.resize(n);
   std::uint64_t* from = words;
   std::uint64_t* to = buffer.data();
@@ -206,6 +208,7 @@ void parallel_sort(std::uint64_t* words, std::size_t n, unsigned threads,
 /// the point a few steps ahead is prefetched, in case each is a cache miss.
 void key_words(const HilbertKeys& keys, std::span<const Index> indices, std::vector<std::uint64_t>& words,
                unsigned threads) {
+  reserve_resident(words, indices.size(), threads);
   words.resize(indices.size());
   in_blocks(threads, indices.size(), [&](unsigned, std::size_t begin, std::size_t end) {
     constexpr std::size_t ahead = 16;
@@ -247,7 +250,9 @@ void gather_in_order(const PointSet& points, std::span<const Index> order, doubl
 
 std::vector<Index> insertion_order(const PointSet& points, InsertionOrder order, std::uint64_t seed,
                                    unsigned threads) {
-  std::vector<Index> idx(points.size());
+  std::vector<Index> idx;
+  reserve_resident(idx, points.size(), threads);  // the arrays here: prefault.hpp
+  idx.resize(points.size());
   std::iota(idx.begin(), idx.end(), Index{0});
   order_indices(points, idx, order, seed, threads);
   return idx;

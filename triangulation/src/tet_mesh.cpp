@@ -1,6 +1,8 @@
-// Populating the mesh arrays' pages ahead of their first write (tet_mesh.hpp, TetMesh::prefault).
+// Populating (and touching) the mesh arrays' pages ahead of their first write (tet_mesh.hpp,
+// TetMesh::prefault).
 #include "molar/triangulation/tet_mesh.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <thread>
@@ -25,9 +27,19 @@ void prefault_for_writing(void* begin, std::size_t bytes, unsigned threads) noex
   const std::uintptr_t first = reinterpret_cast<std::uintptr_t>(begin) / page;
   const std::uintptr_t last = (reinterpret_cast<std::uintptr_t>(begin) + bytes + page - 1) / page;
   const std::uintptr_t pages = last - first;
+  // The pages wholly inside the range, which hold nothing of anyone else's.
+  const std::uintptr_t inner_first = (reinterpret_cast<std::uintptr_t>(begin) + page - 1) / page;
+  const std::uintptr_t inner_last = (reinterpret_cast<std::uintptr_t>(begin) + bytes) / page;
+  // On this VM (Firecracker, paravirtualized paging) a populated page still costs about 4.7 µs at
+  // its first access from user space (README, session 17): the populate alone left that cost to
+  // whoever wrote the page first, which in the parallel rounds was the one thread appending the
+  // workers' blocks (their zero fill), 0.2 s of a 1M uniform build on two threads. So each helper
+  // also writes one byte per inner page of its part: a zero, into memory that holds no live data.
   const auto populate = [&](std::uintptr_t a, std::uintptr_t b) {
     if (b > a && madvise(reinterpret_cast<void*>(a * page), (b - a) * page, MADV_POPULATE_WRITE) != 0)
       refused.store(true, std::memory_order_relaxed);
+    for (std::uintptr_t q = std::max(a, inner_first), end = std::min(b, inner_last); q < end; ++q)
+      *reinterpret_cast<volatile unsigned char*>(q * page) = 0;
   };
   // A thread is worth its start (tens of microseconds) from a few MiB on.
   const std::uintptr_t parts =

@@ -26,16 +26,11 @@
 #endif
 
 #include "molar/triangulation/mesh_data.hpp"
+#include "molar/triangulation/prefault.hpp"
 
 namespace molar::triangulation {
 
 inline constexpr Index infinite_vertex = 0xFFFFFFFEu;
-
-/// Makes the pages holding [begin, begin + bytes) resident and writable, split over `threads`
-/// threads (Linux `madvise(MADV_POPULATE_WRITE)`, 5.14 and later; elsewhere, or where the kernel
-/// refuses, nothing: the first write faults a page in as before). The memory must be allocated
-/// (private anonymous memory, as the heap's); no byte of it, or of the pages' other bytes, changes.
-void prefault_for_writing(void* begin, std::size_t bytes, unsigned threads) noexcept;
 
 /// Slot of the ghost vertex among a tetrahedron's four, or 4 for a finite one. Every conflict test
 /// and walk step asks: with SSE2 one compare of the four words and a mask (the chain of four

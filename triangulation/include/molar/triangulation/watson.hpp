@@ -59,6 +59,7 @@
 #include "molar/predicates/sign.hpp"
 #include "molar/predicates/stats.hpp"
 #include "molar/triangulation/delaunay_types.hpp"
+#include "molar/triangulation/jump_table.hpp"
 #include "molar/triangulation/strategy.hpp"
 #include "molar/triangulation/tet_mesh.hpp"
 
@@ -109,6 +110,8 @@ class Watson {
   /// Builds the first tetrahedron (and its four ghosts) from `order`; the other points of `order`
   /// are returned in `rest`, in order, for `insert_batch`.
   bool start(std::span<const Index> order, std::size_t id_count, std::vector<Index>& rest) {
+    reserve_resident(duplicate_of_, id_count, thread_count());  // prefault.hpp
+    reserve_resident(local_of_, id_count, thread_count());
     duplicate_of_.assign(id_count, no_index);
     local_of_.assign(id_count, 0);
     appended_.assign(S::overrides.recover ? id_count : 0, 0);  // only a recover hook appends points
@@ -116,6 +119,7 @@ class Watson {
     deferred_.clear();
     refusals_.clear();
     mesh_.clear();
+    jumps_.clear();
     lo_.fill(std::numeric_limits<double>::infinity());
     hi_.fill(-std::numeric_limits<double>::infinity());
     integers_ = true;
@@ -157,7 +161,7 @@ class Watson {
       order = rest;
     }
     for (std::size_t i = 0; i < order.size(); ++i) {
-      if (!insert(order[i], hint_, after(order, i))) return false;
+      if (!insert_sequential(order[i], after(order, i))) return false;
       ++done;
       if (options_.progress && done % options_.progress_every == 0) options_.progress(done, total);
     }
@@ -173,7 +177,7 @@ class Watson {
     };
     if (!started_ || parallel() || ids < 4 || coords_.size() / 3 != ids) {
       std::vector<Index> rest;
-      rest.reserve(ids);
+      reserve_resident(rest, ids, thread_count());
       for (Index v = 0; v < ids; ++v)
         if (!first(v)) rest.push_back(v);
       return insert_batch(rest, ids);
@@ -187,7 +191,7 @@ class Watson {
     std::size_t done = 4;
     for (Index pi = 0; pi < ids; ++pi) {
       if (first(pi)) continue;
-      if (!insert(pi, hint_, pi + 1 < ids ? pi + 1 : no_index)) return false;
+      if (!insert_sequential(pi, pi + 1 < ids ? pi + 1 : no_index)) return false;
       ++done;
       if (options_.progress && done % options_.progress_every == 0) options_.progress(done, ids);
     }
@@ -195,6 +199,16 @@ class Watson {
   }
 
  private:
+  /// One thread's insertion of pi (next: the vertex after it): from the jump table's tetrahedron in
+  /// pi's cell after a long jump of the order (jump_table.hpp), else from the hint.
+  bool insert_sequential(Index pi, Index next) {
+    if (options_.locate != LocateMode::walk) return insert(pi, hint_, next);
+    hint_ = jumps_.start(pt(pi), hint_, [&](Index t) { return t < mesh_.slots() && !mesh_.is_dead(t); });
+    if (!insert(pi, hint_, next)) return false;
+    jumps_.record(pt(pi), hint_, coords_.size() / 3);
+    return true;
+  }
+
   bool finish_batch(std::size_t total) {
     // Deferred points, in rounds: a refusal in round r defers to round r+1. Every refusal of a point
     // counts towards max_refusals, so the rounds end.
@@ -236,7 +250,8 @@ class Watson {
     return (cavity_.capacity() + boundary_.capacity() + new_v_.capacity() + new_outer_.capacity() +
             links_.capacity() + slot_.capacity() + face_new_.capacity() + edge_table_.capacity()) *
                sizeof(Index) +
-           sizeof(local_used_) + local_of_.capacity() + face_locals_.capacity() * sizeof(std::uint32_t);
+           sizeof(local_used_) + local_of_.capacity() + face_locals_.capacity() * sizeof(std::uint32_t) +
+           jumps_.bytes();
   }
 
  private:
@@ -990,6 +1005,8 @@ class Watson {
 
   static constexpr unsigned max_threads = 64;
   static constexpr std::size_t min_parallel_batch = 1024;
+  /// Points whose coordinates along the round's axis give the slabs' quantiles (insert_parallel).
+  static constexpr std::size_t sample_cap = std::size_t{1} << 15;
   static constexpr Index foreign = no_index - 2;  ///< walk: met a tetrahedron not the worker's
 
   struct Partition {
@@ -1176,11 +1193,15 @@ class Watson {
         while (bad_axis[axis_turn % 3]) ++axis_turn;
         partition_.axis = static_cast<int>(axis_turn++ % 3);
         partition_.cuts = T - 1;
-        x.resize(pending.size());
-        for (std::size_t i = 0; i < pending.size(); ++i) x[i] = pt(pending[i])[partition_.axis];
+        // The quantiles of every stride-th point: a sample of at most 2^15 (the lists' sizes then
+        // differ from the quantiles' by about 0.3% of the round, their standard error). The whole
+        // round's nth_element was 30 ms of the serial part of a 1M uniform build on two threads.
+        const std::size_t stride = (pending.size() + sample_cap - 1) / sample_cap;
+        x.clear();
+        for (std::size_t i = 0; i < pending.size(); i += stride) x.push_back(pt(pending[i])[partition_.axis]);
         for (unsigned k = 0; k + 1 < T; ++k) {
           const std::size_t q =
-              std::min(pending.size() - 1, std::size_t((double(k) + 1) / double(T) * double(pending.size())));
+              std::min(x.size() - 1, std::size_t((double(k) + 1) / double(T) * double(x.size())));
           std::nth_element(x.begin(), x.begin() + std::ptrdiff_t(q), x.end());
           partition_.bound[k] = x[q];
         }
@@ -1358,6 +1379,7 @@ class Watson {
   std::uint32_t rng_ = 0x9E3779B9u;
   static constexpr Index outer_link = no_index - 1;
   VisitTable visit_;
+  JumpTable jumps_;  ///< the sequential walks' starts after long jumps (jump_table.hpp)
   IndexBuffer cavity_, boundary_;
   std::vector<Index> new_v_, new_outer_, links_, slot_, face_new_;
   std::vector<Index> edge_table_;           ///< edge_table_side² directed edges: the new face holding each
