@@ -46,17 +46,7 @@ namespace molar::triangulation {
 class JumpTable {
  public:
   /// Forgets every entry and the last point (a new build).
-  void clear() noexcept {
-    entries_.clear();
-    has_last_ = false;
-    mean_ = 0;
-    since_level_ = 0;
-    level_ = 0;
-    set_level(0);
-    previous_ = Level{};
-    cell_square_ = std::numeric_limits<double>::infinity();  // no lookup before the first level
-    lookups_ = jumps_ = 0;
-  }
+  void clear() noexcept { *this = JumpTable{}; }
 
   /// The start of the walk to p: `hint`, unless p is more than three mean distances (and more than
   /// a cell) from the last point recorded and p's cell holds a tetrahedron for which `live` is true.
@@ -164,7 +154,10 @@ class JumpTable {
   std::size_t since_level_ = 0;
   int level_ = 0;
   Level previous_;
-  double inverse_cell_ = 1, cell_square_ = std::numeric_limits<double>::infinity();
+  double inverse_cell_ = 1;
+  /// The cell's side squared; infinite until the first level is set, so that no lookup is made
+  /// while the running mean starts from 0 (every early step would look like a long jump).
+  double cell_square_ = std::numeric_limits<double>::infinity();
   std::size_t lookups_ = 0, jumps_ = 0;
 };
 
