@@ -514,21 +514,54 @@ static Verdict orient3d_stages(const double* a, const double* b, const double* c
 Sign insphere_exact(const double* a, const double* b, const double* c, const double* d,
                     const double* e) noexcept {
   // 5×5 determinant of rows (x, y, z, |p|², 1), expanded along the lifted column (index 3):
-  // −w_a·M(bcde) + w_b·M(acde) − w_c·M(abde) + w_d·M(abce) − w_e·M(abcd).
+  // −w_a·M(bcde) + w_b·M(acde) − w_c·M(abde) + w_d·M(abce) − w_e·M(abcd), each M along z
+  // (minor4) and each of its 3×3 minors as three 2×2 ones (minor3). The five 4×4 minors share
+  // their minors: 10 distinct 3×3 and 10 distinct 2×2 ones, formed once here instead of the 20 and
+  // 60 that calling minor4 five times forms (stage D is reached mostly by exact zeros, which
+  // need the whole expansion: contours' 59k calls were 5% of their build). Each 4×4 minor and
+  // each lift is compressed before it is multiplied: the product's cost is the product of the
+  // lengths.
   const double* rows[5] = {a, b, c, d, e};
-  // Rare path; the ~140 KB of scratch is kept off the stack.
+  // Rare path; the ~140 KB of scratch is kept off the stack (sized for the longest expansions:
+  // compression shortens them in practice, not in the worst case).
   static thread_local double t[5][1152], s1[1152], s2[1152], u[2304], v[2304], uv[4608], h[5760];
-  double m[96], w[6];
+  double pair[5][5][4];  // pair[i][j], i < j: the 2×2 minor x_i·y_j − x_j·y_i
+  for (int i = 0; i < 5; ++i)
+    for (int j = i + 1; j < 5; ++j) minor2(rows[i][0], rows[i][1], rows[j][0], rows[j][1], pair[i][j]);
+  double triple[5][5][5][12];  // triple[i][j][k], i < j < k: det of rows (x, y, 1), room for 12
+  int triple_len[5][5][5];
+  for (int i = 0; i < 5; ++i)
+    for (int j = i + 1; j < 5; ++j)
+      for (int k = j + 1; k < 5; ++k) {
+        // ij + jk + ki, where ki = −ik
+        double ki[4], s[8];
+        for (int q = 0; q < 4; ++q) ki[q] = -pair[i][k][q];
+        const int n = ex::expansion_sum_zeroelim(4, pair[i][j], 4, pair[j][k], s);
+        triple_len[i][j][k] = ex::expansion_sum_zeroelim(n, s, 4, ki, triple[i][j][k]);
+      }
   int len[5];
   for (int i = 0; i < 5; ++i) {
-    const double* o[4];
-    int k = 0;
-    for (int j = 0; j < 5; ++j)
-      if (j != i) o[k++] = rows[j];
-    const int nm = minor4(o[0], o[1], o[2], o[3], m);
+    int o[4];
+    for (int j = 0, q = 0; j < 5; ++j)
+      if (j != i) o[q++] = j;
+    // minor4 of rows o (ascending): z_o0·M(o1o2o3) − z_o1·M(o0o2o3) + z_o2·M(o0o1o3) − z_o3·M(o0o1o2)
+    double scaled[4][24], m01[48], m23[48], m[96];
+    int sl[4];
+    for (int q = 0; q < 4; ++q) {
+      int r[3];
+      for (int j = 0, x = 0; j < 4; ++j)
+        if (j != q) r[x++] = o[j];
+      const double z = q % 2 == 0 ? rows[o[q]][2] : -rows[o[q]][2];
+      sl[q] =
+          ex::scale_expansion_zeroelim(triple_len[r[0]][r[1]][r[2]], triple[r[0]][r[1]][r[2]], z, scaled[q]);
+    }
+    const int n01 = ex::expansion_sum_zeroelim(sl[0], scaled[0], sl[1], scaled[1], m01);
+    const int n23 = ex::expansion_sum_zeroelim(sl[2], scaled[2], sl[3], scaled[3], m23);
+    int nm = ex::compress(ex::expansion_sum_zeroelim(n01, m01, n23, m23, m), m, m);
     if (i % 2 == 0)
       for (int q = 0; q < nm; ++q) m[q] = -m[q];
-    const int nw = lift(rows[i], 3, w);
+    double w[6];
+    const int nw = ex::compress(lift(rows[i], 3, w), w, w);
     len[i] = product(nm, m, nw, w, t[i], s1, s2);
   }
   const int nu = ex::expansion_sum_zeroelim(len[0], t[0], len[1], t[1], u);
