@@ -77,7 +77,27 @@ TEST(TetMesh, PrefaultMakesTheNextSlotsResidentAndNoMore) {
   EXPECT_EQ(t, from);
   EXPECT_TRUE(mesh.is_dead(t));
   EXPECT_TRUE(mesh.is_dead(static_cast<Index>(from + later - 1)));
-  EXPECT_EQ(mesh.neighbour(static_cast<Index>(from + later - 1), 3), no_index);
+}
+
+// Appended slots are dead as resize leaves them (zeros), with no pass that marks them; a written
+// slot is alive, and released it is dead again. Catches a dead test that looks for no_index in the
+// first word alone (a zeroed slot would pass for a tetrahedron on vertex 0), and a release that
+// marks one word (one word never makes two equal).
+TEST(TetMesh, AppendedAndReleasedSlotsAreDeadAndWrittenOnesAlive) {
+  TetMesh mesh;
+  mesh.reserve(1024);
+  const Index first = mesh.append_dead(200);
+  for (Index t = first; t < first + 200; ++t) ASSERT_TRUE(mesh.is_dead(t)) << "slot " << t;
+  const Index a = mesh.allocate(), b = mesh.allocate();
+  const Index quad[4] = {0, 1, 2, infinite_vertex};
+  for (Index t : {a, b}) {
+    for (int i = 0; i < 4; ++i) mesh.vertex(t, i) = quad[i];
+    EXPECT_FALSE(mesh.is_dead(t));
+  }
+  mesh.release(a);
+  EXPECT_TRUE(mesh.is_dead(a));
+  EXPECT_FALSE(mesh.is_dead(b));
+  EXPECT_EQ(mesh.allocate(), a);  // reused first
 }
 
 // prefault_for_writing also writes into the pages wholly inside its range (a zero per page: the

@@ -568,8 +568,8 @@ class BasicTriangulation final : public Triangulation {
   /// A finite cell that is not a box cell. Without a box no vertex is a box corner, and no name is
   /// read (a cache miss per vertex at 10M points).
   bool keep(const TetMesh& mesh, std::size_t t) const noexcept {
+    if (mesh.is_dead(Index(t))) return false;
     const Index* v = mesh.vertices(Index(t));
-    if (v[0] == no_index) return false;
     const bool box = options_.hull == HullMode::box;
     for (int i = 0; i < 4; ++i)
       if (v[i] == infinite_vertex || (box && name_[v[i]] >= box_vertex && name_[v[i]] < steiner_marker))

@@ -10,7 +10,7 @@
 ///   ghost vertex *in place* by a point beyond the hull face gives a positive orientation.
 /// - `neighbour(t, f)`: `4*u+g` where u is the tetrahedron across face f (the face opposite vertex
 ///   f) and g the index of that face in u; `no_index` on an open boundary.
-/// - Freed slots are marked dead (`vertex(t,0) == no_index`) and reused first; capacity is
+/// - Freed slots are marked dead (`vertex(t,0) == vertex(t,1)`) and reused first; capacity is
 ///   reserved up front, so no insertion allocates once the mesh has grown.
 /// - No per-tetrahedron mark: the core keeps what one insertion visited in a small table of its own
 ///   (watson.hpp, `VisitTable`), so a slot is its 4 vertices and 4 neighbour codes, 32 bytes.
@@ -18,7 +18,6 @@
 #include <cassert>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -73,7 +72,9 @@ class TetMesh {
   Index& neighbour(Index t, int f) noexcept { return n_[4 * t + f]; }
   Index& neighbour_code(Index code) noexcept { return n_[code]; }
 
-  bool is_dead(Index t) const noexcept { return v_[t][0] == no_index; }
+  /// A tetrahedron's four vertices are distinct, so two equal words mark a slot that holds none: a
+  /// released slot (no_index twice) or an appended one (zeros, as resize leaves them).
+  bool is_dead(Index t) const noexcept { return v_[t][0] == v_[t][1]; }
 
   /// Slot of the ghost vertex in t, or 4 for a finite tetrahedron.
   int ghost_slot(Index t) const noexcept { return ghost_slot_of(vertices(t)); }
@@ -95,7 +96,7 @@ class TetMesh {
   }
   static constexpr Index grow_block = 64;
   void release(Index t) {
-    v_[t][0] = no_index;
+    v_[t][0] = v_[t][1] = no_index;
     free_.push_back(t);
   }
 
@@ -105,15 +106,11 @@ class TetMesh {
   Index append_dead(std::size_t count) {
     const Index first = static_cast<Index>(v_.size());
     if (!v_resident_.covers(v_, count)) prefault(std::max<std::size_t>(count, prefault_block), 1);
-    // Zeroed by resize, then every byte set, since no_index is all ones. resize(n, Tet{no_index, …})
-    // compiled (GCC 12, -O2) to a loop that rebuilt part of the value on the stack for each slot
-    // and read it back whole, a store-forwarding stall per 16 bytes: 2–3.6 GB/s, 3% of a one-thread
-    // build's samples (10M uniform points) and 0.6 s of the serial part of the rounds on two threads.
-    static_assert(no_index == ~Index{0});
+    // Zeroed by resize, which makes them dead (is_dead: two equal vertex words); their neighbour
+    // codes are not read before the slot is written. Marking them with no_index was a second pass
+    // over the same bytes, on the one thread that appends the rounds' blocks: 2.2 GB at 10M points.
     v_.resize(v_.size() + count);
     n_.resize(n_.size() + 4 * count);
-    std::memset(static_cast<void*>(v_.data() + first), 0xFF, count * sizeof(Tet));
-    std::memset(n_.data() + 4 * std::size_t(first), 0xFF, 4 * count * sizeof(Index));
     return first;
   }
   /// Makes the pages of the next `count` slots beyond slots() resident, on `threads` threads (nothing
