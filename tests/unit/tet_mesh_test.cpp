@@ -80,9 +80,10 @@ TEST(TetMesh, PrefaultMakesTheNextSlotsResidentAndNoMore) {
 }
 
 // Appended slots are dead as resize leaves them (zeros), with no pass that marks them; a written
-// slot is alive, and released it is dead again. Catches a dead test that looks for no_index in the
-// first word alone (a zeroed slot would pass for a tetrahedron on vertex 0), and a release that
-// marks one word (one word never makes two equal).
+// slot is alive, and released (or marked by a parallel worker) it is dead again. Catches a dead
+// test that looks for no_index in the first word alone (a zeroed slot would pass for a tetrahedron
+// on vertex 0), and a release or worker's mark that writes one word (one word never makes two
+// equal: the worker's mark did, when the dead test was the first word's no_index).
 TEST(TetMesh, AppendedAndReleasedSlotsAreDeadAndWrittenOnesAlive) {
   TetMesh mesh;
   mesh.reserve(1024);
@@ -98,6 +99,10 @@ TEST(TetMesh, AppendedAndReleasedSlotsAreDeadAndWrittenOnesAlive) {
   EXPECT_TRUE(mesh.is_dead(a));
   EXPECT_FALSE(mesh.is_dead(b));
   EXPECT_EQ(mesh.allocate(), a);  // reused first
+  const std::size_t alive = mesh.alive();
+  mesh.mark_dead_shared(b);
+  EXPECT_TRUE(mesh.is_dead(b));
+  EXPECT_EQ(mesh.alive(), alive);  // b is not on the free list: its worker keeps it
 }
 
 // prefault_for_writing also writes into the pages wholly inside its range (a zero per page: the

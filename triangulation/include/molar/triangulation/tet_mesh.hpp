@@ -99,6 +99,13 @@ class TetMesh {
     v_[t][0] = v_[t][1] = no_index;
     free_.push_back(t);
   }
+  /// Marks t dead without putting it on the free list: a parallel worker keeps its own (watson.hpp).
+  /// Relaxed atomic stores, since other workers may read t's vertices meanwhile; one that sees one
+  /// word written reads no_index as a vertex, which no worker owns, and rolls its insertion back.
+  void mark_dead_shared(Index t) noexcept {
+    __atomic_store_n(&v_[t][1], no_index, __ATOMIC_RELAXED);
+    __atomic_store_n(&v_[t][0], no_index, __ATOMIC_RELAXED);
+  }
 
   // Parallel insertion (watson.hpp): between rounds, one thread hands each worker slots of its own —
   // dead slots appended here and a share of the free list — and takes back what they freed or left.

@@ -1102,7 +1102,7 @@ class Watson {
   template <bool W>
   void release(Index t) {
     if constexpr (!W) return mesh_.release(t);
-    __atomic_store_n(&mesh_.vertex(t, 0), no_index, __ATOMIC_RELAXED);
+    mesh_.mark_dead_shared(t);
     own_free_.push_back(t);
   }
 
