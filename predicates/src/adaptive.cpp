@@ -305,24 +305,36 @@ int minor3(const double* p, const double* q, const double* r, double* h) {
   return ex::expansion_sum_zeroelim(n, s, 4, rp, h);
 }
 
-/// det of rows (x, y, z, 1) for p, q, r, s, expanded along z:
-/// z_p·M(qrs) − z_q·M(prs) + z_r·M(pqs) − z_s·M(pqr); room for 96.
+/// det of rows (x, y, z, 1) for rows 0..3 given their z and the 3×3 minors M_i = det of the rows
+/// other than i (each of `len[i]` ≤ 12 components), expanded along z:
+/// z_0·M_0 − z_1·M_1 + z_2·M_2 − z_3·M_3; room for 96.
+int along_z(const double z[4], const double* const m[4], const int len[4], double* h) {
+  double t[4][24], u[48], v[48];
+  int n[4];
+  for (int i = 0; i < 4; ++i)
+    n[i] = ex::scale_expansion_zeroelim(len[i], m[i], i % 2 == 0 ? z[i] : -z[i], t[i]);
+  const int nu = ex::expansion_sum_zeroelim(n[0], t[0], n[1], t[1], u);
+  const int nv = ex::expansion_sum_zeroelim(n[2], t[2], n[3], t[3], v);
+  return ex::expansion_sum_zeroelim(nu, u, nv, v, h);
+}
+
+/// det of rows (x, y, z, 1) for p, q, r, s (along_z); room for 96.
 int minor4(const double* p, const double* q, const double* r, const double* s, double* h) {
-  double m[12], t[4][24], u[48], v[48];
+  double m[4][12];
   const double* rows[4] = {p, q, r, s};
+  const double* minors[4];
   int len[4];
+  double z[4];
   for (int i = 0; i < 4; ++i) {
     const double* o[3];
     int k = 0;
     for (int j = 0; j < 4; ++j)
       if (j != i) o[k++] = rows[j];
-    const int n = minor3(o[0], o[1], o[2], m);
-    const double z = (i % 2 == 0) ? rows[i][2] : -rows[i][2];
-    len[i] = ex::scale_expansion_zeroelim(n, m, z, t[i]);
+    len[i] = minor3(o[0], o[1], o[2], m[i]);
+    minors[i] = m[i];
+    z[i] = rows[i][2];
   }
-  const int nu = ex::expansion_sum_zeroelim(len[0], t[0], len[1], t[1], u);
-  const int nv = ex::expansion_sum_zeroelim(len[2], t[2], len[3], t[3], v);
-  return ex::expansion_sum_zeroelim(nu, u, nv, v, h);
+  return along_z(z, minors, len, h);
 }
 
 /// |p|² over the first `dim` coordinates as an exact expansion; room for 6.
@@ -515,12 +527,12 @@ Sign insphere_exact(const double* a, const double* b, const double* c, const dou
                     const double* e) noexcept {
   // 5×5 determinant of rows (x, y, z, |p|², 1), expanded along the lifted column (index 3):
   // −w_a·M(bcde) + w_b·M(acde) − w_c·M(abde) + w_d·M(abce) − w_e·M(abcd), each M along z
-  // (minor4) and each of its 3×3 minors as three 2×2 ones (minor3). The five 4×4 minors share
-  // their minors: 10 distinct 3×3 and 10 distinct 2×2 ones, formed once here instead of the 20 and
-  // 60 that calling minor4 five times forms (stage D is reached mostly by exact zeros, which
-  // need the whole expansion: contours' 59k calls were 5% of their build). Each 4×4 minor and
-  // each lift is compressed before it is multiplied: the product's cost is the product of the
-  // lengths.
+  // (along_z, as in minor4) and each of its 3×3 minors as three 2×2 ones (as in minor3). The five
+  // 4×4 minors share their minors: 10 distinct 3×3 and 10 distinct 2×2 ones, formed once here
+  // instead of the 20 and 60 that calling minor4 five times forms (stage D is reached mostly by
+  // exact zeros, which need the whole expansion: contours' 59k calls were 5% of their build). Each
+  // 4×4 minor and each lift is compressed before it is multiplied: the product's cost is the
+  // product of the lengths.
   const double* rows[5] = {a, b, c, d, e};
   // Rare path; the ~140 KB of scratch is kept off the stack (sized for the longest expansions:
   // compression shortens them in practice, not in the worst case).
@@ -544,20 +556,20 @@ Sign insphere_exact(const double* a, const double* b, const double* c, const dou
     int o[4];
     for (int j = 0, q = 0; j < 5; ++j)
       if (j != i) o[q++] = j;
-    // minor4 of rows o (ascending): z_o0·M(o1o2o3) − z_o1·M(o0o2o3) + z_o2·M(o0o1o3) − z_o3·M(o0o1o2)
-    double scaled[4][24], m01[48], m23[48], m[96];
-    int sl[4];
+    // minor4 of rows o (ascending) from the shared 3×3 minors
+    const double* minors[4];
+    int lens[4];
+    double z[4];
     for (int q = 0; q < 4; ++q) {
       int r[3];
       for (int j = 0, x = 0; j < 4; ++j)
         if (j != q) r[x++] = o[j];
-      const double z = q % 2 == 0 ? rows[o[q]][2] : -rows[o[q]][2];
-      sl[q] =
-          ex::scale_expansion_zeroelim(triple_len[r[0]][r[1]][r[2]], triple[r[0]][r[1]][r[2]], z, scaled[q]);
+      minors[q] = triple[r[0]][r[1]][r[2]];
+      lens[q] = triple_len[r[0]][r[1]][r[2]];
+      z[q] = rows[o[q]][2];
     }
-    const int n01 = ex::expansion_sum_zeroelim(sl[0], scaled[0], sl[1], scaled[1], m01);
-    const int n23 = ex::expansion_sum_zeroelim(sl[2], scaled[2], sl[3], scaled[3], m23);
-    int nm = ex::compress(ex::expansion_sum_zeroelim(n01, m01, n23, m23, m), m, m);
+    double m[96];
+    const int nm = ex::compress(along_z(z, minors, lens, m), m, m);
     if (i % 2 == 0)
       for (int q = 0; q < nm; ++q) m[q] = -m[q];
     double w[6];

@@ -216,16 +216,14 @@ class Checker {
       // The pass is bound by memory latency: the points are indexed by input id, in no order the
       // tetrahedra follow, and the partner's entry and tetrahedron are far away in the arrays.
       // Prefetch them a few tetrahedra ahead, the partner's apex (which needs the partner's
-      // tetrahedron) nearer. A point is 24 bytes, so one in four straddles two cache lines: both
-      // ends are prefetched (the first alone left those misses to the predicates: the pass took
-      // 1.27–1.31 s at 1M uniform on one thread, 1.16–1.17 s with both).
+      // tetrahedron) nearer (a point's two ends: prefetch_point, mesh_data.hpp).
       constexpr std::size_t far = 16, near = 6;
       const auto prefetch = [](const void* p) { __builtin_prefetch(p, 0, 1); };
       for (std::size_t t = begin; t < end; ++t) {
         if (t + far < end) {
           const std::size_t u = t + far;
           for (Index i : tets_[u])
-            if (i < n) prefetch(points_[i]), prefetch(points_[i] + 2);
+            if (i < n) prefetch_point(points_[i]);
           if (judging_faces)
             for (int f = 0; f < 4; ++f) {
               const Index o = neighbours_[4 * u + f];
@@ -239,7 +237,7 @@ class Checker {
             const Index o = neighbours_[4 * u + f];
             if (o != no_index && o > 4 * u + f && o < slots) {
               const Index apex = tets_[o / 4][o % 4];
-              if (apex < n) prefetch(points_[apex]), prefetch(points_[apex] + 2);
+              if (apex < n) prefetch_point(points_[apex]);
             }
           }
         }

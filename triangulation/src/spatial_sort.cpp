@@ -155,10 +155,7 @@ class HilbertKeys {
       c[k] = static_cast<std::uint32_t>(std::clamp((p[k] - lo_[k]) * scale_, 0.0, max_));
     return (hilbert_index_3d(c[0], c[1], c[2], bits_) << index_bits_) | i;
   }
-  /// Both ends of the point: a 24-byte point straddles two cache lines one time in four.
-  void prefetch(Index i) const noexcept {
-    __builtin_prefetch(points_[i]), __builtin_prefetch(points_[i] + 2);
-  }
+  void prefetch(Index i) const noexcept { prefetch_point(points_[i]); }
   Index index(std::uint64_t w) const noexcept {
     return static_cast<Index>(w & ((std::uint64_t(1) << index_bits_) - 1));
   }
@@ -245,8 +242,7 @@ void gather_in_order(const PointSet& points, std::span<const Index> order, doubl
   in_blocks(threads, order.size(), [&](unsigned, std::size_t begin, std::size_t end) {
     constexpr std::size_t ahead = 16;
     for (std::size_t k = begin; k < end; ++k) {
-      if (k + ahead < end)
-        __builtin_prefetch(points[order[k + ahead]]), __builtin_prefetch(points[order[k + ahead]] + 2);
+      if (k + ahead < end) prefetch_point(points[order[k + ahead]]);
       std::copy_n(points[order[k]], 3, out + 3 * k);
     }
   });

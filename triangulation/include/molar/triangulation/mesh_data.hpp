@@ -37,6 +37,15 @@ struct PointSet {
   void reserve(std::size_t n) { xyz.reserve(3 * n); }
 };
 
+/// Prefetches the point at p (three doubles, 24 bytes) for reading: both of its ends, since one point
+/// in four straddles two cache lines and a prefetch of its first byte leaves the second line to
+/// whoever reads it (the checker's tetrahedron pass, 1M uniform points, one thread: 1.27–1.31 s with
+/// the first line only, 1.16–1.17 s with both).
+inline void prefetch_point(const double* p) noexcept {
+  __builtin_prefetch(p);
+  __builtin_prefetch(p + 2);
+}
+
 using Tet = std::array<Index, 4>;
 
 /// A tetrahedral mesh as written to and read from files.
