@@ -109,7 +109,11 @@ RunRecord run_here(PointSet points, const std::string& source, const RunOptions&
     // them back with the mesh; the labels stay here.
     PointSet lent;
     lent.xyz = std::move(points.xyz);
-    r = degeneracy::triangulate(std::move(lent), o.delaunay);
+    // The adjacency is handed out only for a reader: the checker (which then matches no faces) or
+    // the caller. Without it the hand-out allocates nothing beside the mesh (tet_mesh.hpp).
+    DelaunayOptions d = o.delaunay;
+    d.neighbours = d.neighbours && (o.check || mesh_out != nullptr);
+    r = degeneracy::triangulate(std::move(lent), d);
     points.xyz = std::move(r.input_xyz);
   } catch (const DegenerateInput& e) {
     rec.input_error = InputErrorInfo{source, 0, e.what()};

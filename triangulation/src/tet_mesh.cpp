@@ -1,5 +1,5 @@
-// Populating (and touching) the mesh arrays' pages ahead of their first write (tet_mesh.hpp,
-// TetMesh::prefault).
+// The slot layouts of TetMesh (tet_mesh.hpp), and populating (and touching) the mesh arrays' pages
+// ahead of their first write (TetMesh::prefault).
 #include "molar/triangulation/tet_mesh.hpp"
 
 #include <algorithm>
@@ -14,6 +14,45 @@
 #endif
 
 namespace molar::triangulation {
+
+SlotLayout SlotLayout::for_mesh(std::uint64_t ids, std::uint64_t slots) noexcept {
+  for (const SlotLayout l : slot_layouts)
+    if (ids <= l.vertex_ids() && slots <= l.max_slots()) return l;
+  return slot_layouts[2];
+}
+
+void TetMesh::set_layout(const SlotLayout& l) noexcept {
+  kind_ = 2;
+  for (std::int64_t k = 0; k < 3; ++k)
+    if (slot_layouts[k].vertex_bits == l.vertex_bits && slot_layouts[k].high_bytes == l.high_bytes) kind_ = k;
+}
+
+void TetMesh::widen(std::size_t ids, std::size_t slots) {
+  const SlotLayout wider = SlotLayout::for_mesh(std::max<std::uint64_t>(ids, layout().vertex_ids()),
+                                                std::max<std::uint64_t>(slots, v_.size()));
+  if (wider.vertex_bits == layout().vertex_bits) return;  // the widest already
+  // Decoded in the old layout, then written in the new one: dead slots stay zero (dead), the free
+  // list and the slot numbers stay as they were.
+  const std::size_t count = v_.size(), capacity = std::max(v_.capacity(), slots);
+  std::vector<Tet> vertices(count), codes(count);
+  std::vector<char> dead(count);
+  for (Index t = 0; t < count; ++t) {
+    dead[t] = is_dead(t);
+    vertices[t] = this->vertices(t);
+    codes[t] = neighbours(t);
+  }
+  std::vector<Index> free;
+  free.swap(free_);
+  release_memory();
+  v_resident_ = h_resident_ = Resident{};
+  set_layout(wider);
+  reserve(capacity);
+  v_.resize(count);
+  h_.resize(high_words(count));
+  for (Index t = 0; t < count; ++t)
+    if (!dead[t]) set_tet(t, vertices[t].data(), codes[t].data());
+  free_.swap(free);
+}
 
 void prefault_for_writing(void* begin, std::size_t bytes, unsigned threads) noexcept {
 #if defined(__linux__) && defined(MADV_POPULATE_WRITE)

@@ -220,7 +220,7 @@ class BasicTriangulation final : public Triangulation {
       l.kind = Location::Kind::outside_hull;
       return l;
     }
-    const Index* v = mesh.vertices(t);
+    const Tet v = mesh.vertices(t);
     int zeros = 0, nonzero = 0;
     for (int f = 0; f < 4; ++f) {
       const double* q[4] = {at(v[0]), at(v[1]), at(v[2]), at(v[3])};
@@ -249,7 +249,7 @@ class BasicTriangulation final : public Triangulation {
   bool is_ghost(CellId c) const override { return core_.mesh().is_ghost(c); }
   std::array<Index, 4> cell_vertices(CellId c) const override {
     const std::vector<Index>& name = names();
-    const Index* v = core_.mesh().vertices(c);
+    const Tet v = core_.mesh().vertices(c);
     std::array<Index, 4> out{};
     for (int i = 0; i < 4; ++i) out[i] = v[i] == infinite_vertex ? infinite_vertex : name[v[i]];
     return out;
@@ -268,7 +268,7 @@ class BasicTriangulation final : public Triangulation {
     // incident cell by a scan, then grow the star over neighbours that share v.
     Index seed = no_index;
     for (Index t = 0; t < mesh.slots() && seed == no_index; ++t)
-      if (!mesh.is_dead(t) && slot_of(mesh.vertices(t), v) != 4) seed = t;
+      if (!mesh.is_dead(t) && slot_of(mesh.vertices(t).data(), v) != 4) seed = t;
     if (seed == no_index) return out;
     std::vector<Index> stack{seed};
     std::vector<char> seen(mesh.slots(), 0);
@@ -277,7 +277,7 @@ class BasicTriangulation final : public Triangulation {
       const Index t = stack.back();
       stack.pop_back();
       out.push_back(t);
-      const int sv = slot_of(mesh.vertices(t), v);
+      const int sv = slot_of(mesh.vertices(t).data(), v);
       for (int f = 0; f < 4; ++f) {
         if (f == sv) continue;  // the face opposite v does not contain it
         const Index u = mesh.neighbour(t, f) >> 2;
@@ -297,12 +297,12 @@ class BasicTriangulation final : public Triangulation {
     if (la == no_index || lb == no_index || la == lb) return out;
     const TetMesh& mesh = core_.mesh();
     for (const CellId t : cells_around_vertex(a)) {
-      if (slot_of(mesh.vertices(t), lb) == 4) continue;
+      if (slot_of(mesh.vertices(t).data(), lb) == 4) continue;
       // Turn around ab from t: cross the face that contains a and b and not the previous cell.
       Index cur = t, previous = no_index;
       do {
         out.push_back(cur);
-        const Index* v = mesh.vertices(cur);
+        const Tet v = mesh.vertices(cur);
         Index next = no_index;
         for (int f = 0; f < 4 && next == no_index; ++f) {
           if (v[f] == la || v[f] == lb) continue;
@@ -328,7 +328,7 @@ class BasicTriangulation final : public Triangulation {
       // Replacing the ghost by a point p beyond the face is positive (watson.hpp). Moving p from
       // slot g to slot 3 takes 3 − g transpositions, so the face in slot order is counter-clockwise
       // seen from outside (orient3d(f0, f1, f2, p) > 0) when g is odd, and reversed when it is even.
-      const Index* v = mesh.vertices(t);
+      const Tet v = mesh.vertices(t);
       std::array<Index, 3> f{};
       for (int i = 0, k = 0; i < 4; ++i)
         if (i != g) f[k++] = name[v[i]];
@@ -348,12 +348,12 @@ class BasicTriangulation final : public Triangulation {
     for (std::size_t t = 0; t < mesh.slots(); ++t)
       if (keep(mesh, t)) map[t] = kept++;
     r.tets.resize(kept);
-    r.neighbours.resize(4 * std::size_t(kept));
+    if (options_.neighbours) r.neighbours.resize(4 * std::size_t(kept));
     for (std::size_t t = 0; t < mesh.slots(); ++t) {
       const Index k = map[t];
       if (k == no_index) continue;
       for (int i = 0; i < 4; ++i) r.tets[k][i] = nm.final[mesh.vertex(Index(t), i)];
-      for (int f = 0; f < 4; ++f) {
+      for (int f = 0; options_.neighbours && f < 4; ++f) {
         const Index code = mesh.neighbour(Index(t), f);
         const Index u = map[code >> 2];
         r.neighbours[4 * k + f] = u == no_index ? no_index : 4 * u + (code & 3u);
@@ -429,8 +429,7 @@ class BasicTriangulation final : public Triangulation {
   /// names are cache misses at 10M points (40 MB of names): extraction took 2.4 s on one thread.
   Index compact_into(DelaunayResult& r, const Index* names) {
     TetMesh& mesh = core_.mesh();
-    auto& tv = mesh.vertex_array();
-    auto& tn = mesh.neighbour_array();
+    auto& tv = mesh.vertex_words();
     const std::size_t slots = mesh.slots(), words = (slots + 63) / 64;
     const unsigned parts = parts_for(words, core_.thread_count(), 1024);
     const auto part_begin = [&](unsigned k) { return std::min(slots, 64 * (words * k / parts)); };
@@ -440,6 +439,14 @@ class BasicTriangulation final : public Triangulation {
         if (keep(mesh, t)) map.set(t);
     });
     const Index kept = map.finish();
+    // The adjacency goes into an array of its own, at each tetrahedron's rank: the slots' codes are
+    // packed (tet_mesh.hpp), and the plain tetrahedra overwrite their vertex words.
+    const bool adjacency = options_.neighbours;
+    std::vector<Index> tn;
+    if (adjacency) {
+      reserve_resident(tn, 4 * std::size_t(kept), core_.thread_count());
+      tn.resize(4 * std::size_t(kept));
+    }
     std::vector<std::size_t> part_kept(parts, 0);
     in_parallel(parts, parts, [&](unsigned k, std::size_t, std::size_t) {
       std::size_t w = part_begin(k);  // the next slot written: never past t, and inside the part
@@ -447,20 +454,23 @@ class BasicTriangulation final : public Triangulation {
         // The names and map words a few slots ahead, loaded while this slot is renamed: the slots
         // were reused in no spatial order, so at 10M points most of these loads were misses.
         if (constexpr std::size_t ahead = 8; t + ahead < end && map.kept(t + ahead)) {
-          for (int i = 0; i < 4; ++i) __builtin_prefetch(names + tv[t + ahead][i]);
-          for (int f = 0; f < 4; ++f) map.prefetch(tn[4 * (t + ahead) + f] >> 2);
+          const Tet next = mesh.vertices(Index(t + ahead));
+          for (int i = 0; i < 4; ++i) __builtin_prefetch(names + next[i]);
+          if (adjacency)
+            for (int f = 0; f < 4; ++f) map.prefetch(mesh.neighbour(Index(t + ahead), f) >> 2);
         }
         if (!map.kept(t)) continue;
-        Tet v = tv[t];
-        for (auto& x : v) x = names[x];
-        Index n[4];
-        for (int f = 0; f < 4; ++f) {
-          const Index code = tn[4 * t + f];
-          const Index u = map[code >> 2];
-          n[f] = u == no_index ? no_index : 4 * u + (code & 3u);
+        Tet v = mesh.vertices(Index(t));
+        if (adjacency) {
+          Index* n = tn.data() + 4 * std::size_t(map[t]);
+          for (int f = 0; f < 4; ++f) {
+            const Index code = mesh.neighbour(Index(t), f);
+            const Index u = map[code >> 2];
+            n[f] = u == no_index ? no_index : 4 * u + (code & 3u);
+          }
         }
-        tv[w] = v;
-        std::copy_n(n, 4, tn.data() + 4 * w);
+        for (auto& x : v) x = names[x];
+        tv[w] = v;  // slot w ≤ t was read before
         ++w;
       }
       part_kept[k] = w - part_begin(k);
@@ -469,13 +479,11 @@ class BasicTriangulation final : public Triangulation {
     for (std::size_t k = 1, to = part_kept[0]; k < parts; to += part_kept[k++]) {
       const std::size_t from = part_begin(static_cast<unsigned>(k));
       std::memmove(static_cast<void*>(tv.data() + to), tv.data() + from, part_kept[k] * sizeof(Tet));
-      std::memmove(tn.data() + 4 * std::size_t(to), tn.data() + 4 * from, 4 * part_kept[k] * sizeof(Index));
     }
     tv.resize(kept);
-    tn.resize(4 * std::size_t(kept));
     r.tets = std::move(tv);
     r.neighbours = std::move(tn);
-    mesh.clear();
+    mesh.release_memory();
     return kept;
   }
 
@@ -569,7 +577,7 @@ class BasicTriangulation final : public Triangulation {
   /// read (a cache miss per vertex at 10M points).
   bool keep(const TetMesh& mesh, std::size_t t) const noexcept {
     if (mesh.is_dead(Index(t))) return false;
-    const Index* v = mesh.vertices(Index(t));
+    const Tet v = mesh.vertices(Index(t));
     const bool box = options_.hull == HullMode::box;
     for (int i = 0; i < 4; ++i)
       if (v[i] == infinite_vertex || (box && name_[v[i]] >= box_vertex && name_[v[i]] < steiner_marker))

@@ -53,6 +53,9 @@ struct DelaunayOptions {
   /// the insertion order: an exact backend, an order-independent strategy (symbolic), the ghost hull
   /// and the walk; every other setup inserts on one thread. 0 = all cores.
   unsigned threads = 1;
+  /// Whether the result carries the adjacency (DelaunayResult::neighbours, 16 bytes per tetrahedron
+  /// beside the tetrahedra' 16). Without it the hand-out needs no memory beside the mesh's.
+  bool neighbours = true;
   StrategyOptions strategy_options;
 };
 
@@ -90,7 +93,8 @@ struct DelaunayResult {
                                       ///< provisional valid-delaunay until the checker speaks
   std::string failure;                ///< reason when failed
   std::vector<Tet> tets;              ///< finite tetrahedra, input indices, positively oriented
-  std::vector<Index> neighbours;      ///< 4 per tet (4*t+f), no_index on the boundary
+  std::vector<Index> neighbours;      ///< 4 per tet (4*t+f), no_index on the boundary; empty unless
+                                      ///< DelaunayOptions::neighbours
   std::vector<Index> duplicate_of;    ///< per input point: the vertex it merged into, or itself
   std::vector<Index> unresolved;      ///< input points not inserted
   /// Steiner points added by the strategy, 3 doubles each; Steiner point k is vertex n + k of `tets`

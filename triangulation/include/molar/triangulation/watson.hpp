@@ -130,7 +130,9 @@ class Watson {
     // point when every point is on the hull (stacked contours: 5.9 + 2). Reserving only address
     // space costs no resident memory, while outgrowing the reservation copies the whole mesh with
     // both copies resident (contours at 7 per point: 437 bytes per point, half of it the copy).
-    mesh_.reserve(8 * order.size() + 64 + (parallel() ? 2048 * std::size_t(thread_count()) : 0));
+    const std::size_t slots = 8 * order.size() + 64 + (parallel() ? 2048 * std::size_t(thread_count()) : 0);
+    mesh_.configure(id_count, slots);  // the narrowest slot layout (tet_mesh.hpp)
+    mesh_.reserve(slots);
     Index first[4];
     if (!initial_tetrahedron(order, first, rest)) return false;
     std::copy(first, first + 4, first_);
@@ -152,6 +154,7 @@ class Watson {
       local_of_.resize(ids, 0);
       if constexpr (S::overrides.recover) appended_.resize(ids, 0);
     }
+    mesh_.ensure_vertex_ids(ids);
     cover_new_points();
     const std::size_t total = progress_total ? progress_total : order.size();
     std::size_t done = total - order.size();
@@ -225,7 +228,7 @@ class Watson {
  public:
   /// The visibility walk from the last created tetrahedron: the tetrahedron containing p, or a
   /// ghost whose hull face p sees; no_index when the step bound is exceeded (inexact backends).
-  Index locate(const double* p) { return walk(p, hint_); }
+  Index locate(const double* p) { return walk(mesh_, p, hint_); }
 
   /// Whether vertex id v was appended by the strategy (a Steiner point).
   bool appended(Index v) const noexcept { return v < appended_.size() && appended_[v]; }
@@ -315,14 +318,15 @@ class Watson {
       std::swap(first[1], first[2]);
     Index t[5];
     for (auto& x : t) x = mesh_.allocate();
-    for (int i = 0; i < 4; ++i) mesh_.vertex(t[0], i) = first[i];
+    const Index open[4] = {no_index, no_index, no_index, no_index};
+    mesh_.set_tet(t[0], first, open);
     // Ghost across face f: the face's vertices with the ghost in slot f, two slots swapped so that
     // replacing the ghost by a point beyond the face is positive.
     for (int f = 0; f < 4; ++f) {
-      Index* g = mesh_.vertices(t[1 + f]);
-      for (int i = 0; i < 4; ++i) g[i] = first[i];
+      Index g[4] = {first[0], first[1], first[2], first[3]};
       g[f] = infinite_vertex;
       std::swap(g[(f + 1) & 3], g[(f + 2) & 3]);
+      mesh_.set_tet(t[1 + f], g, open);
     }
     // Link the five by shared faces (brute force over 5 tetrahedra).
     for (int a = 0; a < 5; ++a)
@@ -330,7 +334,7 @@ class Watson {
         for (int b = 0; b < 5; ++b) {
           if (a == b) continue;
           for (int fb = 0; fb < 4; ++fb)
-            if (same_face(t[a], fa, t[b], fb)) mesh_.neighbour(t[a], fa) = 4 * t[b] + fb;
+            if (same_face(t[a], fa, t[b], fb)) mesh_.set_neighbour(t[a], fa, 4 * t[b] + fb);
         }
     for (int i = 0; i < 4; ++i) duplicate_of_[first[i]] = first[i];
     stats_.vertices = 4;
@@ -398,10 +402,12 @@ class Watson {
   }
 
   /// Watson's test: is p inside the circumsphere of t (for a ghost: beyond its hull face)?
-  [[gnu::always_inline]] bool in_conflict(Index t, const double* p) {
+  /// `m`: the mesh, or a view of it in its layout (TetMesh::View), as in the functions below.
+  template <class M>
+  [[gnu::always_inline]] bool in_conflict(const M& m, Index t, const double* p) {
     ++stats_.conflict_tests;
-    const Index* v = mesh_.vertices(t);
-    const int g = ghost_slot_of(v);
+    const Tet v = m.vertices(t);
+    const int g = m.ghost_slot(t);
     if (g == 4) {
       const Sign s = insphere(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p);
       if (s != Sign::zero) return s == Sign::positive;
@@ -420,8 +426,9 @@ class Watson {
   }
 
   /// Sign of t with vertex f replaced by p: negative when p is strictly across face f.
-  Sign side(Index t, int f, const double* p) const {
-    const Index* v = mesh_.vertices(t);
+  template <class M>
+  Sign side(const M& m, Index t, int f, const double* p) const {
+    const Tet v = m.vertices(t);
     const double* q[4] = {pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3])};
     q[f] = p;
     return orient3d(q[0], q[1], q[2], q[3]);
@@ -432,26 +439,27 @@ class Watson {
   /// Visibility walk. Returns the tetrahedron containing p (or a ghost whose face p sees), or
   /// no_index when the step bound is exceeded. `W`: a parallel worker's walk, which stops at a
   /// tetrahedron not its own (foreign); the sequential instance has no ownership test.
-  template <bool W = false>
-  Index walk(const double* p, Index t) {
-    if (const int g = mesh_.ghost_slot(t); g != 4) {
-      t = mesh_.neighbour(t, g) >> 2;
-      if (W && !owned(t)) return foreign;
+  template <bool W = false, class M>
+  Index walk(const M& m, const double* p, Index t) {
+    if (const int g = m.ghost_slot(t); g != 4) {
+      t = m.neighbour(t, g) >> 2;
+      if (W && !owned(m, t)) return foreign;
     }
     const double bound = options_.walk_step_factor * (4.0 + std::sqrt(double(mesh_.alive())));
     const std::size_t max_steps = static_cast<std::size_t>(std::min(bound, 4.0e9)) + 16 * mesh_.alive();
     Index previous = no_index;
     for (std::size_t step = 0; step < max_steps; ++step) {
-      if (mesh_.is_ghost(t)) return t;
-      for (int f = 0; f < 4; ++f) __builtin_prefetch(mesh_.vertices(mesh_.neighbour(t, f) >> 2));
+      if (m.is_ghost(t)) return t;
+      const Tet n = m.neighbours(t);
+      for (int f = 0; f < 4; ++f) m.prefetch_neighbours(n[f] >> 2);
       const std::uint32_t r = next_random();
       bool moved = false;
       for (int k = 0; k < 4; ++k) {
         const int f = static_cast<int>((r + k) & 3u);
-        const Index code = mesh_.neighbour(t, f), u = code >> 2;
+        const Index code = n[f], u = code >> 2;
         if (u == previous) continue;
-        if (side(t, f, p) == Sign::negative) {
-          if (W && !owned_across(code)) return foreign;
+        if (side(m, t, f, p) == Sign::negative) {
+          if (W && !owned_across(m, code)) return foreign;
           previous = t;
           t = u;
           moved = true;
@@ -472,19 +480,26 @@ class Watson {
   /// walk is then the new tetrahedron nearest it (start_towards) instead of the last one made.
   template <bool W = false>
   bool insert(Index pi, Index& hint, Index next = no_index) {
+    // One switch over the slot layouts per insertion, into an instance with the layout's shifts and
+    // masks as constants and the arrays' addresses in locals (tet_mesh.hpp).
+    return mesh_.dispatch(
+        [&](auto l) { return insert_in<W>(mesh_.template view<decltype(l)::value>(), pi, hint, next); });
+  }
+  template <bool W, class M>
+  bool insert_in(const M& m, Index pi, Index& hint, Index next) {
     const double* p = pt(pi);
     // Read once: the search loop's stores could alias the options, so the compiler reloads them.
     const bool walking = options_.locate == LocateMode::walk;
     Index start = no_index;
     if (walking) {
-      start = walk<W>(p, hint);
+      start = walk<W>(m, p, hint);
       if (start == foreign) return abort_insertion();
       if (start == no_index) {
         failure_ = "walk did not terminate (step bound exceeded) inserting point " + std::to_string(pi);
         return false;
       }
-      if (!mesh_.is_ghost(start)) {
-        const Index* v = mesh_.vertices(start);
+      if (!m.is_ghost(start)) {
+        const Tet v = m.vertices(start);
         for (int i = 0; i < 4; ++i)
           if (same_point(pt(v[i]), p)) {
             duplicate_of_[pi] = v[i];
@@ -504,50 +519,52 @@ class Watson {
     if (walking) {
       // The located tetrahedron contains p, so it is in conflict under exact predicates; an
       // inexact backend may disagree, and then p could not be inserted consistently.
-      add_to_cavity(start);
+      add_to_cavity(m, start);
     } else {
       for (Index t = 0; t < mesh_.slots(); ++t)
-        if (!mesh_.is_dead(t) && in_conflict(t, p)) add_to_cavity(t);
+        if (!m.is_dead(t) && in_conflict(m, t, p)) add_to_cavity(m, t);
     }
     bool next_fetched = false;
+    Tet next_codes{};
     for (std::size_t i = 0; i < cavity_.size(); ++i) {
       const Index c = cavity_[i];
       // The four neighbours are independent cache misses: start them all before waiting on one, and
       // those of the next cavity tetrahedron too (its neighbour row was fetched when it joined the
       // cavity), so that their latency overlaps this one's conflict tests.
-      // (Each only once: c's were started as the next one's unless c joined after that.)
+      // (Each only once: c's were started, and unpacked, as the next one's unless c joined after.)
+      const Tet n = next_fetched ? next_codes : m.neighbours(c);
       if (!next_fetched)
-        for (int f = 0; f < 4; ++f) __builtin_prefetch(mesh_.vertices(mesh_.neighbour(c, f) >> 2));
+        for (int f = 0; f < 4; ++f) m.prefetch_neighbours(n[f] >> 2);
       next_fetched = i + 1 < cavity_.size();
       if (next_fetched) {
-        const Index d = cavity_[i + 1];
-        for (int f = 0; f < 4; ++f) __builtin_prefetch(mesh_.vertices(mesh_.neighbour(d, f) >> 2));
+        next_codes = m.neighbours(cavity_[i + 1]);
+        for (int f = 0; f < 4; ++f) m.prefetch_neighbours(next_codes[f] >> 2);
       }
       visit_.reserve_for(4);
       for (int f = 0; f < 4; ++f) {
-        const Index code = mesh_.neighbour(c, f), u = code >> 2;
+        const Index code = n[f], u = code >> 2;
         // A worker tests a tetrahedron only once its vertices say it is the worker's own (the
         // outer ones too: the commit writes their neighbour words).
-        if (W && !owned_across(code)) return abort_insertion();
+        if (W && !owned_across(m, code)) return abort_insertion();
         const std::uint32_t h = visit_.find(u);
         if (visit_.present(h)) {
           if (visit_.value(h) != 0) continue;  // in the cavity
         } else if (walking) {
-          if (in_conflict(u, p)) {
-            add_to_cavity(u, h);
+          if (in_conflict(m, u, p)) {
+            add_to_cavity(m, u, h);
             continue;
           }
           visit_.put(h, u, 0);
         }
         boundary_.push_back(4 * c + f);
         // The commit writes the outer tetrahedron's back pointer: fetch its line for writing now.
-        __builtin_prefetch(&mesh_.neighbour_code(mesh_.neighbour(c, f)), 1);
+        m.prefetch_code_for_writing(code);
       }
     }
     stats_.cavity_tets += cavity_.size();
     stats_.max_cavity = std::max(stats_.max_cavity, cavity_.size());
 
-    if (!build_new_tets(pi)) {
+    if (!build_new_tets(m, pi)) {
       if constexpr (W) return abort_insertion();  // the refusal path runs on one thread, after the rounds
       ++stats_.inconsistent_cavities;
       return refuse(pi, true, hint);
@@ -610,6 +627,7 @@ class Watson {
         duplicate_of_.resize(ids, no_index);
         local_of_.resize(ids, 0);
         appended_.resize(ids, 1);
+        mesh_.ensure_vertex_ids(ids);
         for (std::size_t s = first; s < ids; ++s) {
           ++stats_.steiner_points;
           if (!insert(static_cast<Index>(s), hint)) return false;
@@ -643,14 +661,16 @@ class Watson {
   }
 
   /// Adds t to the cavity; `h` is t's free entry in the visit table (VisitTable::find).
-  void add_to_cavity(Index t, std::uint32_t h) {
+  template <class M>
+  [[gnu::always_inline]] void add_to_cavity(const M& m, Index t, std::uint32_t h) {
     visit_.put(h, t, 1 + static_cast<std::uint32_t>(cavity_.size()));
     cavity_.push_back(t);
-    __builtin_prefetch(&mesh_.neighbour(t, 0));  // read when t's turn in the search comes
+    m.prefetch_neighbours(t);  // read when t's turn in the search comes
   }
-  void add_to_cavity(Index t) {
+  template <class M>
+  void add_to_cavity(const M& m, Index t) {
     visit_.reserve_for(1);
-    add_to_cavity(t, visit_.find(t));
+    add_to_cavity(m, t, visit_.find(t));
   }
   bool in_cavity(Index t) const noexcept {
     const std::uint32_t h = visit_.find(t);
@@ -747,7 +767,8 @@ class Watson {
   /// still intact) until the rotation leaves the cavity — the face it leaves by is the partner's
   /// boundary face. Returns false when the cavity boundary is not a closed 2-manifold (only
   /// possible with inexact predicates).
-  bool build_new_tets(Index pi) {
+  template <class M>
+  bool build_new_tets(const M& m, Index pi) {
     const std::size_t nb = boundary_.size();
     if (nb == 0) return false;
     // Grown, never shrunk (their sizes are the largest cavity's): a resize to each insertion's size
@@ -761,10 +782,10 @@ class Watson {
       const Index c = boundary_[k] >> 2;
       const int f = static_cast<int>(boundary_[k] & 3u);
       Index* nv = new_v_.data() + 4 * k;
-      const Index* cv = mesh_.vertices(c);
+      const Tet cv = m.vertices(c);
       for (int i = 0; i < 4; ++i) nv[i] = cv[i];
       nv[f] = pi;
-      new_outer_[k] = mesh_.neighbour(c, f);
+      new_outer_[k] = m.neighbour(c, f);
       links_[4 * k + f] = outer_link;
     }
     const LinkResult r = link_by_edge_table();
@@ -893,7 +914,7 @@ class Watson {
     for (std::size_t k = 0; k < nb; ++k) {
       const Index c = boundary_[k] >> 2;
       const int f = static_cast<int>(boundary_[k] & 3u);
-      const Index* cv = mesh_.vertices(c);
+      const Tet cv = mesh_.vertices(c);
       for (int j = 0; j < 4; ++j) {
         if (j == f || links_[4 * k + j] != no_index) continue;
         // Turn around the edge opposite faces f and j of c: cross face q of t, whose vertices
@@ -907,14 +928,14 @@ class Watson {
           const Index u = code >> 2;
           if (!in_cavity(u)) {
             const Index kk = face_new_[4 * cavity_position(t) + q];
-            const int sz = slot_of(mesh_.vertices(t), z);
+            const int sz = slot_of(mesh_.vertices(t).data(), z);
             if (kk == no_index || sz == 4 || links_[4 * kk + sz] != no_index) return false;
             links_[4 * k + j] = 4 * kk + sz;
             links_[4 * kk + sz] = static_cast<Index>(4 * k + j);
             break;
           }
-          const Index* uv = mesh_.vertices(u);
-          const int next = slot_of(uv, z);
+          const Tet uv = mesh_.vertices(u);
+          const int next = slot_of(uv.data(), z);
           if (next == 4) return false;
           z = uv[code & 3u];
           t = u;
@@ -953,6 +974,26 @@ class Watson {
     return slot_[best];
   }
 
+  template <bool W, class M>
+  void write_new_tets(const M& m) {
+    for (std::size_t k = 0, nb = boundary_.size(); k < nb; ++k) {
+      const Index s = slot_[k];
+      Index n[4];
+      for (int i = 0; i < 4; ++i) {
+        const Index l = links_[4 * k + i];
+        if (l == outer_link) {
+          n[i] = new_outer_[k];
+          // Other workers read vertex words (owned()), which hold the codes' low bits: a worker's
+          // writes of them are atomic stores.
+          m.template set_neighbour_code<W>(new_outer_[k], 4 * s + i);
+        } else {
+          n[i] = 4 * slot_[l >> 2] + (l & 3u);
+        }
+      }
+      m.template set_tet<W>(s, new_v_.data() + 4 * k, n);
+    }
+  }
+
   /// Replaces the cavity by the new tetrahedra; returns one of them (the next walk's start).
   template <bool W>
   Index commit() {
@@ -961,24 +1002,8 @@ class Watson {
       slot_.resize(nb);
     for (std::size_t k = 0; k < nb; ++k) slot_[k] = k < nc ? cavity_[k] : allocate<W>();
     for (std::size_t k = nb; k < nc; ++k) release<W>(cavity_[k]);
-    for (std::size_t k = 0; k < nb; ++k) {
-      const Index s = slot_[k];
-      Index* v = mesh_.vertices(s);
-      for (int i = 0; i < 4; ++i) {
-        // Other workers read vertex words (owned()): a worker's are atomic stores.
-        if constexpr (W)
-          __atomic_store_n(&v[i], new_v_[4 * k + i], __ATOMIC_RELAXED);
-        else
-          v[i] = new_v_[4 * k + i];
-        const Index l = links_[4 * k + i];
-        if (l == outer_link) {
-          mesh_.neighbour(s, i) = new_outer_[k];
-          mesh_.neighbour_code(new_outer_[k]) = 4 * s + i;
-        } else {
-          mesh_.neighbour(s, i) = 4 * slot_[l >> 2] + (l & 3u);
-        }
-      }
-    }
+    // A view taken after the allocations, which may have grown (or widened) the mesh.
+    mesh_.dispatch([&](auto l) { write_new_tets<W>(mesh_.template view<decltype(l)::value>()); });
     return slot_[nb - 1];
   }
 
@@ -1041,14 +1066,14 @@ class Watson {
   /// of each vertex id is a byte of the round's table (written before the round, read-only during
   /// it): a worker asks about 45 tetrahedra per insertion, and the table spares it a coordinate
   /// load and the comparison with each cut per vertex.
-  bool owned(Index t) noexcept {
+  template <class M>
+  bool owned(const M& m, Index t) noexcept {
     // The pointers and the owner in locals: GCC reloads members after each atomic load (a quarter
     // of the workers' insert samples were in this loop, 1M uniform points, two threads).
-    const Index* const v = mesh_.vertices(t);
     const std::uint8_t* const slab = slab_table_;
     const unsigned me = owner_;
     for (int i = 0; i < 4; ++i) {
-      const Index x = __atomic_load_n(&v[i], __ATOMIC_RELAXED);
+      const Index x = m.vertex_shared(t, i);
       if (x == infinite_vertex) continue;
       if (x == no_index || slab[x] != me) return false;
     }
@@ -1062,8 +1087,9 @@ class Watson {
   /// owned()), so this is the whole test at a quarter of its loads: the table lookups had been a
   /// fifth of the workers' insert samples (10M uniform points, two threads). Such a neighbour is not
   /// another worker's either, so no one writes its vertex words during the round.
-  bool owned_across(Index code) const noexcept {
-    const Index x = __atomic_load_n(&mesh_.vertices(code >> 2)[code & 3u], __ATOMIC_RELAXED);
+  template <class M>
+  bool owned_across(const M& m, Index code) const noexcept {
+    const Index x = m.vertex_shared(code >> 2, static_cast<int>(code & 3u));
     return x == infinite_vertex || (x != no_index && slab_table_[x] == owner_);
   }
 
@@ -1109,13 +1135,13 @@ class Watson {
   /// A tetrahedron of worker k's near p (the walk from the last hint, then a breadth-first search
   /// for one whose vertices are all in slab k), or no_index.
   Index owned_start(Watson& w, const double* p) {
-    Index t = walk(p, hint_);
+    Index t = walk(mesh_, p, hint_);
     if (t == no_index) return no_index;
     std::vector<Index> queue{t};
     std::unordered_map<Index, char> seen{{t, 1}};
     for (std::size_t i = 0; i < queue.size() && i < 4096; ++i) {
       const Index c = queue[i];
-      if (w.owned(c)) return c;
+      if (w.owned(mesh_, c)) return c;
       for (int f = 0; f < 4; ++f) {
         const Index u = mesh_.neighbour(c, f) >> 2;
         if (seen.emplace(u, 1).second) queue.push_back(u);
