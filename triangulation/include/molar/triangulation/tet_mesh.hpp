@@ -183,6 +183,8 @@ class TetMesh {
 #endif
       return out;
     }
+    /// Starts loading t's vertex words and its codes' high part / both for writing (what
+    /// set_neighbour_code(code, ·) writes).
     void prefetch_neighbours(Index t) const noexcept {
       __builtin_prefetch(v + t);
       __builtin_prefetch(high_of(t));
@@ -199,6 +201,7 @@ class TetMesh {
       const std::uint32_t x = high_share(e);
       std::memcpy(high_of(t) + field_bytes * f, &x, field_bytes);  // exactly the field's bytes: no read
     }
+    /// Writes neighbour `code & 3` of tetrahedron `code >> 2`.
     template <bool Shared = false>
     [[gnu::always_inline]] void set_neighbour_code(Index code, Index value) const noexcept {
       set_neighbour<Shared>(code >> 2, static_cast<int>(code & 3u), value);
@@ -331,16 +334,10 @@ class TetMesh {
   }
   bool is_ghost(Index t) const noexcept { return ghost_slot(t) != 4; }
 
-  /// Starts loading t's vertices (and the low parts of its neighbour codes) / its neighbour codes.
-  void prefetch_vertices(Index t) const noexcept { __builtin_prefetch(v_.data() + t); }
+  /// Starts loading t's vertex words and the high part of its neighbour codes.
   [[gnu::always_inline]] void prefetch_neighbours(Index t) const noexcept {
-    __builtin_prefetch(v_.data() + t);
-    __builtin_prefetch(high_part(t));
-  }
-  /// Starts loading for writing what set_neighbour_code(code, ·) writes.
-  [[gnu::always_inline]] void prefetch_code_for_writing(Index code) const noexcept {
-    __builtin_prefetch(v_.data() + (code >> 2), 1);
-    __builtin_prefetch(high_part(code >> 2), 1);
+    dispatch([&](auto l)
+                 __attribute__((always_inline)) { view<decltype(l)::value>().prefetch_neighbours(t); });
   }
 
   // ---- writing ----
@@ -358,11 +355,6 @@ class TetMesh {
     dispatch([&](auto l) __attribute__((always_inline)) {
       view<decltype(l)::value>().template set_neighbour<Shared>(t, f, code);
     });
-  }
-  /// Writes neighbour `code & 3` of tetrahedron `code >> 2`.
-  template <bool Shared = false>
-  [[gnu::always_inline]] void set_neighbour_code(Index code, Index value) noexcept {
-    set_neighbour<Shared>(code >> 2, static_cast<int>(code & 3u), value);
   }
   /// Writes the whole slot t: vertices v and neighbour codes n.
   template <bool Shared = false>
@@ -458,10 +450,6 @@ class TetMesh {
   // plain vertex ids and four plain codes (Geogram's and HXT's cells), and the vertex words stay
   // aligned 32-bit words, which the parallel workers read atomically to decide ownership.
   static constexpr std::uint32_t dead_field = 1;  ///< no_index + 2 in every layout
-
-  const char* high_part(Index t) const noexcept {
-    return reinterpret_cast<const char*>(h_.data()) + std::size_t(slot_layouts[kind_].high_bytes) * t;
-  }
 
   /// 32-bit words of the high parts of `slots` slots.
   std::size_t high_words(std::size_t slots) const noexcept {
