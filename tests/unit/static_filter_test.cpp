@@ -372,6 +372,154 @@ TEST(StaticFilter, TheCoreIsExactOnSmallIntegerGridsOnly) {
   }
 }
 
+// Catches: a local bound (the static bound at a call's own largest differences) below the call's
+// stage-A bound: a point left out of the maxima, the differences taken from another point than e,
+// a maximum taken over the wrong axis. In each call one point, drawn at random, carries the largest
+// difference on every axis, and the others are up to 2^-20 of it; every magnitude is drawn.
+TEST(StaticFilter, TheLocalBoundIsAtLeastTheCallsBound) {
+  triangulation::SplitMix64 rng(23);
+  int finite = 0;
+  for (int scale = -1000; scale <= 1000; scale += 29) {
+    for (int i = 0; i < 200; ++i) {
+      double x[15];
+      const int big = static_cast<int>(rng.below(5));
+      for (int q = 0; q < 5; ++q)
+        for (int k = 0; k < 3; ++k)
+          x[3 * q + k] = std::ldexp(rng.uniform() - 0.5, q == big ? scale : scale - 20);
+      const auto m = ad::insphere_largest_differences(x, x + 3, x + 6, x + 9, x + 12);
+      const double local = ad::insphere_static_bound(m[0], m[1], m[2]);
+      if (!std::isfinite(local)) continue;
+      ++finite;
+      ASSERT_LE(insphere_call_bound(x, x + 3, x + 6, x + 9, x + 12), local) << scale << " " << big;
+    }
+    // e at one corner, a..d at the other: the maxima are the call's differences, and the local
+    // bound is the call's, exactly.
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::ldexp(rng.uniform() - 0.5, scale);
+      hi[k] = lo[k] + std::ldexp(rng.uniform(), scale);
+    }
+    const auto m = ad::insphere_largest_differences(hi, hi, hi, hi, lo);
+    EXPECT_EQ(ad::insphere_static_bound(m[0], m[1], m[2]), insphere_call_bound(hi, hi, hi, hi, lo)) << scale;
+  }
+  EXPECT_GT(finite, 5000);
+}
+
+/// Calls for the local filter's tests: near-cospherical points (a unit sphere's, moved by an ulp),
+/// generic ones, and, with `integers`, integer points far from the origin whose differences are
+/// below 2^9, a third of those exactly cospherical (the lattice sphere x² + y² + z² = 2925).
+std::vector<std::array<double, 15>> local_filter_calls(bool integers, std::uint64_t seed, int count) {
+  triangulation::SplitMix64 rng(seed);
+  const auto sphere = experiments::lattice_sphere(3 * 3 * 5 * 5 * 13);
+  const double origin[3] = {1e9, -4e6, 255};
+  std::vector<std::array<double, 15>> calls(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    double* x = calls[static_cast<std::size_t>(i)].data();
+    for (int q = 0; q < 5; ++q) {
+      if (integers) {
+        const double* p = sphere[rng.below(sphere.size())];
+        for (int k = 0; k < 3; ++k)
+          x[3 * q + k] = origin[k] + (i % 3 == 0 ? p[k] : static_cast<double>(rng.below(512)));
+      } else if (i % 2 == 0) {
+        const double t = 6.283185307179586 * rng.uniform(), u = 2 * rng.uniform() - 1;
+        const double r = std::sqrt(1 - u * u);
+        const double y[3] = {r * std::cos(t), r * std::sin(t), u};
+        for (int k = 0; k < 3; ++k) x[3 * q + k] = std::nextafter(y[k], rng.uniform() < 0.5 ? -2.0 : 2.0);
+      } else {
+        for (int k = 0; k < 3; ++k) x[3 * q + k] = 100 + 1e-3 * rng.uniform();
+      }
+    }
+  }
+  return calls;
+}
+
+// Catches: a local filter that certifies what stage A would not (a bound too low), an exact case
+// granted without integer coordinates or past 2^9, or answered with another sign than the exact
+// one, zeros above all. The run's static bound is infinite here, so that every call takes the
+// fallback; each answer must be Exact's, and each call the local filter certified (stage A, while it
+// is tried) must be one the plain call answers in stage A.
+TEST(StaticFilter, TheLocalFilterAnswersExactlyAndOnlyWhereStageAWould) {
+  using P = predicates::Predicate;
+  const int k = static_cast<int>(P::insphere);
+  auto& use = Adaptive::local_filter_use();
+  for (const bool integers : {false, true}) {
+    SCOPED_TRACE(integers);
+    predicates::StaticFilter f;  // infinite bounds
+    f.integers = integers;
+    std::uint64_t certified = 0, exact_zeros = 0;
+    for (const auto& call : local_filter_calls(integers, 31, 30000)) {
+      const double* x = call.data();
+      use.score = 64;  // tried on every call
+      predicates::StatsScope<Adaptive> scope;
+      const Sign s = Adaptive::insphere(x, x + 3, x + 6, x + 9, x + 12, f);
+      ASSERT_EQ(s, predicates::Exact::insphere(x, x + 3, x + 6, x + 9, x + 12));
+      if (!MOLAR_STATS) continue;
+      const bool a = scope.counts().stage[k][ad::stage_a] == 1;
+      const bool b_double = scope.counts().stage[k][ad::stage_b_double] == 1;
+      Adaptive::insphere(x, x + 3, x + 6, x + 9, x + 12);
+      if (a) {
+        ASSERT_EQ(scope.counts().stage[k][ad::stage_a], 2u);  // the plain call: stage A too
+      }
+      certified += a;
+      exact_zeros += b_double && s == Sign::zero;
+    }
+    if (!MOLAR_STATS) continue;
+    EXPECT_GT(certified, 5000u);
+    if (integers) {
+      EXPECT_GT(exact_zeros, 1000u);
+    }
+  }
+  use = {};
+  // The exact case's limit: below 2^9 on every axis (a NaN maximum is not below it).
+  EXPECT_TRUE(ad::insphere_locally_exact({511, 511, 511}));
+  EXPECT_FALSE(ad::insphere_locally_exact({512, 1, 1}));
+  EXPECT_FALSE(ad::insphere_locally_exact({1, 1, 512}));
+  EXPECT_FALSE(ad::insphere_locally_exact({1, std::numeric_limits<double>::quiet_NaN(), 1}));
+}
+
+// Catches: a count that depends on whether the local filter is tried (LocalFilterUse's score, which
+// the calls before decide): the same calls, after a run of calls it fails on and after a run it
+// certifies, give the same sign and the same stage, call by call.
+TEST(StaticFilter, TryingTheLocalFilterChangesNoCount) {
+  if (!MOLAR_STATS) GTEST_SKIP() << "statistics are compiled out";
+  using P = predicates::Predicate;
+  const int k = static_cast<int>(P::insphere);
+  for (const bool integers : {false, true}) {
+    SCOPED_TRACE(integers);
+    predicates::StaticFilter f;
+    f.integers = integers;
+    const auto calls = local_filter_calls(integers, 37, 3000);
+    // Near-cospherical calls (even ones) fail the local test, and the score falls; generic ones
+    // (odd) pass it, and it rises.
+    const auto warm = local_filter_calls(false, 41, 400);
+    const auto answers = [&](bool tried) {
+      auto& use = Adaptive::local_filter_use();
+      use = {};
+      for (int i = 0; i < 200; ++i) {
+        const double* c = warm[static_cast<std::size_t>(2 * i + (tried ? 1 : 0))].data();
+        Adaptive::insphere(c, c + 3, c + 6, c + 9, c + 12, f);
+      }
+      EXPECT_EQ(use.score >= 0, tried);
+      std::vector<std::pair<Sign, int>> out;
+      for (const auto& call : calls) {
+        const double* x = call.data();
+        use.score = tried ? 64 : -64;  // held there: each call below is tried, or none is
+        use.skipped = 0;
+        predicates::StatsScope<Adaptive> scope;
+        const Sign s = Adaptive::insphere(x, x + 3, x + 6, x + 9, x + 12, f);
+        int stage = -1;
+        for (int j = 0; j < predicates::max_stages; ++j)
+          if (scope.counts().stage[k][j] == 1) stage = j;
+        out.emplace_back(s, stage);
+      }
+      return out;
+    };
+    const auto tried = answers(true), untried = answers(false);
+    EXPECT_EQ(tried, untried);
+    Adaptive::local_filter_use() = {};
+  }
+}
+
 // Catches: the core not using the filter at all (the overloads never chosen): on uniform points
 // nearly every insphere call is answered by it.
 TEST(StaticFilter, TheCoreAnswersMostCallsThroughIt) {

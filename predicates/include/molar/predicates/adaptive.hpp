@@ -48,6 +48,8 @@
 ///   scaling, evaluated in GMP rationals (stage "gmp").
 /// The filter's extra terms cost 3–12% of stage A on uniform inputs (measured with `molar
 /// predicates bench`; adaptive stays within 1.3× of floating).
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -278,6 +280,40 @@ inline constexpr int exact_bits_insphere = 9;
   const double permanent = minor * lift + minor * lift + minor * lift + minor * lift;
   const double lifts = (lift + lift) + (lift + lift), zs = (z + z) + (z + z);
   return isperrboundA * permanent + underflow * (lifts * (zs + 1.0) + 1.0);
+}
+
+// ---- the static filter at a call's own differences ----------------------------------------------
+// Where the run's extents are far larger than a cavity (stacked contours, rings), the static bound
+// fails on most insphere calls that stage A certifies. The same expression at the call's own
+// largest differences (CGAL's semi-static filter, with stage A's bound) is a cheaper test than the
+// permanent: X = max(|fl(a_x − e_x)|, |fl(b_x − e_x)|, |fl(c_x − e_x)|, |fl(d_x − e_x)|), and Y, Z
+// alike, bound the call's rounded differences as the run's extents do, so by the argument above
+// fl(|det| − insphere_static_bound(X, Y, Z)) ≥ 0 implies that stage A certifies the same det. And
+// when every coordinate of the run is an integer and X, Y, Z < 2^9 (exact_bits_insphere), every
+// difference is an exact integer below 2^9 (fl(p − e) < 2^9 implies that the integer p − e is below
+// 2^53, hence representable), so the det is exact, as in the static filter's integer case. A NaN
+// difference may drop out of the maxima; its det is NaN, which passes neither test.
+// (The same for orient3d, tried on the walk's calls that fail the static bound, made 1M stacked
+// contours 5% slower, one thread, interleaved: it is not used.)
+
+/// Per-axis largest |fl(p − e)| over p = a, b, c, d.
+[[gnu::always_inline]] inline std::array<double, 3> insphere_largest_differences(
+    const double* a, const double* b, const double* c, const double* d, const double* e) noexcept {
+  std::array<double, 3> m;
+  for (int k = 0; k < 3; ++k)
+    m[k] = std::max(std::max(std::abs(a[k] - e[k]), std::abs(b[k] - e[k])),
+                    std::max(std::abs(c[k] - e[k]), std::abs(d[k] - e[k])));
+  return m;
+}
+/// Whether stage A certifies det, decided from the call's largest differences m (a sufficient test).
+[[gnu::always_inline]] inline bool insphere_locally_certified(double det,
+                                                              const std::array<double, 3>& m) noexcept {
+  return std::abs(det) - insphere_static_bound(m[0], m[1], m[2]) >= 0.0;
+}
+/// Whether det is exact, for a run of integer coordinates, from the call's largest differences m.
+[[gnu::always_inline]] inline bool insphere_locally_exact(const std::array<double, 3>& m) noexcept {
+  constexpr double limit = double(std::int64_t{1} << exact_bits_insphere);
+  return m[0] < limit && m[1] < limit && m[2] < limit;
 }
 
 // ---- the static filter's insphere determinant, two lanes at a time ----------------------------
@@ -525,12 +561,12 @@ struct AdaptiveT {
   static StaticFilter static_filter(double x, double y, double z, bool integers = false) noexcept {
     constexpr double o3d = double(std::int64_t{1} << adaptive_detail::exact_bits_orient3d);
     constexpr double isp = double(std::int64_t{1} << adaptive_detail::exact_bits_insphere);
-    return {.orient3d = integers && x < o3d && y < o3d && z < o3d
-                            ? 0.0
-                            : adaptive_detail::orient3d_static_bound(x, y, z),
-            .insphere = integers && x < isp && y < isp && z < isp
-                            ? 0.0
-                            : adaptive_detail::insphere_static_bound(x, y, z)};
+    return {
+        .orient3d =
+            integers && x < o3d && y < o3d && z < o3d ? 0.0 : adaptive_detail::orient3d_static_bound(x, y, z),
+        .insphere =
+            integers && x < isp && y < isp && z < isp ? 0.0 : adaptive_detail::insphere_static_bound(x, y, z),
+        .integers = integers};
   }
 
   /// orient3d of points inside the box `f` was made for: the determinant alone against the static
@@ -561,7 +597,7 @@ struct AdaptiveT {
       record(stats(), Predicate::insphere, adaptive_detail::stage_static, s);
       return s;
     }
-    return insphere_unfiltered(a, b, c, d, e, det);
+    return insphere_unfiltered(a, b, c, d, e, det, f.integers);
   }
 
  private:
@@ -576,17 +612,86 @@ struct AdaptiveT {
   // bit for bit), so only the permanent is computed (the determinant's half of insphere_terms is
   // dead code here). Where the static bound fails on most calls (a sphere's points: all of them;
   // stacked contours: 83%) this was a sixth of their predicate work.
+  //
+  // Before the permanent it tries the static bound at the call's own differences (adaptive_detail::
+  // insphere_locally_certified), while that certifies enough of the calls it is tried on
+  // (LocalFilterUse): 1M points, stacked contours: 23.4M of the 23.5M that stage A certifies; rings:
+  // all 41M; a sphere's points: 0.5M of 7.4M. One thread, interleaved builds: rings 7.5% faster
+  // (with the exact case below), contours 0–2%, sphere and uniform unchanged. Counted as stage A,
+  // whose test it implies with the same determinant. After stage A, with integer coordinates, the
+  // exact case decides a call before the later stages (rings' 5M exact zeros): counted as
+  // B-double, the stage of theirs that decides those calls. Neither changes a sign, and whether the
+  // first is tried changes no count.
   [[gnu::noinline]] static Sign insphere_unfiltered(const double* a, const double* b, const double* c,
-                                                    const double* d, const double* e, double det) noexcept {
+                                                    const double* d, const double* e, double det,
+                                                    bool integers) noexcept {
+    // The local tests in a function of their own: sharing this one, they cost the calls that skip
+    // them (a sphere's: 58 more instructions per call, 3% of the build).
+    const bool local = local_filter_use().worth_trying();
+    if (local || integers) return insphere_locally(a, b, c, d, e, det, local, integers);
+    return insphere_from_permanent(a, b, c, d, e, det);
+  }
+  [[gnu::noinline]] static Sign insphere_locally(const double* a, const double* b, const double* c,
+                                                 const double* d, const double* e, double det, bool local,
+                                                 bool integers) noexcept {
+    const std::array<double, 3> largest = adaptive_detail::insphere_largest_differences(a, b, c, d, e);
+    if (local) {
+      const bool certified = adaptive_detail::insphere_locally_certified(det, largest);
+      local_filter_use().count(certified);
+      if (certified) [[likely]]
+        return insphere_after_a(a, b, c, d, e, true, det, 0.0);
+    }
+    double permanent;
+    if (stage_a_certifies(a, b, c, d, e, det, permanent)) [[likely]]
+      return insphere_after_a(a, b, c, d, e, true, det, permanent);
+    if (integers && adaptive_detail::insphere_locally_exact(largest)) {
+      const Sign s = -sign_of(det);
+      record(stats(), Predicate::insphere, adaptive_detail::stage_b_double, s);
+      return s;
+    }
+    return insphere_after_a(a, b, c, d, e, false, det, permanent);
+  }
+  /// Stage A's test of det (the call's), computing only the permanent.
+  [[gnu::always_inline]] static bool stage_a_certifies(const double* a, const double* b, const double* c,
+                                                       const double* d, const double* e, double det,
+                                                       double& permanent) noexcept {
 #ifdef MOLAR_INSPHERE_PAIRS
     double bound;
-    const double permanent = adaptive_detail::insphere_permanent_pairs(a, b, c, d, e, bound);
+    permanent = adaptive_detail::insphere_permanent_pairs(a, b, c, d, e, bound);
 #else
-    double recomputed, permanent, bound;
+    double recomputed, bound;
     adaptive_detail::insphere_terms<true>(a, b, c, d, e, recomputed, permanent, bound);
 #endif
-    return insphere_after_a(a, b, c, d, e, std::abs(det) - bound >= 0.0, det, permanent);
+    return std::abs(det) - bound >= 0.0;
   }
+  /// Stage A from the permanent, then the later stages.
+  [[gnu::always_inline]] static Sign insphere_from_permanent(const double* a, const double* b,
+                                                             const double* c, const double* d,
+                                                             const double* e, double det) noexcept {
+    double permanent;
+    const bool certified = stage_a_certifies(a, b, c, d, e, det, permanent);
+    return insphere_after_a(a, b, c, d, e, certified, det, permanent);
+  }
+
+ public:  // (for the tests)
+  /// Whether insphere_unfiltered tries the local filter first: a score per thread, +2 for a call
+  /// it certifies, −3 for one it does not, kept in [−64, 64], and tried while the score is not
+  /// negative, or on every 64th call otherwise (so that a run whose calls change recovers it). It
+  /// pays off where it certifies more than about 3 in 5 of the calls tried: the test costs about
+  /// 6 ns, the permanent it saves about 10 (1M points, one thread: tried on every call, a sphere's
+  /// 17M calls that it fails cost 0.1 s, 3% of the build).
+  struct LocalFilterUse {
+    int score = 0;
+    unsigned skipped = 0;
+    bool worth_trying() noexcept { return score >= 0 || (++skipped & 63u) == 0; }
+    void count(bool certified) noexcept { score = std::clamp(score + (certified ? 2 : -3), -64, 64); }
+  };
+  static LocalFilterUse& local_filter_use() noexcept {
+    static thread_local LocalFilterUse use;
+    return use;
+  }
+
+ private:
   /// Stage A's sign when it certified one, else the later stages' (the two forms' common end).
   [[gnu::always_inline]] static Sign insphere_after_a(const double* a, const double* b, const double* c,
                                                       const double* d, const double* e, bool certified,

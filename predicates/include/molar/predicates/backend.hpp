@@ -39,6 +39,8 @@ namespace molar::predicates {
 struct StaticFilter {
   double orient3d = std::numeric_limits<double>::infinity();
   double insphere = std::numeric_limits<double>::infinity();
+  /// Every coordinate the predicates see is an integer (adaptive's exact small-integer cases).
+  bool integers = false;
 };
 
 namespace backend_detail {
