@@ -620,7 +620,8 @@ struct AdaptiveT {
   // (with the exact case below), contours 0–2%, sphere and uniform unchanged. Counted as stage A,
   // whose test it implies with the same determinant. After stage A, with integer coordinates, the
   // exact case decides a call before the later stages (rings' 5M exact zeros): counted as
-  // B-double, the stage of theirs that decides those calls. Neither changes a sign, and whether the
+  // B-double, the stage of theirs that decides those calls (inside adaptive.cpp's safe range of
+  // magnitudes; beyond it they would count it as scaled). Neither changes a sign, and whether the
   // first is tried changes no count.
   [[gnu::noinline]] static Sign insphere_unfiltered(const double* a, const double* b, const double* c,
                                                     const double* d, const double* e, double det,
