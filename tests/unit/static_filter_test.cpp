@@ -471,10 +471,10 @@ TEST(StaticFilter, TheLocalFilterAnswersExactlyAndOnlyWhereStageAWould) {
   }
   use = {};
   // The exact case's limit: below 2^9 on every axis (a NaN maximum is not below it).
-  EXPECT_TRUE(ad::insphere_locally_exact({511, 511, 511}));
-  EXPECT_FALSE(ad::insphere_locally_exact({512, 1, 1}));
-  EXPECT_FALSE(ad::insphere_locally_exact({1, 1, 512}));
-  EXPECT_FALSE(ad::insphere_locally_exact({1, std::numeric_limits<double>::quiet_NaN(), 1}));
+  EXPECT_TRUE(ad::insphere_exact_for_integers({511, 511, 511}));
+  EXPECT_FALSE(ad::insphere_exact_for_integers({512, 1, 1}));
+  EXPECT_FALSE(ad::insphere_exact_for_integers({1, 1, 512}));
+  EXPECT_FALSE(ad::insphere_exact_for_integers({1, std::numeric_limits<double>::quiet_NaN(), 1}));
 }
 
 // Catches: a count that depends on whether the local filter is tried (LocalFilterUse's score, which

@@ -310,8 +310,9 @@ inline constexpr int exact_bits_insphere = 9;
                                                               const std::array<double, 3>& m) noexcept {
   return std::abs(det) - insphere_static_bound(m[0], m[1], m[2]) >= 0.0;
 }
-/// Whether det is exact, for a run of integer coordinates, from the call's largest differences m.
-[[gnu::always_inline]] inline bool insphere_locally_exact(const std::array<double, 3>& m) noexcept {
+/// Whether stage A's det is exact for integer coordinates whose differences are below m per axis
+/// (a call's largest differences, or the run's extents: the static filter's integer case).
+[[gnu::always_inline]] inline bool insphere_exact_for_integers(const std::array<double, 3>& m) noexcept {
   constexpr double limit = double(std::int64_t{1} << exact_bits_insphere);
   return m[0] < limit && m[1] < limit && m[2] < limit;
 }
@@ -560,13 +561,13 @@ struct AdaptiveT {
   /// through stage A and B-double otherwise.
   static StaticFilter static_filter(double x, double y, double z, bool integers = false) noexcept {
     constexpr double o3d = double(std::int64_t{1} << adaptive_detail::exact_bits_orient3d);
-    constexpr double isp = double(std::int64_t{1} << adaptive_detail::exact_bits_insphere);
-    return {
-        .orient3d =
-            integers && x < o3d && y < o3d && z < o3d ? 0.0 : adaptive_detail::orient3d_static_bound(x, y, z),
-        .insphere =
-            integers && x < isp && y < isp && z < isp ? 0.0 : adaptive_detail::insphere_static_bound(x, y, z),
-        .integers = integers};
+    return {.orient3d = integers && x < o3d && y < o3d && z < o3d
+                            ? 0.0
+                            : adaptive_detail::orient3d_static_bound(x, y, z),
+            .insphere = integers && adaptive_detail::insphere_exact_for_integers({x, y, z})
+                            ? 0.0
+                            : adaptive_detail::insphere_static_bound(x, y, z),
+            .integers = integers};
   }
 
   /// orient3d of points inside the box `f` was made for: the determinant alone against the static
@@ -635,8 +636,9 @@ struct AdaptiveT {
   [[gnu::noinline]] static Sign insphere_locally(const double* a, const double* b, const double* c,
                                                  const double* d, const double* e, double det, bool local,
                                                  bool integers) noexcept {
-    const std::array<double, 3> largest = adaptive_detail::insphere_largest_differences(a, b, c, d, e);
+    std::array<double, 3> largest{};
     if (local) {
+      largest = adaptive_detail::insphere_largest_differences(a, b, c, d, e);
       const bool certified = adaptive_detail::insphere_locally_certified(det, largest);
       local_filter_use().count(certified);
       if (certified) [[likely]]
@@ -645,7 +647,9 @@ struct AdaptiveT {
     double permanent;
     if (stage_a_certifies(a, b, c, d, e, det, permanent)) [[likely]]
       return insphere_after_a(a, b, c, d, e, true, det, permanent);
-    if (integers && adaptive_detail::insphere_locally_exact(largest)) {
+    // (The maxima only now when the local test was skipped: most calls end in stage A.)
+    if (!local) largest = adaptive_detail::insphere_largest_differences(a, b, c, d, e);
+    if (integers && adaptive_detail::insphere_exact_for_integers(largest)) {
       const Sign s = -sign_of(det);
       record(stats(), Predicate::insphere, adaptive_detail::stage_b_double, s);
       return s;
