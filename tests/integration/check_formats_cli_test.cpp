@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -45,17 +46,19 @@ TEST_F(CheckCli, ReportMustNotReplaceTheMesh) {
 
 /// MSH 2.2 text of a mesh (molar writes 4.1 only; 2.2 is read for files other tools write).
 std::string msh22(const molar::io::MeshData& m) {
-  std::string t = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n" + std::to_string(m.points.size()) + "\n";
+  std::ostringstream t;  // a stream, not a `+` chain: GCC 12 reports a false -Wrestrict there (bug 105329)
+  t << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n" << m.points.size() << "\n";
   for (std::size_t i = 0; i < m.points.size(); ++i)
-    t += std::to_string(i + 1) + " " + std::to_string(m.points[i][0]) + " " + std::to_string(m.points[i][1]) +
-         " " + std::to_string(m.points[i][2]) + "\n";
-  t += "$EndNodes\n$Elements\n" + std::to_string(m.tets.size()) + "\n";
+    t << i + 1 << " " << std::to_string(m.points[i][0]) << " " << std::to_string(m.points[i][1]) << " "
+      << std::to_string(m.points[i][2]) << "\n";
+  t << "$EndNodes\n$Elements\n" << m.tets.size() << "\n";
   for (std::size_t c = 0; c < m.tets.size(); ++c) {
-    t += std::to_string(c + 1) + " 4 2 0 1";
-    for (auto v : m.tets[c]) t += " " + std::to_string(v + 1);
-    t += "\n";
+    t << c + 1 << " 4 2 0 1";
+    for (auto v : m.tets[c]) t << " " << v + 1;
+    t << "\n";
   }
-  return t + "$EndElements\n";
+  t << "$EndElements\n";
+  return t.str();
 }
 
 /// The broken cubes, each with the counts molar check must report, derived by hand:

@@ -239,7 +239,9 @@ TEST(PapersRecords, EveryTableAndFigureComesFromTheRecords) {
         const auto s = m["signs"][j].get<std::string>(), e = m["exact_signs"][j].get<std::string>();
         for (std::size_t i = 0; i < s.size(); ++i) wrong += s[i] != e[i];
       }
-      if (b == "floating") EXPECT_GT(wrong, 0);
+      if (b == "floating") {
+        EXPECT_GT(wrong, 0);
+      }
       EXPECT_EQ(wrong, m["disagreements"].get<long>());
       EXPECT_FALSE(row_of(md, {"orient2d", b, "64 × 64", grouped(wrong)}).empty())
           << b << " " << wrong << "\n"

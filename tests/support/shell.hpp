@@ -36,6 +36,11 @@ inline CommandResult run_shell(const std::string& command) {
 }
 
 /// Single-quoted for the shell (the tests' temporary paths hold no quote characters).
-inline std::string quote(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+/// Built by appending: GCC 12 reports a false -Wrestrict on `"'" + string + "'"` (GCC bug 105329).
+inline std::string quote(const std::filesystem::path& p) {
+  std::string q(1, '\'');
+  q.append(p.string()).push_back('\'');
+  return q;
+}
 
 }  // namespace molar::test_support

@@ -5,17 +5,27 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
 namespace molar::test_support {
 
+/// `<temp>/<prefix><pid>_<suite>_<test>`, one path component: a parameterised test's names
+/// ("Formats/CheckBroken", "Case/0") carry '/', which would otherwise nest the directory and
+/// leave its parent behind in the temporary directory after the test removes its own.
+inline std::filesystem::path test_scratch_path(const std::string& prefix) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = prefix;  // appended piece by piece, as in shell.hpp's quote()
+  name.append(std::to_string(::getpid())).append("_").append(info->test_suite_name());
+  name.append("_").append(info->name());
+  std::replace(name.begin(), name.end(), '/', '_');
+  return std::filesystem::temp_directory_path() / name;
+}
+
 class TempDir {
  public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() / ("molar_" + std::string(info->test_suite_name()) + "_" +
-                                                      std::to_string(::getpid()) + "_" + info->name());
+  TempDir() : path_(test_scratch_path("molar_")) {
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.hpp"
+
 namespace mt = molar::io;
 namespace fs = std::filesystem;
 
@@ -30,9 +32,7 @@ namespace {
 class TempDir {
  public:
   TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("molar_io_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
+    path_ = molar::test_support::test_scratch_path("molar_io_");
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
