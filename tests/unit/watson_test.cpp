@@ -189,6 +189,44 @@ TEST(Watson, AWalkAfterALongJumpStartsFromTheJumpTable) {
   EXPECT_TRUE(io::canonical_tets(r.tets) == test_support::cgal_delaunay(points));
 }
 
+TEST(Watson, AWalkFromAHullVertexGoesOverTheHull) {
+  // walk_over_hull: points in convex position are outside the hull when inserted, and the walk
+  // from a ghost of the last star crosses the cones over the hull faces until the point sees one.
+  // One thread, walk steps per point before it: sphere 5.30, stacked contours 11.32; with it 1.54
+  // and 4.70. A miss (the point inside the hull, or the walk's bound) is rare on both.
+  DelaunayOptions o;
+  o.predicates = "adaptive";
+  o.threads = 1;
+  for (const auto& [name, points, bound] :
+       {std::tuple{"sphere", experiments::random_sphere(20000, 1), 2.5},
+        std::tuple{"contours", experiments::family("contours", 50000, 1), 6.5}}) {
+    const auto r = degeneracy::triangulate(points, o);
+    ASSERT_EQ(r.outcome, triangulation::Outcome::valid_delaunay) << name << ": " << r.failure;
+    EXPECT_EQ(r.stats.vertices, points.size()) << name;
+    EXPECT_LT(double(r.stats.walk_steps) / double(points.size()), bound) << name;
+    EXPECT_GT(r.stats.hull_walks, 9 * points.size() / 10) << name;
+    EXPECT_LT(r.stats.hull_walk_misses, points.size() / 100) << name;
+    EXPECT_TRUE(io::canonical_tets(r.tets) == test_support::cgal_delaunay(points)) << name;
+  }
+}
+
+TEST(Watson, AHullWalkThatMissesGoesOnThroughTheTetrahedra) {
+  // Integer rings: a column of rings of several radii, most points inside the hull of the others,
+  // so hull walks offered after a hull vertex miss (the walk then goes on from under the start);
+  // stacked contours miss after the walk's bound or at an exact zero of a cone's side. Either way
+  // the located tetrahedron, and so the mesh, is CGAL's.
+  DelaunayOptions o;
+  o.predicates = "adaptive";
+  o.threads = 1;
+  for (const auto& [name, points] : {std::tuple{"rings", experiments::family("rings", 20000, 1)},
+                                     std::tuple{"contours", experiments::family("contours", 50000, 1)}}) {
+    const auto r = degeneracy::triangulate(points, o);
+    ASSERT_EQ(r.outcome, triangulation::Outcome::valid_delaunay) << name << ": " << r.failure;
+    EXPECT_GT(r.stats.hull_walk_misses, 10u) << name;
+    EXPECT_TRUE(io::canonical_tets(r.tets) == test_support::cgal_delaunay(points)) << name;
+  }
+}
+
 TEST(Watson, BoxModeKeepsTheInteriorAndLosesOnlyHullTetrahedra) {
   // Points well inside a convex hull made of a few extreme points: the box does not change the
   // triangulation far from the hull; what it changes is counted, never hidden.

@@ -638,6 +638,8 @@ class BasicTriangulation final : public Triangulation {
         cs.vertices - (options_.hull == HullMode::box ? std::min<std::size_t>(cs.vertices, 8) : 0);
     r.stats.duplicates = cs.duplicates;
     r.stats.walk_steps = cs.walk_steps;
+    r.stats.hull_walks = cs.hull_walks;
+    r.stats.hull_walk_misses = cs.hull_walk_misses;
     r.stats.conflict_tests = cs.conflict_tests;
     r.stats.cavity_tets = cs.cavity_tets;
     r.stats.max_cavity = cs.max_cavity;

@@ -67,6 +67,8 @@ struct DelaunayStats {
   std::size_t tetrahedra = 0;
   std::size_t unresolved = 0;  ///< points that could not be inserted (reported, not dropped)
   std::size_t walk_steps = 0;
+  std::size_t hull_walks = 0;        ///< walks begun over the hull (from a ghost, watson.hpp)
+  std::size_t hull_walk_misses = 0;  ///< those that went on through the tetrahedra (point inside the hull)
   std::size_t conflict_tests = 0;
   std::size_t cavity_tets = 0;  ///< total over insertions
   std::size_t max_cavity = 0;
@@ -117,10 +119,10 @@ NLOHMANN_JSON_SERIALIZE_ENUM(InsertionOrder, {{InsertionOrder::brio, "brio"},
 
 // The core's counts at the top level of a record (the times are the record's `seconds`).
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(DelaunayStats, points, vertices, duplicates, tetrahedra,
-                                                unresolved, walk_steps, conflict_tests, cavity_tets,
-                                                max_cavity, huge_cavities, inconsistent_cavities, refused,
-                                                deferred, steiner_points, box_lost_points, threads,
-                                                parallel_rounds, ownership_aborts, slot_shortfalls,
-                                                mesh_bytes, mesh_slots)
+                                                unresolved, walk_steps, hull_walks, hull_walk_misses,
+                                                conflict_tests, cavity_tets, max_cavity, huge_cavities,
+                                                inconsistent_cavities, refused, deferred, steiner_points,
+                                                box_lost_points, threads, parallel_rounds, ownership_aborts,
+                                                slot_shortfalls, mesh_bytes, mesh_slots)
 
 }  // namespace molar::triangulation

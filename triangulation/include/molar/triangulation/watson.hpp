@@ -136,6 +136,10 @@ class Watson {
     Index first[4];
     if (!initial_tetrahedron(order, first, rest)) return false;
     std::copy(first, first + 4, first_);
+    // The centroid, summed in quarters: no sum overflows, and it stays inside the points' box.
+    for (int a = 0; a < 3; ++a)
+      apex_[a] = (0.25 * pt(first[0])[a] + 0.25 * pt(first[1])[a]) +
+                 (0.25 * pt(first[2])[a] + 0.25 * pt(first[3])[a]);
     build_initial(first);
     started_ = true;
     return true;
@@ -361,6 +365,13 @@ class Watson {
     else
       return B::orient3d(a, b, c, d);
   }
+  /// orient3d with the hull walk's apex among its points: the apex is inside the box of the static
+  /// filter but need not be an integer point, so an integer run's exact shortcut does not hold.
+  Sign orient3d_with_apex(const double* a, const double* b, const double* c, const double* d) const noexcept {
+    if constexpr (predicates::StaticallyFiltered<B>)
+      if (!filter_.integers) return B::orient3d(a, b, c, d, filter_);
+    return B::orient3d(a, b, c, d);
+  }
   Sign insphere(const double* a, const double* b, const double* c, const double* d,
                 const double* e) const noexcept {
     if constexpr (predicates::StaticallyFiltered<B>)
@@ -438,16 +449,23 @@ class Watson {
 
   /// Visibility walk. Returns the tetrahedron containing p (or a ghost whose face p sees), or
   /// no_index when the step bound is exceeded. `W`: a parallel worker's walk, which stops at a
-  /// tetrahedron not its own (foreign); the sequential instance has no ownership test.
+  /// tetrahedron not its own (foreign); the sequential instance has no ownership test. From a ghost
+  /// that start_towards chose, it first walks over the hull (walk_over_hull).
   template <bool W = false, class M>
   Index walk(const M& m, const double* p, Index t) {
-    if (const int g = m.ghost_slot(t); g != 4) {
-      t = m.neighbour(t, g) >> 2;
-      if (W && !owned(m, t)) return foreign;
-    }
     const double bound = options_.walk_step_factor * (4.0 + std::sqrt(double(mesh_.alive())));
     const std::size_t max_steps = static_cast<std::size_t>(std::min(bound, 4.0e9)) + 16 * mesh_.alive();
     Index previous = no_index;
+    if (hull_start_ && m.is_ghost(t)) {
+      const Index found = walk_over_hull<W>(m, p, t);
+      if (found != no_index) return found;
+      previous = t;
+      t = m.neighbour(t, m.ghost_slot(t)) >> 2;
+      if (W && !owned(m, t)) return foreign;
+    } else if (const int g = m.ghost_slot(t); g != 4) {
+      t = m.neighbour(t, g) >> 2;
+      if (W && !owned(m, t)) return foreign;
+    }
     for (std::size_t step = 0; step < max_steps; ++step) {
       if (m.is_ghost(t)) return t;
       const Tet n = m.neighbours(t);
@@ -470,6 +488,75 @@ class Watson {
       if (!moved) return t;
     }
     return no_index;
+  }
+
+  /// The walk over the hull, for a point expected outside it (the last point was a hull vertex, and
+  /// its star's nearest ghost is the start). Each ghost stands for the cone from the apex (a point
+  /// inside every hull: the first tetrahedron's centroid) over its hull face; the cones tile space,
+  /// and the one holding p is that of the face where the ray from the apex through p leaves the
+  /// hull, a face p sees when p is outside. So the walk crosses a cone's side where p is beyond it
+  /// (the ghost's orientation with the apex in the ghost's place and p in that side's opposite
+  /// vertex's) and stops at the first ghost whose face p sees: that ghost is returned (foreign, for
+  /// a worker that meets another's). Otherwise no_index, with `t` the ghost that the walk through
+  /// the tetrahedra starts under: the start when p turned out to be inside the hull (the face of
+  /// p's cone is where the ray leaves the hull beyond p — in a long column of points, at its far
+  /// end — while the start is next to the last point) or on a probe; after the step bound, the
+  /// ghost the walk got to.
+  ///
+  /// Points in convex position are all outside the hull when inserted. 1M points, one thread, walk
+  /// steps: stacked contours 15.1M → 7.6M (the walk from the start's finite neighbour crossed the
+  /// long tetrahedra that span each slice), a sphere's 5.4M → 1.6M; build −5% and −1.3%
+  /// (interleaved). Where most points are inside (integer rings, a long column), hull_walk_ stops
+  /// offering it after a miss, and its probes take 8 steps at most: rings' walk steps 7.0M before,
+  /// 7.0M after (with a bound of 64 on every walk and no score, 66M).
+  ///
+  /// Not in the parallel rounds' workers: there a sphere's ownership aborts tripled (1M points, two
+  /// threads: 51k → 160k, build +1%), and stacked contours' walks missed one time in five (a
+  /// worker's consecutive points are those of its slab, further apart), so the score turned it off.
+  template <bool W, class M>
+  Index walk_over_hull(const M& m, const double* p, Index& t) {
+    ++stats_.hull_walks;
+    const Index start = t;
+    const bool probing = hull_walk_.score < 0;
+    const std::size_t bound = probing ? probe_hull_steps : max_hull_steps;
+    Index behind = no_index;
+    for (std::size_t step = 0;; ++step) {
+      if (W && !owned(m, t)) return foreign;
+      const Tet v = m.vertices(t), n = m.neighbours(t);
+      const int g = ghost_slot_of(v.data());
+      const double* q[4] = {pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3])};
+      q[g] = p;  // positive where p sees the ghost's face (build_initial's orientation of ghosts)
+      if (orient3d(q[0], q[1], q[2], q[3]) == Sign::positive) {
+        hull_walk_.count(true);
+        return t;
+      }
+      q[g] = apex_.data();
+      const std::uint32_t r = next_random();
+      bool moved = false;
+      for (int k = 0; k < 4 && step < bound; ++k) {
+        const int f = static_cast<int>((r + k) & 3u);
+        if (f == g || n[f] >> 2 == behind) continue;
+        const double* const vertex = q[f];
+        q[f] = p;
+        // The cone is negatively oriented (the apex is on the inner side of the face), so p is
+        // beyond side f where putting p in place of that side's opposite vertex makes it positive.
+        const bool beyond = orient3d_with_apex(q[0], q[1], q[2], q[3]) == Sign::positive;
+        q[f] = vertex;
+        if (beyond) {
+          behind = t;
+          t = n[f] >> 2;
+          moved = true;
+          break;
+        }
+      }
+      ++stats_.walk_steps;
+      if (!moved) {
+        hull_walk_.count(false);
+        ++stats_.hull_walk_misses;
+        if (step < bound || probing) t = start;
+        return no_index;
+      }
+    }
   }
 
   // ---- insert ---------------------------------------------------------------------------------
@@ -778,6 +865,7 @@ class Watson {
       new_outer_.resize(nb);
     }
     links_.assign(4 * nb + 1, no_index);  // + the edge table's spare entry
+    star_has_ghost_ = false;
     for (std::size_t k = 0; k < nb; ++k) {
       const Index c = boundary_[k] >> 2;
       const int f = static_cast<int>(boundary_[k] & 3u);
@@ -855,6 +943,7 @@ class Watson {
       edges[lc * side + la] = code + s[1];
       locals[k] = la | lb << 8 | lc << 16;
     }
+    star_has_ghost_ = ghost_local_ != 0;
     clear_numbers();
     const std::size_t vertices = static_cast<std::size_t>(count - 1);
     // Pass 2: each face's partner holds the reverse edge.
@@ -957,10 +1046,30 @@ class Watson {
   /// the next walk starts on the side of the star that faces q instead of at the last one made:
   /// 1M uniform points, one thread, walk steps 7.67M → 4.56M and build −3% (every new tetrahedron
   /// tested: 3.98M steps but −1.5%, the distances costing most of what the steps saved).
-  Index start_towards(const double* q) const noexcept {
+  /// When the star has ghosts (the point is a hull vertex) and the hull walk is worth trying: the
+  /// ghost whose hull face's vertex sum is nearest 3·q, every ghost of the star considered, and
+  /// the next walk goes over the hull first (walk_over_hull).
+  Index start_towards(const double* q) noexcept {
     const std::size_t nb = boundary_.size();
     std::size_t best = nb - 1;
     double nearest = std::numeric_limits<double>::infinity();
+    hull_start_ = false;
+    if (star_has_ghost_ && hull_walk_offered_ && hull_walk_.worth_trying()) {
+      for (std::size_t k = 0; k < nb; ++k) {
+        const Index* v = new_v_.data() + 4 * k;
+        const int g = ghost_slot_of(v);
+        if (g == 4) continue;
+        const Index f0 = v[g ^ 1], f1 = v[g ^ 2], f2 = v[g ^ 3];
+        double d = 0;
+        for (int a = 0; a < 3; ++a) {
+          const double c = pt(f0)[a] + pt(f1)[a] + pt(f2)[a] - 3 * q[a];
+          d += c * c;
+        }
+        if (d < nearest) nearest = d, best = k;
+      }
+      hull_start_ = true;
+      return slot_[best];
+    }
     for (std::size_t k = 0; k < nb; k += 3) {
       const Index* v = new_v_.data() + 4 * k;
       if (ghost_slot_of(v) != 4) continue;
@@ -1051,6 +1160,8 @@ class Watson {
         started_(true),
         owner_(owner) {
     filter_ = parent.filter_;  // workers run no refusal path, so the parent's box holds for the batch
+    // The parallel rounds keep the walk through the tetrahedra (see walk_over_hull).
+    hull_walk_offered_ = false;
     rng_ = 0x9E3779B9u ^ (0x85EBCA6Bu * (owner + 1));
   }
 
@@ -1354,6 +1465,8 @@ class Watson {
     stats_.vertices += w.vertices;
     stats_.duplicates += w.duplicates;
     stats_.walk_steps += w.walk_steps;
+    stats_.hull_walks += w.hull_walks;
+    stats_.hull_walk_misses += w.hull_walk_misses;
     stats_.conflict_tests += w.conflict_tests;
     stats_.cavity_tets += w.cavity_tets;
     stats_.max_cavity = std::max(stats_.max_cavity, w.max_cavity);
@@ -1399,6 +1512,22 @@ class Watson {
   bool integers_ = true;
   std::size_t covered_ids_ = 0;
   Index first_[4] = {no_index, no_index, no_index, no_index};  ///< the first tetrahedron's vertices
+  /// The hull walk's apex: the first tetrahedron's centroid, inside every later hull.
+  std::array<double, 3> apex_{};
+  static constexpr std::size_t max_hull_steps = 64, probe_hull_steps = 8;
+  /// Whether start_towards offers the hull walk a ghost: a score, +1 for a walk that found its
+  /// ghost, −8 for a miss (a miss costs its steps and a walk from the start; a find saves about
+  /// ten), kept in [−64, 64]; tried while not negative, else on every 64th star with a ghost.
+  struct HullWalkUse {
+    int score = 0;
+    unsigned skipped = 0;
+    bool worth_trying() noexcept { return score >= 0 || (++skipped & 63u) == 0; }
+    void count(bool found) noexcept { score = std::clamp(score + (found ? 1 : -8), -64, 64); }
+  };
+  HullWalkUse hull_walk_;
+  bool hull_walk_offered_ = true;  ///< false in a parallel worker
+  bool hull_start_ = false;      ///< start_towards chose a ghost: the next walk goes over the hull first
+  bool star_has_ghost_ = false;  ///< the last insertion's new tetrahedra include ghosts
   std::string failure_;
   bool degenerate_input_ = false;
   DelaunayStats stats_;
