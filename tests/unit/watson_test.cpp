@@ -176,8 +176,9 @@ TEST(Watson, AWalkAfterALongJumpStartsFromTheJumpTable) {
   // jump_table.hpp: on stacked contours the Hilbert order crosses the empty inside of the shape
   // and lands further along the same ring, and the walk from the last star crosses every wedge
   // between. `molar delaunay --random-points 50000 --family contours`, one thread, walk steps per
-  // point: 13.33 from the last star alone, 11.32 with the table (1M points: 19.06 → 15.12). The
-  // table only moves the walk's start: the mesh is the same tetrahedra.
+  // point: 13.33 from the last star alone, 11.32 with the table (1M points: 19.06 → 15.12); since
+  // the walk over the hull (walk_over_hull), 6.02 without the table and 4.70 with it. The table
+  // only moves the walk's start: the mesh is the same tetrahedra.
   DelaunayOptions o;
   o.predicates = "adaptive";
   o.threads = 1;
@@ -185,7 +186,7 @@ TEST(Watson, AWalkAfterALongJumpStartsFromTheJumpTable) {
   const auto r = degeneracy::triangulate(points, o);
   ASSERT_EQ(r.outcome, triangulation::Outcome::valid_delaunay) << r.failure;
   EXPECT_EQ(r.stats.vertices, points.size());
-  EXPECT_LT(double(r.stats.walk_steps) / double(points.size()), 12.3);
+  EXPECT_LT(double(r.stats.walk_steps) / double(points.size()), 5.4);
   EXPECT_TRUE(io::canonical_tets(r.tets) == test_support::cgal_delaunay(points));
 }
 
