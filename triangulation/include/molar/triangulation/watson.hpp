@@ -1526,8 +1526,8 @@ class Watson {
   };
   HullWalkUse hull_walk_;
   bool hull_walk_offered_ = true;  ///< false in a parallel worker
-  bool hull_start_ = false;      ///< start_towards chose a ghost: the next walk goes over the hull first
-  bool star_has_ghost_ = false;  ///< the last insertion's new tetrahedra include ghosts
+  bool hull_start_ = false;        ///< start_towards chose a ghost: the next walk goes over the hull first
+  bool star_has_ghost_ = false;    ///< the last insertion's new tetrahedra include ghosts
   std::string failure_;
   bool degenerate_input_ = false;
   DelaunayStats stats_;
