@@ -508,7 +508,7 @@ class Watson {
   /// long tetrahedra that span each slice), a sphere's 5.4M → 1.6M; build −5% and −1.3%
   /// (interleaved). Where most points are inside (integer rings, a long column), hull_walk_ stops
   /// offering it after a miss, and its probes take 8 steps at most: rings' walk steps 7.0M before,
-  /// 7.0M after (with a bound of 64 on every walk and no score, 66M).
+  /// 7.0M after (with neither the score nor a bound of its own, 66M).
   ///
   /// Not in the parallel rounds' workers: there a sphere's ownership aborts tripled (1M points, two
   /// threads: 51k → 160k, build +1%), and stacked contours' walks missed one time in five (a
