@@ -520,6 +520,40 @@ TEST(StaticFilter, TryingTheLocalFilterChangesNoCount) {
   }
 }
 
+// Catches: a zero determinant of an integer run answered as zero without the exact case (all
+// differences below 2^9). The calls: five corners of a cube of side 2k, 2^48 ≤ k < 2^49, one corner
+// moved by 1 (not cospherical), whose determinant rounds to exactly 0.0 (found by a seeded search;
+// 2 in 57 tries find one). With the filter of an integer run, tried locally or not, the answer
+// is Exact's, and the zero shortcut is only taken for small differences (rings' 5M exact zeros).
+TEST(StaticFilter, AnIntegerRunsZeroDeterminantIsExactOnlyForSmallDifferences) {
+  triangulation::SplitMix64 rng(2026);
+  predicates::StaticFilter f = Adaptive::static_filter(0x1p52, 0x1p52, 0x1p52, true);
+  ASSERT_GT(f.insphere, 0.0);
+  int found = 0;
+  for (int trial = 0; trial < 20000 && found < 4; ++trial) {
+    const double k = 0x1p48 + double(rng.next() >> 16);  // an integer in [2^48, 2^49)
+    std::array<std::array<double, 3>, 8> corner;
+    for (int c = 0; c < 8; ++c) corner[c] = {(c & 1) ? k : -k, (c & 2) ? k : -k, (c & 4) ? k : -k};
+    std::array<int, 8> pick{0, 1, 2, 3, 4, 5, 6, 7};
+    for (int i = 7; i > 0; --i) std::swap(pick[i], pick[rng.next() % (i + 1)]);
+    double pts[5][3];
+    for (int i = 0; i < 5; ++i) std::copy(corner[pick[i]].begin(), corner[pick[i]].end(), pts[i]);
+    pts[rng.next() % 5][rng.next() % 3] += (rng.next() & 1) ? 1.0 : -1.0;
+    double det, unused, unused_bound;
+    ad::insphere_terms<false>(pts[0], pts[1], pts[2], pts[3], pts[4], det, unused, unused_bound);
+    if (det != 0.0) continue;
+    const Sign exact = predicates::Exact::insphere(pts[0], pts[1], pts[2], pts[3], pts[4]);
+    if (exact == Sign::zero) continue;
+    ++found;
+    for (const int score : {64, -64}) {
+      Adaptive::local_filter_use() = {score, 0};
+      EXPECT_EQ(Adaptive::insphere(pts[0], pts[1], pts[2], pts[3], pts[4], f), exact) << "k = " << k;
+    }
+  }
+  Adaptive::local_filter_use() = {};
+  EXPECT_EQ(found, 4);
+}
+
 // Catches: the core not using the filter at all (the overloads never chosen): on uniform points
 // nearly every insphere call is answered by it.
 TEST(StaticFilter, TheCoreAnswersMostCallsThroughIt) {

@@ -644,6 +644,15 @@ struct AdaptiveT {
       if (certified) [[likely]]
         return insphere_after_a(a, b, c, d, e, true, det, 0.0);
     }
+    // An exact zero needs no permanent: stage A never certifies det = 0 (its bound has a positive
+    // underflow term), so the exact case below would answer it, as B-double (rings: 5M calls).
+    if (integers && det == 0.0) {
+      if (!local) largest = adaptive_detail::insphere_largest_differences(a, b, c, d, e);
+      if (adaptive_detail::insphere_exact_for_integers(largest)) {
+        record(stats(), Predicate::insphere, adaptive_detail::stage_b_double, Sign::zero);
+        return Sign::zero;
+      }
+    }
     double permanent;
     if (stage_a_certifies(a, b, c, d, e, det, permanent)) [[likely]]
       return insphere_after_a(a, b, c, d, e, true, det, permanent);
