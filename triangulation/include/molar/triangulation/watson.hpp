@@ -456,12 +456,14 @@ class Watson {
     const double bound = options_.walk_step_factor * (4.0 + std::sqrt(double(mesh_.alive())));
     const std::size_t max_steps = static_cast<std::size_t>(std::min(bound, 4.0e9)) + 16 * mesh_.alive();
     Index previous = no_index;
-    if (hull_start_ && m.is_ghost(t)) {
-      const Index found = walk_over_hull<W>(m, p, t);
-      if (found != no_index) return found;
+    // (The workers never offer the hull walk, so theirs has no instance of it.)
+    if (!W && hull_start_ && m.is_ghost(t)) {
+      if constexpr (!W) {
+        const Index found = walk_over_hull(m, p, t);
+        if (found != no_index) return found;
+      }
       previous = t;
       t = m.neighbour(t, m.ghost_slot(t)) >> 2;
-      if (W && !owned(m, t)) return foreign;
     } else if (const int g = m.ghost_slot(t); g != 4) {
       t = m.neighbour(t, g) >> 2;
       if (W && !owned(m, t)) return foreign;
@@ -513,7 +515,7 @@ class Watson {
   /// Not in the parallel rounds' workers: there a sphere's ownership aborts tripled (1M points, two
   /// threads: 51k → 160k, build +1%), and stacked contours' walks missed one time in five (a
   /// worker's consecutive points are those of its slab, further apart), so the score turned it off.
-  template <bool W, class M>
+  template <class M>
   Index walk_over_hull(const M& m, const double* p, Index& t) {
     ++stats_.hull_walks;
     const Index start = t;
@@ -521,7 +523,6 @@ class Watson {
     const std::size_t bound = probing ? probe_hull_steps : max_hull_steps;
     Index behind = no_index;
     for (std::size_t step = 0;; ++step) {
-      if (W && !owned(m, t)) return foreign;
       const Tet v = m.vertices(t), n = m.neighbours(t);
       const int g = ghost_slot_of(v.data());
       const double* q[4] = {pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3])};
@@ -1295,6 +1296,13 @@ class Watson {
       for (unsigned k = 0; k < T; ++k)
         workers.push_back(std::unique_ptr<Watson>(new Watson(*this, strategies[k], k)));
       std::vector<std::vector<Index>> lists(T), carried(T);
+      // Address space for the largest round up front: each round refills these from the start, so
+      // only the largest round's pages are ever written, where growing them wrote a fresh
+      // allocation in each of the doubling rounds (a fresh page costs about 1.4 ns a byte here,
+      // prefault.hpp). 10M uniform points, two threads: the rounds' serial list making (the round's
+      // points, then each worker's) 0.19 → 0.12 s.
+      pending.reserve(order.size() - next);
+      for (auto& l : lists) l.reserve((order.size() - next) / T + (order.size() - next) / (8 * T) + 1024);
       std::vector<predicates::PredicateStats> counts(T);
       std::vector<std::string> failures(T);
       std::vector<double> x;
